@@ -1,0 +1,83 @@
+//! Argument parsing and commands only: every command parses its arguments, calls the
+//! library and prints or writes the result. Each command lives in its own file.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod analyze;
+mod bench;
+mod check;
+mod compare;
+mod demos;
+mod inspect;
+mod learn;
+mod plot;
+mod reproduce;
+mod run;
+mod sweep;
+
+/// Human-to-robot manipulability transfer experiments on the Centauro robot.
+#[derive(Debug, Parser)]
+#[command(name = "mantra", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one transfer experiment described by a scenario file.
+    Run(run::Args),
+    /// Run a grid or list of scenario variants in parallel (or on a Slurm cluster).
+    Sweep(sweep::Args),
+    /// Compare runs side by side: table, CSV, Markdown and an SVG of their error traces.
+    Compare(compare::Args),
+    /// Check a run's trace against a stored (golden) trace, column by column.
+    Check(check::Args),
+    /// Plot a run: desired and reproduced ellipsoids, manipulability distance and position error.
+    Plot(plot::Args),
+    /// Inspect a robot description: joints, link poses, centre of mass, Jacobians.
+    Inspect(inspect::Args),
+    /// Produce demonstrations: a synthetic participant, or motion-capture recordings.
+    Demos(demos::Args),
+    /// Learn a GMM on R x S++ from demonstrations.
+    Learn(learn::Args),
+    /// Reproduce the desired manipulability profile of a learned model by GMR.
+    Reproduce(reproduce::Args),
+    /// Human manipulability statistics per action, and the paper's figures.
+    Analyze(analyze::Args),
+    /// Measure the cost of the physics step and of the control step.
+    Bench(bench::Args),
+}
+
+/// Parses the process arguments, runs the command and turns its error into a message on
+/// standard error and a non-zero exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Compare(args) => compare::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Plot(args) => plot::run(args),
+        Command::Inspect(args) => inspect::run(args),
+        Command::Demos(args) => demos::run(args),
+        Command::Learn(args) => learn::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
+        Command::Analyze(args) => analyze::run(args),
+        Command::Bench(args) => bench::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The error of a command that a later piece of work fills in.
+fn not_yet_available(command: &str) -> anyhow::Error {
+    anyhow::anyhow!("`mantra {command}` is not yet available in this version of mantra")
+}

@@ -1,0 +1,1 @@
+//! One experiment run (profile, world, control loop, outputs) and sweeps of runs.

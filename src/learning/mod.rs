@@ -1,0 +1,1 @@
+//! GMM / GMR on R x S++ (method.md section 5).

@@ -1,0 +1,22 @@
+//! mantra: an experiment harness for human-to-robot manipulability transfer.
+//!
+//! The Centauro robot reproduces manipulability-ellipsoid profiles learned from human
+//! demonstrations (GMM/GMR on the SPD manifold) while keeping its balance, in a Rapier
+//! physics world. The mathematics and the conventions are those of `shared/docs/method.md`.
+//!
+//! Modules follow the architecture: [`spd`] (the SPD manifold), [`kinematics`] (the
+//! controller's own model), [`sim`] (the Rapier world), [`learning`] (GMM/GMR), [`human`]
+//! (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
+//! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons) and
+//! [`cli`] (the command line).
+
+pub mod cli;
+pub mod control;
+pub mod experiment;
+pub mod human;
+pub mod kinematics;
+pub mod learning;
+pub mod scenario;
+pub mod sim;
+pub mod spd;
+pub mod trace;

@@ -1,0 +1,1 @@
+//! The YAML scenario schema, its validation and sweep expansion.

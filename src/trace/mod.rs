@@ -1,0 +1,1 @@
+//! Traces, summaries and comparison against stored traces.
