@@ -1,6 +1,5 @@
 //! `mantra bench`.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `mantra bench`.

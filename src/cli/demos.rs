@@ -1,6 +1,5 @@
 //! `mantra demos`.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `mantra demos`.
