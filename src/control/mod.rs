@@ -1,1 +1,20 @@
-//! Tasks, priorities and hierarchies: the balance task and the manipulability / position controllers (method.md section 6).
+//! Tasks, priorities and hierarchies: the balance task and the manipulability / position
+//! controllers (method.md section 6), composed by recursive task priority (default) or by
+//! the paper's literal eqs. 10-12, within joint limits.
+//!
+//! Everything here works on plain matrices: the experiment computes the Jacobians with
+//! [`crate::kinematics`] and hands them over.
+
+mod hierarchy;
+mod limits;
+mod pinv;
+mod priority;
+mod reference;
+mod tasks;
+
+pub use hierarchy::{Command, Controller, Hierarchy, Priority};
+pub use limits::{VelocityBounds, joint_velocity_bounds, scale_into_bounds, solve_within_bounds};
+pub use pinv::{damped_pinv, smallest_singular_value};
+pub use priority::{Task, literal_composition, recursive_task_priority};
+pub use reference::minimum_jerk;
+pub use tasks::{BalanceReference, balance_task, manipulability_task, position_task};

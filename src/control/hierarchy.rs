@@ -1,0 +1,192 @@
+//! The hierarchies of the secondary tasks and the switch between them (paper eqs. 11-12).
+
+use nalgebra::DVector;
+
+use super::limits::{VelocityBounds, solve_within_bounds};
+use super::priority::{Task, literal_composition, recursive_task_priority};
+use crate::scenario::{Composition, HierarchyKind};
+
+/// Which secondary task has priority.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Priority {
+    /// Manipulability above position (eq. 11).
+    Manipulability,
+    /// Position above manipulability (eq. 12).
+    Position,
+}
+
+impl Priority {
+    /// The name written in traces (`manipulability`, `position`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Priority::Manipulability => "manipulability",
+            Priority::Position => "position",
+        }
+    }
+}
+
+/// The hierarchy of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Hierarchy {
+    /// Manipulability first throughout.
+    ManipulabilityFirst,
+    /// Position first throughout.
+    PositionFirst,
+    /// Manipulability first for `t < t`, position first afterwards.
+    Switching {
+        /// Switching time, s.
+        t: f64,
+    },
+}
+
+impl Hierarchy {
+    /// The hierarchy of a scenario's `control.hierarchy` and `control.switch_time`.
+    pub fn new(kind: HierarchyKind, switch_time: f64) -> Hierarchy {
+        match kind {
+            HierarchyKind::ManipulabilityFirst => Hierarchy::ManipulabilityFirst,
+            HierarchyKind::PositionFirst => Hierarchy::PositionFirst,
+            HierarchyKind::Switching => Hierarchy::Switching { t: switch_time },
+        }
+    }
+
+    /// The task with priority at time `t`.
+    pub fn priority(&self, t: f64) -> Priority {
+        match *self {
+            Hierarchy::ManipulabilityFirst => Priority::Manipulability,
+            Hierarchy::PositionFirst => Priority::Position,
+            Hierarchy::Switching { t: ts } if t < ts => Priority::Manipulability,
+            Hierarchy::Switching { .. } => Priority::Position,
+        }
+    }
+}
+
+/// The whole-body velocity controller: balance first, then the two secondary tasks in the
+/// hierarchy's order, composed recursively (default) or literally, within joint bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controller {
+    /// The hierarchy of the secondary tasks.
+    pub hierarchy: Hierarchy,
+    /// How the priorities are composed.
+    pub composition: Composition,
+    /// Damped least-squares threshold on the smallest singular value.
+    pub damping_threshold: f64,
+}
+
+/// One control step's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Command {
+    /// Generalized velocity `nu` (6 base + n joints); the robot is sent the joint part.
+    pub nu: DVector<f64>,
+    /// The secondary task that had priority.
+    pub priority: Priority,
+    /// Joints held at a velocity bound (indices into the joint vector).
+    pub held: Vec<usize>,
+}
+
+impl Controller {
+    /// The generalized velocity at time `t` for the balance, position and manipulability
+    /// tasks, with joint `j`'s velocity (generalized index `6 + j`) kept within
+    /// `bounds[j]` by saturation in the null space ([`solve_within_bounds`]).
+    pub fn command(
+        &self,
+        t: f64,
+        balance: &Task,
+        position: &Task,
+        manipulability: &Task,
+        bounds: &[VelocityBounds],
+    ) -> Command {
+        let priority = self.hierarchy.priority(t);
+        let (first, second) = match priority {
+            Priority::Manipulability => (manipulability, position),
+            Priority::Position => (position, manipulability),
+        };
+        let dim = balance.jacobian.ncols();
+        let offset = dim - bounds.len();
+        let (nu, held) = solve_within_bounds(dim, offset, bounds, |p0, nu_held| {
+            let shift = |task: &Task| {
+                Task::new(
+                    task.jacobian.clone(),
+                    &task.velocity - &task.jacobian * nu_held,
+                )
+            };
+            let (b, f, s) = (shift(balance), shift(first), shift(second));
+            let free = match self.composition {
+                Composition::Recursive => {
+                    recursive_task_priority(&[b, f, s], p0, self.damping_threshold)
+                }
+                Composition::Literal => literal_composition(&b, &f, &s, p0, self.damping_threshold),
+            };
+            free + nu_held
+        });
+        Command { nu, priority, held }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn switching_changes_priority_at_the_switch_time() {
+        let h = Hierarchy::new(HierarchyKind::Switching, 1.0);
+        assert_eq!(h.priority(0.99), Priority::Manipulability);
+        assert_eq!(h.priority(1.0), Priority::Position);
+        let p = Hierarchy::new(HierarchyKind::PositionFirst, 1.0);
+        assert_eq!(p.priority(0.0), Priority::Position);
+        let m = Hierarchy::new(HierarchyKind::ManipulabilityFirst, 1.0);
+        assert_eq!(m.priority(5.0), Priority::Manipulability);
+    }
+
+    #[test]
+    fn the_task_with_priority_wins_a_conflict() {
+        // Generalized velocity [base, j0, j1]. Balance pins the base; position wants
+        // j0 + j1 = 1, manipulability wants j0 + j1 = -1 and j0 - j1 = 0.5.
+        let balance = Task::new(
+            DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
+            DVector::from_vec(vec![0.0]),
+        );
+        let position = Task::new(
+            DMatrix::from_row_slice(1, 3, &[0.0, 1.0, 1.0]),
+            DVector::from_vec(vec![1.0]),
+        );
+        let manip = Task::new(
+            DMatrix::from_row_slice(2, 3, &[0.0, 1.0, 1.0, 0.0, 1.0, -1.0]),
+            DVector::from_vec(vec![-1.0, 0.5]),
+        );
+        let wide = [VelocityBounds {
+            lower: -10.0,
+            upper: 10.0,
+        }; 2];
+        let c = Controller {
+            hierarchy: Hierarchy::Switching { t: 1.0 },
+            composition: Composition::Recursive,
+            damping_threshold: 1e-6,
+        };
+        let before = c.command(0.5, &balance, &position, &manip, &wide);
+        assert_eq!(before.priority, Priority::Manipulability);
+        assert!(manip.residual(&before.nu).norm() < 1e-9);
+        let after = c.command(1.5, &balance, &position, &manip, &wide);
+        assert_eq!(after.priority, Priority::Position);
+        assert!(position.residual(&after.nu).norm() < 1e-9);
+        // The remaining freedom (j0 - j1) still serves manipulability.
+        assert!((manip.residual(&after.nu)[1]).abs() < 1e-9);
+        assert!(balance.residual(&after.nu).norm() < 1e-9);
+
+        // With a bound on j0 the position task is still met through j1.
+        let tight = [
+            VelocityBounds {
+                lower: -0.1,
+                upper: 0.1,
+            },
+            VelocityBounds {
+                lower: -10.0,
+                upper: 10.0,
+            },
+        ];
+        let held = c.command(1.5, &balance, &position, &manip, &tight);
+        assert_eq!(held.held, vec![0]);
+        assert!(held.nu[1].abs() <= 0.1 + 1e-12);
+        assert!(position.residual(&held.nu).norm() < 1e-9);
+    }
+}

@@ -1,0 +1,131 @@
+//! The tasks of the whole-body controller (method.md section 6), from plain kinematic data.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::priority::Task;
+
+/// The references and gains of the balance task, fixed at the start of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalanceReference {
+    /// Reference positions of the four foot contact points (wheel centres).
+    pub feet: Vec<Vector3<f64>>,
+    /// Reference centre of mass (only x and y are used).
+    pub com: Vector3<f64>,
+    /// Foot gain K_f, 1/s.
+    pub k_feet: f64,
+    /// Centre-of-mass gain K_com, 1/s.
+    pub k_com: f64,
+}
+
+/// The balance task: `J_b` stacks the linear Jacobians (the first 3 rows of each 6 x (6 + n)
+/// point Jacobian) of the foot contact points and the x, y rows of the centre-of-mass
+/// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`.
+pub fn balance_task(
+    reference: &BalanceReference,
+    foot_jacobians: &[DMatrix<f64>],
+    foot_positions: &[Vector3<f64>],
+    com_jacobian: &DMatrix<f64>,
+    com: &Vector3<f64>,
+) -> Task {
+    let dim = com_jacobian.ncols();
+    let rows = 3 * foot_jacobians.len() + 2;
+    let mut jacobian = DMatrix::zeros(rows, dim);
+    let mut velocity = DVector::zeros(rows);
+    for (f, jf) in foot_jacobians.iter().enumerate() {
+        jacobian.rows_mut(3 * f, 3).copy_from(&jf.rows(0, 3));
+        let e = reference.feet[f] - foot_positions[f];
+        velocity
+            .rows_mut(3 * f, 3)
+            .copy_from(&(e * reference.k_feet));
+    }
+    let r = 3 * foot_jacobians.len();
+    jacobian.rows_mut(r, 2).copy_from(&com_jacobian.rows(0, 2));
+    velocity[r] = reference.k_com * (reference.com.x - com.x);
+    velocity[r + 1] = reference.k_com * (reference.com.y - com.y);
+    Task::new(jacobian, velocity)
+}
+
+/// The end-effector position task of one or more hands: the linear Jacobians stacked,
+/// `xdot = xdot_ref + K_x (x_ref - x)` per hand (`xdot_ref` the reference's velocity, zero
+/// for a fixed target).
+pub fn position_task(
+    jacobians: &[DMatrix<f64>],
+    positions: &[Vector3<f64>],
+    references: &[Vector3<f64>],
+    reference_velocities: &[Vector3<f64>],
+    k_x: f64,
+) -> Task {
+    let dim = jacobians.first().map_or(0, |j| j.ncols());
+    let rows = 3 * jacobians.len();
+    let mut jacobian = DMatrix::zeros(rows, dim);
+    let mut velocity = DVector::zeros(rows);
+    for (h, j) in jacobians.iter().enumerate() {
+        jacobian.rows_mut(3 * h, 3).copy_from(&j.rows(0, 3));
+        let v = reference_velocities[h] + (references[h] - positions[h]) * k_x;
+        velocity.rows_mut(3 * h, 3).copy_from(&v);
+    }
+    Task::new(jacobian, velocity)
+}
+
+/// The manipulability tracking task: `J_m nu = K_M e_M` with `J_m` the manipulability
+/// Jacobian (6 x (6 + n), Mandel rows) and `e_M = vec(Log_M(M_hat))` the Mandel vector of
+/// the logarithmic map of the desired ellipsoid at the current one.
+pub fn manipulability_task(
+    manipulability_jacobian: &DMatrix<f64>,
+    error: &DVector<f64>,
+    k_m: f64,
+) -> Task {
+    Task::new(manipulability_jacobian.clone(), error * k_m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn balance_rows_and_velocities_follow_the_layout() {
+        let dim = 8;
+        let feet: Vec<DMatrix<f64>> = (0..4)
+            .map(|f| DMatrix::from_fn(6, dim, |i, j| (f * 100 + i * 10 + j) as f64))
+            .collect();
+        let pos: Vec<Vector3<f64>> = (0..4).map(|f| Vector3::new(f as f64, 0.0, 0.0)).collect();
+        let refs: Vec<Vector3<f64>> = (0..4).map(|f| Vector3::new(f as f64, 1.0, 0.0)).collect();
+        let com_j = DMatrix::from_fn(3, dim, |i, j| -((i * 10 + j) as f64));
+        let reference = BalanceReference {
+            feet: refs,
+            com: Vector3::new(0.0, 0.0, 5.0),
+            k_feet: 2.0,
+            k_com: 3.0,
+        };
+        let t = balance_task(
+            &reference,
+            &feet,
+            &pos,
+            &com_j,
+            &Vector3::new(0.1, 0.2, 0.9),
+        );
+        assert_eq!(t.jacobian.shape(), (14, dim));
+        // Foot 2, row y is the source's row 1 (linear rows only).
+        assert_eq!(t.jacobian[(7, 5)], 215.0);
+        assert_eq!(t.jacobian[(13, 4)], -14.0);
+        assert_eq!(t.velocity[7], 2.0);
+        assert_eq!(t.velocity[6], 0.0);
+        assert!((t.velocity[12] + 0.3).abs() < 1e-12);
+        assert!((t.velocity[13] + 0.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn position_task_adds_feed_forward_to_the_error_term() {
+        let j = DMatrix::from_fn(6, 4, |i, c| (i + c) as f64);
+        let t = position_task(
+            &[j.clone(), j],
+            &[Vector3::zeros(), Vector3::new(1.0, 1.0, 1.0)],
+            &[Vector3::new(1.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 1.0)],
+            &[Vector3::new(0.0, 0.5, 0.0), Vector3::zeros()],
+            4.0,
+        );
+        assert_eq!(t.jacobian.shape(), (6, 4));
+        assert_eq!(t.velocity.as_slice(), &[4.0, 0.5, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(t.jacobian[(5, 3)], 5.0);
+    }
+}

@@ -1,0 +1,105 @@
+//! Errors of reading and validating scenarios: each names the file, and where known the
+//! line and the key.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use super::keys::KeyLines;
+
+/// An error in a scenario file.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{}: cannot read the scenario: {source}", file.display())]
+    Read {
+        /// The scenario file.
+        file: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The YAML does not fit the schema (syntax, unknown key, wrong type, ...).
+    #[error("{}:{line}:{column}: {}{message}", file.display(), KeyPrefix(key))]
+    Parse {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line (0 when unknown).
+        line: u64,
+        /// 1-based column (0 when unknown).
+        column: u64,
+        /// The dotted key at that place, when one could be located.
+        key: Option<String>,
+        /// What is wrong.
+        message: String,
+    },
+    /// A value is out of range or inconsistent with the others.
+    #[error("{}{}: key `{key}`: {message}", file.display(), LinePrefix(*line))]
+    Invalid {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line of the key, when the key is written in the file.
+        line: Option<u64>,
+        /// The dotted key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A dotted key given to [`set_key`](super::set_key) does not fit the schema.
+    #[error("scenario key `{key}`: {message}")]
+    Key {
+        /// The dotted key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+struct KeyPrefix<'a>(&'a Option<String>);
+
+impl fmt::Display for KeyPrefix<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(key) => write!(f, "key `{key}`: "),
+            None => Ok(()),
+        }
+    }
+}
+
+struct LinePrefix(Option<u64>);
+
+impl fmt::Display for LinePrefix {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(line) => write!(f, ":{line}"),
+            None => Ok(()),
+        }
+    }
+}
+
+impl ScenarioError {
+    /// Turns a serde-saphyr error into a [`ScenarioError::Parse`], locating the key written
+    /// on the error's line.
+    pub(super) fn from_yaml(file: &Path, lines: &KeyLines, err: &serde_saphyr::Error) -> Self {
+        let plain = err.without_snippet();
+        let (line, column) = plain
+            .location()
+            .map(|l| (l.line(), l.column()))
+            .unwrap_or((0, 0));
+        let mut message = plain.to_string();
+        // The location is given once, in front.
+        for suffix in [
+            format!(" at line {line}, column {column}"),
+            format!(" at line {line} column {column}"),
+        ] {
+            if let Some(stripped) = message.strip_suffix(&suffix) {
+                message = stripped.to_string();
+            }
+        }
+        ScenarioError::Parse {
+            file: file.to_path_buf(),
+            line,
+            column,
+            key: lines.key_at_line(line),
+            message,
+        }
+    }
+}

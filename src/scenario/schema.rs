@@ -1,0 +1,461 @@
+//! The scenario schema: every key of a scenario file, with its default.
+//!
+//! Every struct rejects unknown keys. Task-dependent defaults (end-effectors, target,
+//! actions) are `None` in a file that omits them and are filled in by
+//! [`Scenario::resolve`](super::Scenario), so that the resolved copy written next to a
+//! run names every setting explicitly. `scenarios/README.md` documents the keys.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize, Serializer};
+
+/// A complete scenario: one transfer experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A short name, used in outputs and in the default output directory.
+    pub name: String,
+    /// The task being transferred: `sm` (pre-screwing at 1.15 m) or `c5` (carrying 5 kg).
+    pub task: Task,
+    /// The robot description and its initial posture.
+    #[serde(default)]
+    pub robot: RobotConfig,
+    /// The physical world: ground, load, props.
+    #[serde(default)]
+    pub world: WorldConfig,
+    /// Where the demonstrations come from and which actions are learned.
+    #[serde(default)]
+    pub demonstrations: DemonstrationsConfig,
+    /// GMM learning settings.
+    #[serde(default)]
+    pub learning: LearningConfig,
+    /// The controller: hierarchy, timing, gains, end-effectors, target.
+    #[serde(default)]
+    pub control: ControlConfig,
+    /// The source of the desired manipulability profile.
+    #[serde(default)]
+    pub desired: Desired,
+    /// Physics settings.
+    #[serde(default)]
+    pub physics: PhysicsConfig,
+    /// Where the outputs go.
+    #[serde(default)]
+    pub output: OutputConfig,
+}
+
+/// The transfer task.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    /// Pre-screwing at medium height (right arm, velocity manipulability).
+    Sm,
+    /// Dual-arm carrying of a 5 kg load (force manipulability, hands held).
+    C5,
+}
+
+impl Task {
+    /// The name used in files (`sm`, `c5`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Task::Sm => "sm",
+            Task::C5 => "c5",
+        }
+    }
+
+    /// Default end-effector links: the right hand for SM, right then left hand for C5.
+    pub fn default_end_effectors(self) -> Vec<String> {
+        match self {
+            Task::Sm => vec!["arm2_8".to_string()],
+            Task::C5 => vec!["arm2_8".to_string(), "arm1_8".to_string()],
+        }
+    }
+
+    /// Default actions learned from (method.md section 5): Ca, Pl, Fm for SM; Pi, Ca for C5.
+    pub fn default_actions(self) -> Vec<String> {
+        let names: &[&str] = match self {
+            Task::Sm => &["Ca", "Pl", "Fm"],
+            Task::C5 => &["Pi", "Ca"],
+        };
+        names.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// Default target: a point in front of the robot at the SM screwing height (1.15 m),
+    /// inside the right hand's workspace, for SM; `hold` for C5.
+    pub fn default_target(self) -> Target {
+        match self {
+            Task::Sm => Target::Point([0.75, -0.25, 1.15]),
+            Task::C5 => Target::Hold,
+        }
+    }
+
+    /// Default hierarchy: switching for SM, position first for C5.
+    pub fn default_hierarchy(self) -> HierarchyKind {
+        match self {
+            Task::Sm => HierarchyKind::Switching,
+            Task::C5 => HierarchyKind::PositionFirst,
+        }
+    }
+
+    /// Default joint groups of the ellipsoid: torso and right arm for SM, torso and both
+    /// arms for C5.
+    pub fn default_ellipsoid_groups(self) -> Vec<String> {
+        let names: &[&str] = match self {
+            Task::Sm => &["torso", "right_arm"],
+            Task::C5 => &["torso", "right_arm", "left_arm"],
+        };
+        names.iter().map(|s| s.to_string()).collect()
+    }
+}
+
+impl fmt::Display for Task {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// `robot:` the description and its initial posture.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotConfig {
+    /// URDF file, relative to the scenario file.
+    pub urdf: PathBuf,
+    /// Named posture from the postures file next to the URDF (`postures.yaml`).
+    pub posture: String,
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        RobotConfig {
+            urdf: PathBuf::from("../robots/centauro/centauro.urdf"),
+            posture: "home".to_string(),
+        }
+    }
+}
+
+/// `world:` ground, load and props.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorldConfig {
+    /// Coulomb friction coefficient of the ground.
+    pub ground_friction: f64,
+    /// The load gripped between the two hands (C5), or none.
+    pub load: Option<LoadConfig>,
+    /// Static boxes (tables, shelves).
+    pub props: Vec<PropConfig>,
+}
+
+impl Default for WorldConfig {
+    fn default() -> Self {
+        WorldConfig {
+            ground_friction: 1.0,
+            load: None,
+            props: Vec::new(),
+        }
+    }
+}
+
+/// A box load held between the hands by fixed joints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadConfig {
+    /// Mass in kg.
+    pub mass: f64,
+    /// Box size (x, y, z) in m.
+    #[serde(default = "default_load_size")]
+    pub size: [f64; 3],
+}
+
+fn default_load_size() -> [f64; 3] {
+    [0.30, 0.30, 0.20]
+}
+
+/// A static box prop.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropConfig {
+    /// A name for the prop.
+    pub name: String,
+    /// Centre of the box in the world frame, m.
+    pub position: [f64; 3],
+    /// Box size (x, y, z), m.
+    pub size: [f64; 3],
+}
+
+/// `demonstrations:` where they come from and which actions are learned.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct DemonstrationsConfig {
+    /// A synthetic participant (the default when `file` is not given).
+    pub synthetic: Option<SyntheticConfig>,
+    /// A demonstrations CSV file, relative to the scenario file.
+    pub file: Option<PathBuf>,
+    /// The actions learned from, in the task's order (default per task).
+    pub actions: Option<Vec<String>>,
+}
+
+/// A synthetic participant's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SyntheticConfig {
+    /// The task demonstrated (default: the scenario's task).
+    #[serde(default)]
+    pub task: Option<Task>,
+    /// Number of trials.
+    #[serde(default = "default_trials")]
+    pub trials: usize,
+    /// Random seed.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// The participant's stature in m.
+    #[serde(default = "default_stature")]
+    pub stature: f64,
+}
+
+fn default_trials() -> usize {
+    5
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_stature() -> f64 {
+    1.75
+}
+
+impl Default for SyntheticConfig {
+    fn default() -> Self {
+        SyntheticConfig {
+            task: None,
+            trials: default_trials(),
+            seed: default_seed(),
+            stature: default_stature(),
+        }
+    }
+}
+
+/// `learning:` GMM settings (method.md section 5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearningConfig {
+    /// Number of Gaussian states K.
+    pub states: usize,
+    /// EM iterations.
+    pub em_iterations: usize,
+}
+
+impl Default for LearningConfig {
+    fn default() -> Self {
+        LearningConfig {
+            states: 5,
+            em_iterations: 10,
+        }
+    }
+}
+
+/// The hierarchy of the two secondary tasks (method.md section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HierarchyKind {
+    /// Manipulability above position for the whole run (eq. 11).
+    ManipulabilityFirst,
+    /// Position above manipulability for the whole run (eq. 12).
+    PositionFirst,
+    /// Manipulability first before `switch_time`, position first afterwards.
+    Switching,
+}
+
+impl HierarchyKind {
+    /// The name used in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            HierarchyKind::ManipulabilityFirst => "manipulability_first",
+            HierarchyKind::PositionFirst => "position_first",
+            HierarchyKind::Switching => "switching",
+        }
+    }
+}
+
+/// How the priorities are composed (method.md sections 6 and 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Composition {
+    /// Recursive task priority: each task projected into the null space of all above.
+    #[default]
+    Recursive,
+    /// The paper's eqs. 10-12 as written.
+    Literal,
+}
+
+/// `control.gains:` proportional gains, 1/s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Gains {
+    /// End-effector position gain K_x.
+    pub position: f64,
+    /// Manipulability gain K_M.
+    pub manipulability: f64,
+    /// Centre-of-mass gain K_com.
+    pub com: f64,
+    /// Foot position gain K_f.
+    pub feet: f64,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains {
+            position: 2.0,
+            manipulability: 3.0,
+            com: 10.0,
+            feet: 10.0,
+        }
+    }
+}
+
+/// `control:` the controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControlConfig {
+    /// Hierarchy (default per task: switching for SM, position first for C5).
+    pub hierarchy: Option<HierarchyKind>,
+    /// Switching time in s (used by `switching`), within [0, duration].
+    pub switch_time: f64,
+    /// Duration of the reproduction in s.
+    pub duration: f64,
+    /// Control period in s.
+    pub period: f64,
+    /// Gains.
+    pub gains: Gains,
+    /// Damped least squares: damping switches on below this smallest singular value.
+    pub damping_threshold: f64,
+    /// Priority composition.
+    pub composition: Composition,
+    /// End-effector links (default per task).
+    pub end_effectors: Option<Vec<String>>,
+    /// Target: a point `[x, y, z]` in the world frame, or `hold` (default per task).
+    pub target: Option<Target>,
+    /// Duration of the minimum-jerk path from the initial hand position to the target, s
+    /// (default: the whole run after the switch for `switching`, otherwise the whole run).
+    pub reach_time: Option<f64>,
+    /// Joint groups whose Jacobian columns build the ellipsoid (default per task).
+    pub ellipsoid_joints: Option<Vec<String>>,
+}
+
+impl Default for ControlConfig {
+    fn default() -> Self {
+        ControlConfig {
+            hierarchy: None,
+            switch_time: 1.0,
+            duration: 3.0,
+            period: 0.01,
+            gains: Gains::default(),
+            damping_threshold: 0.045,
+            composition: Composition::Recursive,
+            end_effectors: None,
+            target: None,
+            reach_time: None,
+            ellipsoid_joints: None,
+        }
+    }
+}
+
+/// The position target of the end-effector(s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// Keep the initial hand positions.
+    Hold,
+    /// Move the (single) end-effector to this world point.
+    Point([f64; 3]),
+}
+
+impl Serialize for Target {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Target::Hold => serializer.serialize_str("hold"),
+            Target::Point(p) => p.serialize(serializer),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Target {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TargetVisitor;
+        impl<'de> Visitor<'de> for TargetVisitor {
+            type Value = Target;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("`hold` or a point [x, y, z]")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Target, E> {
+                if v == "hold" {
+                    Ok(Target::Hold)
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
+                }
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Target, A::Error> {
+                let mut p = [0.0; 3];
+                for (i, slot) in p.iter_mut().enumerate() {
+                    *slot = seq
+                        .next_element()?
+                        .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+                }
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(de::Error::invalid_length(4, &self));
+                }
+                Ok(Target::Point(p))
+            }
+        }
+        deserializer.deserialize_any(TargetVisitor)
+    }
+}
+
+/// `desired:` the source of the desired manipulability profile.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Desired {
+    /// GMR of the model learned from the demonstrations (default).
+    #[default]
+    Learned,
+    /// A constant 3 x 3 SPD matrix (rows).
+    Constant([[f64; 3]; 3]),
+    /// A profile CSV as `mantra reproduce` writes, relative to the scenario file.
+    Profile(PathBuf),
+}
+
+/// Joint actuation in the simulator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Actuation {
+    /// Joints follow the commanded velocities exactly.
+    #[default]
+    Kinematic,
+    /// Joint motors track the integrated command within the effort limits.
+    Motors,
+}
+
+/// `physics:` simulator settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsConfig {
+    /// Physics time step in s; the control period must be a whole multiple of it.
+    pub step: f64,
+    /// Actuation mode.
+    pub actuation: Actuation,
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        PhysicsConfig {
+            step: 0.002,
+            actuation: Actuation::Kinematic,
+        }
+    }
+}
+
+/// `output:` where a run writes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Output directory, relative to the scenario file (default `../runs/NAME`).
+    pub directory: Option<PathBuf>,
+}

@@ -1,0 +1,292 @@
+use std::path::PathBuf;
+
+use super::*;
+
+/// A scenario folder with a tiny URDF that has the two hand links.
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+const URDF: &str = r#"<robot name="tiny">
+  <link name="base_link"/>
+  <link name="arm1_8"/>
+  <link name="arm2_8"/>
+  <joint name="j1" type="revolute">
+    <parent link="base_link"/><child link="arm1_8"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="base_link"/><child link="arm2_8"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>"#;
+
+const GOOD: &str = "name: test
+task: sm
+robot:
+  urdf: tiny.urdf
+control:
+  hierarchy: switching
+  switch_time: 1.0
+  duration: 2.0
+  gains:
+    position: 2.0
+";
+
+impl Fixture {
+    fn new() -> Fixture {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("tiny.urdf"), URDF).unwrap();
+        Fixture { dir }
+    }
+
+    fn path(&self) -> PathBuf {
+        self.dir.path().join("scenario.yaml")
+    }
+
+    fn load(&self, text: &str) -> Result<Scenario, ScenarioError> {
+        std::fs::write(self.path(), text).unwrap();
+        Scenario::load(&self.path())
+    }
+
+    fn error(&self, text: &str) -> String {
+        match self.load(text) {
+            Ok(_) => panic!("scenario accepted:\n{text}"),
+            Err(e) => e.to_string(),
+        }
+    }
+}
+
+#[test]
+fn a_minimal_scenario_gets_the_task_defaults() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    assert_eq!(s.hierarchy(), HierarchyKind::Switching);
+    assert_eq!(s.end_effectors(), vec!["arm2_8".to_string()]);
+    assert_eq!(s.actions(), vec!["Ca", "Pl", "Fm"]);
+    assert_eq!(s.control.damping_threshold, 0.045);
+    assert_eq!(s.control.composition, Composition::Recursive);
+    assert_eq!(s.desired, Desired::Learned);
+    assert_eq!(s.robot.urdf, f.dir.path().join("tiny.urdf"));
+    let syn = s.demonstrations.synthetic.as_ref().unwrap();
+    assert_eq!(syn.task, Some(Task::Sm));
+    assert!(matches!(s.target(), Target::Point(p) if p[2] == 1.15));
+}
+
+#[test]
+fn the_resolved_copy_reads_back_to_the_same_scenario() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(s, again);
+    // Every task default is explicit in the copy.
+    let copy = s.to_yaml();
+    for key in ["end_effectors", "target", "actions", "ellipsoid_joints"] {
+        assert!(copy.contains(key), "{key} missing from\n{copy}");
+    }
+}
+
+#[test]
+fn targets_desired_sources_and_demonstration_files_parse() {
+    let f = Fixture::new();
+    std::fs::write(f.dir.path().join("demos.csv"), "x").unwrap();
+    let s = f
+        .load(&format!(
+            "{GOOD}  target: [0.7, -0.2, 1.1]\ndesired:\n  constant: [[1, 0, 0], [0, 2, 0], [0, 0, 3]]\n\
+             demonstrations:\n  file: demos.csv\n"
+        ))
+        .unwrap();
+    assert_eq!(s.target(), Target::Point([0.7, -0.2, 1.1]));
+    assert_eq!(
+        s.desired,
+        Desired::Constant([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]])
+    );
+    assert_eq!(
+        s.demonstrations.file.as_deref(),
+        Some(f.dir.path().join("demos.csv").as_path())
+    );
+    assert!(s.demonstrations.synthetic.is_none());
+    let c5 = f
+        .load(
+            "name: c\ntask: c5\nrobot: {urdf: tiny.urdf}\nworld: {load: {mass: 5}}\n\
+             control: {target: hold, hierarchy: position_first}\n",
+        )
+        .unwrap();
+    assert_eq!(c5.target(), Target::Hold);
+    assert_eq!(c5.end_effectors().len(), 2);
+    assert_eq!(c5.world.load.as_ref().unwrap().size, [0.3, 0.3, 0.2]);
+}
+
+#[test]
+fn an_unknown_key_is_named_with_its_line() {
+    let f = Fixture::new();
+    let msg = f.error(&format!("{GOOD}  swich_time: 2\n"));
+    assert!(
+        msg.starts_with(&format!("{}:11:", f.path().display())),
+        "{msg}"
+    );
+    assert!(msg.contains("swich_time"), "{msg}");
+}
+
+#[test]
+fn a_wrong_type_is_named_with_its_line_and_key() {
+    let f = Fixture::new();
+    let msg = f.error(&GOOD.replace("duration: 2.0", "duration: long"));
+    assert!(
+        msg.starts_with(&format!("{}:8:", f.path().display())),
+        "{msg}"
+    );
+    assert!(msg.contains("key `control.duration`"), "{msg}");
+}
+
+#[test]
+fn out_of_range_values_are_rejected_with_line_and_key() {
+    let f = Fixture::new();
+    let cases = [
+        (
+            GOOD.replace("duration: 2.0", "duration: -2.0"),
+            8,
+            "control.duration",
+            "positive",
+        ),
+        (
+            GOOD.replace("switch_time: 1.0", "switch_time: 3.0"),
+            7,
+            "control.switch_time",
+            "[0, duration",
+        ),
+        (
+            GOOD.replace("switch_time: 1.0", "switch_time: -0.5"),
+            7,
+            "control.switch_time",
+            "[0, duration",
+        ),
+        (
+            GOOD.replace("position: 2.0", "position: 150.0"),
+            10,
+            "control.gains.position",
+            "below 1",
+        ),
+        (
+            format!("{GOOD}learning:\n  states: 0\n"),
+            12,
+            "learning.states",
+            "at least 1",
+        ),
+        (
+            format!("{GOOD}  end_effectors: [arm2_9]\n"),
+            11,
+            "control.end_effectors.0",
+            "not in the URDF",
+        ),
+        (
+            format!("{GOOD}demonstrations:\n  actions: [Ca, Xx]\n"),
+            12,
+            "demonstrations.actions.1",
+            "not an action",
+        ),
+        (
+            format!("{GOOD}demonstrations:\n  actions: [Fm, Ca]\n"),
+            12,
+            "demonstrations.actions.1",
+            "task's order",
+        ),
+        (
+            format!("{GOOD}physics:\n  step: 0.003\n"),
+            12,
+            "physics.step",
+            "whole multiple",
+        ),
+        (
+            format!("{GOOD}desired:\n  constant: [[1, 0, 0], [0, -2, 0], [0, 0, 3]]\n"),
+            12,
+            "desired.constant",
+            "positive definite",
+        ),
+        (
+            format!("{GOOD}desired:\n  profile: none.csv\n"),
+            12,
+            "desired.profile",
+            "does not exist",
+        ),
+    ];
+    for (text, line, key, what) in cases {
+        let msg = f.error(&text);
+        let want = format!("{}:{line}: key `{key}`:", f.path().display());
+        assert!(msg.starts_with(&want), "want {want}, got {msg}");
+        assert!(msg.contains(what), "want {what} in {msg}");
+    }
+}
+
+#[test]
+fn consistency_errors_name_their_key() {
+    let f = Fixture::new();
+    let c5 = "name: c\ntask: c5\nrobot: {urdf: tiny.urdf}\n";
+    assert!(f.error(c5).contains("key `world.load`"));
+    let c5_point = format!("{c5}world: {{load: {{mass: 5}}}}\ncontrol: {{target: [1, 0, 1]}}\n");
+    assert!(f.error(&c5_point).contains("must be `hold`"));
+    let missing_urdf = GOOD.replace("tiny.urdf", "nothing.urdf");
+    let msg = f.error(&missing_urdf);
+    assert!(msg.contains(":4: key `robot.urdf`: file"), "{msg}");
+    let bad_mass = format!("{c5}world: {{load: {{mass: -5}}}}\n");
+    assert!(f.error(&bad_mass).contains("key `world.load.mass`"));
+    let no_task = "name: x\n";
+    assert!(f.error(no_task).contains("task"));
+    let bad_task = "name: x\ntask: sh\nrobot: {urdf: tiny.urdf}\n";
+    let msg = f.error(bad_task);
+    assert!(msg.contains(":2:") && msg.contains("key `task`"), "{msg}");
+}
+
+#[test]
+fn set_key_edits_known_keys_and_refuses_others() {
+    let f = Fixture::new();
+    std::fs::write(f.path(), GOOD).unwrap();
+    let mut value = load_value(&f.path()).unwrap();
+    set_key(&mut value, "control.switch_time", serde_json::json!(0.5)).unwrap();
+    set_key(
+        &mut value,
+        "control.gains.manipulability",
+        serde_json::json!(7),
+    )
+    .unwrap();
+    set_key(&mut value, "learning.states", serde_json::json!(3)).unwrap();
+    set_key(
+        &mut value,
+        "control.hierarchy",
+        serde_json::json!("position_first"),
+    )
+    .unwrap();
+    let s = Scenario::from_value(value.clone(), &f.path()).unwrap();
+    assert_eq!(s.control.switch_time, 0.5);
+    assert_eq!(s.control.gains.manipulability, 7.0);
+    assert_eq!(s.control.gains.position, 2.0);
+    assert_eq!(s.learning.states, 3);
+    assert_eq!(s.hierarchy(), HierarchyKind::PositionFirst);
+
+    let before = value.clone();
+    let err = set_key(
+        &mut value,
+        "control.gains.manipulabilty",
+        serde_json::json!(1),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("manipulabilty"), "{err}");
+    let err = set_key(&mut value, "control.duration", serde_json::json!("long")).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("scenario key `control.duration`:"),
+        "{err}"
+    );
+    let err = set_key(&mut value, "control.duration.x", serde_json::json!(1)).unwrap_err();
+    assert!(err.to_string().contains("not a section"), "{err}");
+    assert!(set_key(&mut value, "control..x", serde_json::json!(1)).is_err());
+    assert_eq!(value, before);
+
+    // Range checks happen when the value becomes a scenario.
+    set_key(&mut value, "control.switch_time", serde_json::json!(9.0)).unwrap();
+    let err = Scenario::from_value(value, &f.path()).unwrap_err();
+    assert!(
+        err.to_string().contains("key `control.switch_time`"),
+        "{err}"
+    );
+}

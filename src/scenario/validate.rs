@@ -1,0 +1,297 @@
+//! Range and consistency checks of a resolved scenario, before anything runs.
+
+use std::path::Path;
+
+use super::error::ScenarioError;
+use super::keys::KeyLines;
+use super::schema::{Desired, Scenario, Target, Task};
+
+/// The joint groups an ellipsoid can be built from (the kinematics' group names).
+pub const JOINT_GROUPS: [&str; 5] = ["right_arm", "left_arm", "torso", "legs", "all"];
+
+/// The actions of each task, in the task's order (method.md section 4).
+pub fn task_actions(task: Task) -> &'static [&'static str] {
+    match task {
+        Task::Sm => &["Re", "Pi", "Ca", "Pl", "Fm", "Sc", "Rl"],
+        Task::C5 => &["Pi", "Ca", "Pl"],
+    }
+}
+
+struct Checker<'a> {
+    file: &'a Path,
+    lines: &'a KeyLines,
+}
+
+impl Checker<'_> {
+    fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        ScenarioError::Invalid {
+            file: self.file.to_path_buf(),
+            line: self.lines.line_of(key),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<(), ScenarioError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("must be a positive number, got {v}")))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f64) -> Result<(), ScenarioError> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("must be zero or positive, got {v}")))
+        }
+    }
+
+    fn finite(&self, key: &str, v: &[f64]) -> Result<(), ScenarioError> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.err(key, "must be finite numbers"))
+        }
+    }
+
+    fn exists(&self, key: &str, path: &Path) -> Result<(), ScenarioError> {
+        if path.is_file() {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("file {} does not exist", path.display())))
+        }
+    }
+}
+
+/// Checks every value of a resolved scenario; the first problem found is returned.
+pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), ScenarioError> {
+    let c = Checker { file, lines };
+    if s.name.trim().is_empty() || s.name.contains(['/', '\\']) {
+        return Err(c.err("name", "must be a non-empty name without path separators"));
+    }
+
+    // Robot.
+    c.exists("robot.urdf", &s.robot.urdf)?;
+    let robot = urdf_rs::read_file(&s.robot.urdf)
+        .map_err(|e| c.err("robot.urdf", format!("cannot read the URDF: {e}")))?;
+    if s.robot.posture.trim().is_empty() {
+        return Err(c.err("robot.posture", "must name a posture"));
+    }
+
+    // World.
+    c.non_negative("world.ground_friction", s.world.ground_friction)?;
+    if let Some(load) = &s.world.load {
+        c.positive("world.load.mass", load.mass)?;
+        for v in load.size {
+            c.positive("world.load.size", v)?;
+        }
+    }
+    for (i, prop) in s.world.props.iter().enumerate() {
+        c.finite(&format!("world.props.{i}.position"), &prop.position)?;
+        for v in prop.size {
+            c.positive(&format!("world.props.{i}.size"), v)?;
+        }
+    }
+    if s.task == Task::C5 && s.world.load.is_none() {
+        return Err(c.err("world.load", "task c5 carries a load: give `world.load`"));
+    }
+
+    // Demonstrations.
+    let d = &s.demonstrations;
+    match (&d.synthetic, &d.file) {
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                "demonstrations",
+                "give either `synthetic` or `file`, not both",
+            ));
+        }
+        (None, Some(file)) => c.exists("demonstrations.file", file)?,
+        (Some(syn), None) => {
+            if syn.trials == 0 {
+                return Err(c.err("demonstrations.synthetic.trials", "must be at least 1"));
+            }
+            if !(syn.stature.is_finite() && (1.0..=2.5).contains(&syn.stature)) {
+                return Err(c.err(
+                    "demonstrations.synthetic.stature",
+                    format!(
+                        "must be a human stature in [1.0, 2.5] m, got {}",
+                        syn.stature
+                    ),
+                ));
+            }
+            if let Some(task) = syn.task
+                && task != s.task
+            {
+                return Err(c.err(
+                    "demonstrations.synthetic.task",
+                    format!("demonstrates {task} but the scenario's task is {}", s.task),
+                ));
+            }
+        }
+        (None, None) => {}
+    }
+    let known = task_actions(s.task);
+    let actions = s.actions();
+    if actions.is_empty() {
+        return Err(c.err("demonstrations.actions", "at least one action is needed"));
+    }
+    let mut last = None;
+    for (i, a) in actions.iter().enumerate() {
+        let key = format!("demonstrations.actions.{i}");
+        let pos = known.iter().position(|k| k == a).ok_or_else(|| {
+            c.err(
+                &key,
+                format!(
+                    "`{a}` is not an action of task {} (one of {})",
+                    s.task,
+                    known.join(", ")
+                ),
+            )
+        })?;
+        if last.is_some_and(|l| pos <= l) {
+            return Err(c.err(
+                &key,
+                format!(
+                    "actions must be distinct and in the task's order ({})",
+                    known.join(", ")
+                ),
+            ));
+        }
+        last = Some(pos);
+    }
+
+    // Learning.
+    if s.learning.states == 0 {
+        return Err(c.err("learning.states", "must be at least 1"));
+    }
+
+    // Control.
+    let ctl = &s.control;
+    c.positive("control.duration", ctl.duration)?;
+    c.positive("control.period", ctl.period)?;
+    if !(ctl.switch_time.is_finite() && (0.0..=ctl.duration).contains(&ctl.switch_time)) {
+        return Err(c.err(
+            "control.switch_time",
+            format!(
+                "must lie in [0, duration = {}], got {}",
+                ctl.duration, ctl.switch_time
+            ),
+        ));
+    }
+    if ctl.period > ctl.duration {
+        return Err(c.err("control.period", "is longer than the duration"));
+    }
+    c.non_negative("control.gains.position", ctl.gains.position)?;
+    c.non_negative("control.gains.manipulability", ctl.gains.manipulability)?;
+    c.non_negative("control.gains.com", ctl.gains.com)?;
+    c.non_negative("control.gains.feet", ctl.gains.feet)?;
+    for (key, k) in [
+        ("control.gains.position", ctl.gains.position),
+        ("control.gains.manipulability", ctl.gains.manipulability),
+        ("control.gains.com", ctl.gains.com),
+        ("control.gains.feet", ctl.gains.feet),
+    ] {
+        if k * ctl.period >= 1.0 {
+            return Err(c.err(
+                key,
+                format!(
+                    "gain x period = {:.3} must stay below 1 (about 0.1-0.3), or the error diverges",
+                    k * ctl.period
+                ),
+            ));
+        }
+    }
+    c.positive("control.damping_threshold", ctl.damping_threshold)?;
+    if let Some(t) = ctl.reach_time {
+        c.positive("control.reach_time", t)?;
+    }
+    let effectors = s.end_effectors();
+    let wanted = match s.task {
+        Task::Sm => 1,
+        Task::C5 => 2,
+    };
+    if effectors.len() != wanted {
+        return Err(c.err(
+            "control.end_effectors",
+            format!(
+                "task {} needs {wanted} end-effector(s), got {}",
+                s.task,
+                effectors.len()
+            ),
+        ));
+    }
+    for (i, link) in effectors.iter().enumerate() {
+        if !robot.links.iter().any(|l| &l.name == link) {
+            return Err(c.err(
+                &format!("control.end_effectors.{i}"),
+                format!(
+                    "link `{link}` is not in the URDF {}",
+                    s.robot.urdf.display()
+                ),
+            ));
+        }
+    }
+    if effectors.len() == 2 && effectors[0] == effectors[1] {
+        return Err(c.err("control.end_effectors", "the two hands must differ"));
+    }
+    match s.target() {
+        Target::Hold => {}
+        Target::Point(p) => {
+            c.finite("control.target", &p)?;
+            if s.task == Task::C5 {
+                return Err(c.err(
+                    "control.target",
+                    "task c5 holds both hands: the target must be `hold`",
+                ));
+            }
+        }
+    }
+    let groups = s.ellipsoid_joints();
+    if groups.is_empty() {
+        return Err(c.err("control.ellipsoid_joints", "name at least one joint group"));
+    }
+    for (i, group) in groups.iter().enumerate() {
+        if !JOINT_GROUPS.contains(&group.as_str()) {
+            return Err(c.err(
+                &format!("control.ellipsoid_joints.{i}"),
+                format!(
+                    "unknown joint group `{group}` (one of {})",
+                    JOINT_GROUPS.join(", ")
+                ),
+            ));
+        }
+    }
+
+    // Desired profile.
+    match &s.desired {
+        Desired::Learned => {}
+        Desired::Constant(m) => {
+            let flat: Vec<f64> = m.iter().flatten().copied().collect();
+            c.finite("desired.constant", &flat)?;
+            let mat = nalgebra::Matrix3::from_row_slice(&flat);
+            if (mat - mat.transpose()).abs().max() > 1e-9 * mat.abs().max().max(1.0) {
+                return Err(c.err("desired.constant", "must be a symmetric matrix"));
+            }
+            if mat.cholesky().is_none() {
+                return Err(c.err("desired.constant", "must be positive definite"));
+            }
+        }
+        Desired::Profile(p) => c.exists("desired.profile", p)?,
+    }
+
+    // Physics.
+    c.positive("physics.step", s.physics.step)?;
+    let ratio = ctl.period / s.physics.step;
+    if ratio < 0.999_999 || (ratio - ratio.round()).abs() > 1e-6 {
+        return Err(c.err(
+            "physics.step",
+            format!(
+                "the control period {} s must be a whole multiple of the physics step {} s",
+                ctl.period, s.physics.step
+            ),
+        ));
+    }
+    Ok(())
+}
