@@ -53,7 +53,8 @@ pub fn joint_velocity_bounds(
 /// its bounds, the joint that overshoots most (relative to its commanded velocity) is held
 /// at its bound and the problem is solved again for the others, so every task sees the held
 /// joint's motion and compensates with the remaining ones. Returns the final velocity and
-/// the indices of the held joints. If holding joints cannot remove the violations (all held
+/// the indices of the held joints (joints with `lower == upper`, such as frozen joints,
+/// are held from the start). If holding joints cannot remove the violations (all held
 /// or the bounds conflict), the last command is scaled as a whole into the bounds.
 pub fn solve_within_bounds(
     dim: usize,
@@ -64,6 +65,19 @@ pub fn solve_within_bounds(
     let mut p0 = DMatrix::<f64>::identity(dim, dim);
     let mut held_velocity = DVector::<f64>::zeros(dim);
     let mut held = Vec::new();
+    // Joints whose bounds leave a single velocity (frozen joints, joints pushed back from
+    // a limit) are held from the start.
+    for (j, b) in bounds.iter().enumerate() {
+        if b.lower == b.upper {
+            held.push(j);
+            p0[(offset + j, offset + j)] = 0.0;
+            held_velocity[offset + j] = b.lower;
+        }
+    }
+    if held.len() == bounds.len() {
+        let nu = solve(&p0, &held_velocity);
+        return (scale_into_bounds(nu, offset, bounds), held);
+    }
     loop {
         let nu = solve(&p0, &held_velocity);
         let worst = bounds

@@ -211,6 +211,9 @@ pub struct SyntheticConfig {
     /// The participant's stature in m.
     #[serde(default = "default_stature")]
     pub stature: f64,
+    /// Ellipsoids kept per action and trial (equally spaced).
+    #[serde(default = "default_samples")]
+    pub samples: usize,
 }
 
 fn default_trials() -> usize {
@@ -222,6 +225,9 @@ fn default_seed() -> u64 {
 fn default_stature() -> f64 {
     1.75
 }
+fn default_samples() -> usize {
+    20
+}
 
 impl Default for SyntheticConfig {
     fn default() -> Self {
@@ -230,6 +236,7 @@ impl Default for SyntheticConfig {
             trials: default_trials(),
             seed: default_seed(),
             stature: default_stature(),
+            samples: default_samples(),
         }
     }
 }
@@ -441,6 +448,11 @@ pub struct PhysicsConfig {
     pub step: f64,
     /// Actuation mode.
     pub actuation: Actuation,
+    /// Rapier solver iterations per physics step (the simulator's default when absent).
+    pub solver_iterations: Option<usize>,
+    /// Actuated joints held at their initial value (the simulator's default list when
+    /// absent: neck, velodyne, wrist force-torque joints; wheels are always locked).
+    pub frozen_joints: Option<Vec<String>>,
 }
 
 impl Default for PhysicsConfig {
@@ -448,6 +460,8 @@ impl Default for PhysicsConfig {
         PhysicsConfig {
             step: 0.002,
             actuation: Actuation::Kinematic,
+            solver_iterations: None,
+            frozen_joints: None,
         }
     }
 }

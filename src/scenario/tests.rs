@@ -290,3 +290,31 @@ fn set_key_edits_known_keys_and_refuses_others() {
         "{err}"
     );
 }
+
+#[test]
+fn the_shipped_scenarios_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    for (file, task, hierarchy) in [
+        ("sm_prescrewing.yaml", Task::Sm, HierarchyKind::Switching),
+        (
+            "sm_position_first.yaml",
+            Task::Sm,
+            HierarchyKind::PositionFirst,
+        ),
+        (
+            "sm_manipulability_first.yaml",
+            Task::Sm,
+            HierarchyKind::ManipulabilityFirst,
+        ),
+        ("c5_carrying.yaml", Task::C5, HierarchyKind::PositionFirst),
+    ] {
+        let s = Scenario::load(&dir.join(file)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((s.task, s.hierarchy()), (task, hierarchy), "{file}");
+    }
+    let sm = Scenario::load(&dir.join("sm_prescrewing.yaml")).unwrap();
+    assert_eq!(sm.control.switch_time, 1.0);
+    assert!(matches!(sm.target(), Target::Point(p) if p[2] == 1.15 && p[0] > 0.3));
+    let c5 = Scenario::load(&dir.join("c5_carrying.yaml")).unwrap();
+    assert_eq!(c5.world.load.as_ref().map(|l| l.mass), Some(5.0));
+    assert_eq!(c5.target(), Target::Hold);
+}

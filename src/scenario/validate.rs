@@ -283,6 +283,20 @@ pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), Scena
 
     // Physics.
     c.positive("physics.step", s.physics.step)?;
+    if s.physics.solver_iterations == Some(0) {
+        return Err(c.err("physics.solver_iterations", "must be at least 1"));
+    }
+    for (i, joint) in s.physics.frozen_joints.iter().flatten().enumerate() {
+        if !robot.joints.iter().any(|j| &j.name == joint) {
+            return Err(c.err(
+                &format!("physics.frozen_joints.{i}"),
+                format!(
+                    "joint `{joint}` is not in the URDF {}",
+                    s.robot.urdf.display()
+                ),
+            ));
+        }
+    }
     let ratio = ctl.period / s.physics.step;
     if ratio < 0.999_999 || (ratio - ratio.round()).abs() > 1e-6 {
         return Err(c.err(
