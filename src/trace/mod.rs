@@ -6,7 +6,9 @@
 //! - [`plotting`]: the bundled font shared by every figure.
 
 pub mod atomic;
+pub mod compare;
 pub mod error;
+pub mod golden;
 pub mod plotting;
 pub mod regression;
 pub mod summary;

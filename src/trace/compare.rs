@@ -1,0 +1,377 @@
+//! Runs side by side: the comparison table (text, CSV, Markdown) and a figure of their
+//! error traces over time on shared axes.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::error::TraceError;
+use super::plotting::{FONT_FAMILY, Figure, PlotError};
+use super::summary::{RunStatus, Summary};
+use super::table::{ERROR_COLUMNS, Trace};
+
+/// The file names of a run directory.
+pub const TRACE_FILE: &str = "trace.csv";
+/// The summary file of a run directory.
+pub const SUMMARY_FILE: &str = "summary.json";
+
+/// One run loaded from its directory.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// Display name: the directory's name.
+    pub name: String,
+    /// The run directory.
+    pub dir: PathBuf,
+    /// Its `summary.json`.
+    pub summary: Summary,
+    /// Its `trace.csv`, when present (a run that failed before its first step has none).
+    pub trace: Option<Trace>,
+}
+
+/// An error loading runs to compare.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// A path is neither a run directory nor a sweep directory of runs.
+    #[error(
+        "{}: not a run directory (no summary.json) nor a sweep directory (no sub-directory with one)",
+        .0.display()
+    )]
+    NotARun(PathBuf),
+    /// A run file could not be read.
+    #[error(transparent)]
+    Trace(#[from] TraceError),
+    /// Nothing to compare.
+    #[error("no runs to compare")]
+    Empty,
+}
+
+fn dir_name(dir: &Path) -> String {
+    dir.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| dir.display().to_string())
+}
+
+/// Loads one run directory (its `summary.json`, and its `trace.csv` when it exists).
+pub fn load_run(dir: &Path) -> Result<RunRecord, CompareError> {
+    let summary = Summary::read(&dir.join(SUMMARY_FILE))?;
+    let trace_path = dir.join(TRACE_FILE);
+    let trace = if trace_path.exists() {
+        Some(Trace::read_csv(&trace_path)?)
+    } else {
+        None
+    };
+    Ok(RunRecord {
+        name: dir_name(dir),
+        dir: dir.to_path_buf(),
+        summary,
+        trace,
+    })
+}
+
+/// The run directories that `paths` name: a run directory (with `summary.json`) stands
+/// for itself, a sweep directory for its sub-directories that are runs, in name order.
+pub fn expand_run_dirs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CompareError> {
+    let mut dirs = Vec::new();
+    for path in paths {
+        if path.join(SUMMARY_FILE).is_file() {
+            dirs.push(path.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(path).map_err(|_| CompareError::NotARun(path.clone()))?;
+        let mut runs: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.join(SUMMARY_FILE).is_file())
+            .collect();
+        if runs.is_empty() {
+            return Err(CompareError::NotARun(path.clone()));
+        }
+        runs.sort();
+        dirs.extend(runs);
+    }
+    if dirs.is_empty() {
+        return Err(CompareError::Empty);
+    }
+    Ok(dirs)
+}
+
+/// Loads every run that `paths` name (see [`expand_run_dirs`]).
+pub fn load_runs(paths: &[PathBuf]) -> Result<Vec<RunRecord>, CompareError> {
+    expand_run_dirs(paths)?
+        .iter()
+        .map(|d| load_run(d))
+        .collect()
+}
+
+/// The comparison table: one row per run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonTable {
+    /// Column names.
+    pub header: Vec<String>,
+    /// One row per run; numbers in full precision, empty where unknown.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// The figures of each error the table shows.
+const TABLE_FIGURES: [&str; 3] = ["final", "mean", "max"];
+
+impl ComparisonTable {
+    /// Builds the table: run, status, hierarchy, switch time, final / mean / max of each
+    /// error column, real-time factor.
+    pub fn new(runs: &[RunRecord]) -> ComparisonTable {
+        let mut header: Vec<String> = ["run", "status", "hierarchy", "switch_time"]
+            .map(String::from)
+            .to_vec();
+        for name in ERROR_COLUMNS {
+            for figure in TABLE_FIGURES {
+                header.push(format!("{name}_{figure}"));
+            }
+        }
+        header.push("realtime_factor".to_string());
+        let rows = runs
+            .iter()
+            .map(|run| {
+                let s = &run.summary;
+                let mut row = vec![
+                    run.name.clone(),
+                    match s.status {
+                        RunStatus::Completed => "completed".to_string(),
+                        RunStatus::Failed => "failed".to_string(),
+                    },
+                    s.hierarchy.clone(),
+                    s.switch_time.to_string(),
+                ];
+                for (_, stats) in s.errors() {
+                    match stats {
+                        Some(e) => {
+                            row.extend([e.final_value, e.mean, e.max].map(|x| x.to_string()))
+                        }
+                        None => row.extend(std::iter::repeat_n(String::new(), 3)),
+                    }
+                }
+                row.push(s.realtime_factor.to_string());
+                row
+            })
+            .collect();
+        ComparisonTable { header, rows }
+    }
+
+    /// The table as CSV (full precision).
+    pub fn to_csv(&self) -> String {
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        writer.write_record(&self.header).expect("in memory");
+        for row in &self.rows {
+            writer.write_record(row).expect("in memory");
+        }
+        String::from_utf8(writer.into_inner().expect("in memory")).expect("UTF-8 cells")
+    }
+
+    fn display_rows(&self) -> Vec<Vec<String>> {
+        self.rows
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .map(|(k, cell)| match cell.parse::<f64>() {
+                        Ok(x) if k >= 3 => format_significant(x),
+                        _ => cell.clone(),
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The table as Markdown (4 significant digits).
+    pub fn to_markdown(&self) -> String {
+        let mut out = format!("| {} |\n", self.header.join(" | "));
+        out.push_str(&format!(
+            "|{}\n",
+            self.header
+                .iter()
+                .enumerate()
+                .map(|(k, _)| if k < 3 { " --- |" } else { " ---: |" })
+                .collect::<String>()
+        ));
+        for row in self.display_rows() {
+            out.push_str(&format!("| {} |\n", row.join(" | ")));
+        }
+        out
+    }
+
+    /// The table as aligned plain text for a terminal (4 significant digits).
+    pub fn to_text(&self) -> String {
+        let rows = self.display_rows();
+        let widths: Vec<usize> = (0..self.header.len())
+            .map(|k| {
+                rows.iter()
+                    .map(|r| r[k].len())
+                    .chain([self.header[k].len()])
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |cells: &[String]| {
+            cells
+                .iter()
+                .zip(&widths)
+                .enumerate()
+                .map(|(k, (c, w))| {
+                    if k < 3 {
+                        format!("{c:<w$}")
+                    } else {
+                        format!("{c:>w$}")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("  ")
+                .trim_end()
+                .to_string()
+        };
+        let mut out = line(&self.header);
+        out.push('\n');
+        for row in &rows {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// `x` with 4 significant digits (exponent form outside [1e-3, 1e5)).
+pub fn format_significant(x: f64) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let a = x.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{x:.3e}");
+    }
+    let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+    format!("{x:.digits$}")
+}
+
+/// A colour per series, from plotters' palette.
+pub fn series_color(k: usize) -> RGBColor {
+    let c = Palette99::pick(k).to_rgba();
+    RGBColor(c.0, c.1, c.2)
+}
+
+/// The error traces of several runs: one panel per error column (2 x 2), every run in
+/// each panel, the same time axis in every panel, and a legend naming the runs.
+pub struct ErrorTracesFigure<'a> {
+    runs: Vec<(&'a RunRecord, &'a Trace)>,
+    t_range: (f64, f64),
+}
+
+impl<'a> ErrorTracesFigure<'a> {
+    /// The figure of the runs that have a non-empty trace; an error when none has.
+    pub fn new(runs: &'a [RunRecord]) -> Result<ErrorTracesFigure<'a>, PlotError> {
+        let runs: Vec<(&RunRecord, &Trace)> = runs
+            .iter()
+            .filter_map(|r| r.trace.as_ref().map(|t| (r, t)))
+            .filter(|(_, t)| !t.is_empty())
+            .collect();
+        if runs.is_empty() {
+            return Err(PlotError::Data("no run has a trace to draw".to_string()));
+        }
+        for (run, t) in &runs {
+            for name in ERROR_COLUMNS {
+                t.numbers(name).map_err(|e| {
+                    PlotError::Data(format!("{}: {e}", run.dir.join(TRACE_FILE).display()))
+                })?;
+            }
+        }
+        let t_min = runs
+            .iter()
+            .map(|(_, t)| t.times()[0])
+            .fold(f64::INFINITY, f64::min);
+        let t_max = runs
+            .iter()
+            .map(|(_, t)| *t.times().last().expect("not empty"))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let t_max = if t_max > t_min { t_max } else { t_min + 1.0 };
+        Ok(ErrorTracesFigure {
+            runs,
+            t_range: (t_min, t_max),
+        })
+    }
+}
+
+impl Figure for ErrorTracesFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        let legend_rows = self.runs.len().div_ceil(3) as u32;
+        (1200, 780 + 24 * legend_rows)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let (t_min, t_max) = self.t_range;
+        let (plots, legend) = root.split_vertically(770);
+        let panels = plots.split_evenly((2, 2));
+        for (panel, name) in panels.iter().zip(ERROR_COLUMNS) {
+            let y_max = self
+                .runs
+                .iter()
+                .flat_map(|(_, t)| t.numbers(name).expect("checked").iter().copied())
+                .fold(0.0, f64::max);
+            let y_max = if y_max > 0.0 { y_max * 1.05 } else { 1.0 };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(name, (FONT_FAMILY, 20))
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(64)
+                .build_cartesian_2d(t_min..t_max, 0.0..y_max)
+                .map_err(PlotError::draw)?;
+            chart
+                .configure_mesh()
+                .x_desc("t (s)")
+                .label_style((FONT_FAMILY, 13))
+                .y_label_formatter(&|y| format_significant(*y))
+                .draw()
+                .map_err(PlotError::draw)?;
+            for (k, (_, t)) in self.runs.iter().enumerate() {
+                let v = t.numbers(name).expect("checked");
+                chart
+                    .draw_series(LineSeries::new(
+                        t.times().iter().copied().zip(v.iter().copied()),
+                        series_color(k).stroke_width(2),
+                    ))
+                    .map_err(PlotError::draw)?;
+            }
+        }
+        for (k, (run, _)) in self.runs.iter().enumerate() {
+            let x = 20 + (k % 3) as i32 * 390;
+            let y = 6 + (k / 3) as i32 * 24;
+            legend
+                .draw(&PathElement::new(
+                    vec![(x, y + 8), (x + 30, y + 8)],
+                    series_color(k).stroke_width(3),
+                ))
+                .map_err(PlotError::draw)?;
+            let label = format!("{} ({})", run.name, run.summary.hierarchy);
+            legend
+                .draw(&Text::new(
+                    label,
+                    (x + 38, y),
+                    (FONT_FAMILY, 15).into_font(),
+                ))
+                .map_err(PlotError::draw)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(format_significant(0.0), "0");
+        assert_eq!(format_significant(1.23456), "1.235");
+        assert_eq!(format_significant(0.0123456), "0.01235");
+        assert_eq!(format_significant(123.456), "123.5");
+        assert_eq!(format_significant(-4567.8), "-4568");
+        assert_eq!(format_significant(1.5e-5), "1.500e-5");
+        assert_eq!(format_significant(2.0e6), "2.000e6");
+    }
+}
