@@ -69,7 +69,8 @@ fn spd_inverse(m: &Matrix3<f64>) -> Result<Matrix3<f64>, KinematicsError> {
     let eig = SymmetricEigen::new(*m);
     let smallest = eig.eigenvalues.min();
     let largest = eig.eigenvalues.max();
-    if !(smallest > 1e-12 * largest.max(f64::MIN_POSITIVE)) || !smallest.is_finite() {
+    let invertible = smallest.is_finite() && smallest > 1e-12 * largest.max(f64::MIN_POSITIVE);
+    if !invertible {
         return Err(KinematicsError::SingularEllipsoid { smallest });
     }
     let inv = eig.eigenvalues.map(|l| 1.0 / l);

@@ -143,7 +143,8 @@ fn to_configuration(
         }
         if let Some(w) = base.quaternion {
             let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !((norm - 1.0).abs() <= 1e-6) {
+            let unit = (norm - 1.0).abs() <= 1e-6;
+            if !unit {
                 return Err(KinematicsError::NonUnitQuaternion {
                     file: file.to_path_buf(),
                     context: context.to_string(),
