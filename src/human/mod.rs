@@ -1,1 +1,17 @@
 //! Human arm model, motion-data readers, the synthetic participant and per-action statistics (method.md section 4).
+
+pub mod arm;
+pub mod arm_triangle;
+pub mod body;
+pub mod demonstrations;
+pub mod jacobian;
+pub mod manipulability;
+pub mod motion;
+pub mod synthetic;
+pub mod task;
+
+pub use arm::{ArmData, ArmJoints, ArmModel, Side, forward_kinematics};
+pub use arm_triangle::{ArmError, ArmPoints, ArmTriangle, inverse_kinematics};
+pub use body::Body;
+pub use demonstrations::{Arms, Demonstrations, DemonstrationsError, Frame, Kind, Sample};
+pub use task::{Action, Task};

@@ -1,0 +1,808 @@
+//! The synthetic participant (issue 5): the hands' poses over time for each action of a
+//! task, from key poses joined by minimum-jerk segments, with trial-to-trial variability,
+//! and from them, through the arm model, the manipulability samples.
+//!
+//! Body: the stature-scaled model of [`super::body`], a trunk that leans forward (pitch
+//! about the hip joints) and lowers (knee bend, "squat"), two 7-DoF arms. A key pose gives
+//! the trunk and, per hand, either a grasp-centre position in the world (where the task
+//! geometry matters: the screw, the table, the shelf) or an arm posture relative to the
+//! shoulder (direction of the shoulder-wrist line and elbow flexion: arm hanging, carrying),
+//! plus the hand orientation (finger direction f, palm normal p) and the swivel of the elbow
+//! about the shoulder-wrist line. Between consecutive keys every quantity follows the
+//! minimum-jerk profile `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`: trunk pitch, squat and
+//! swivel linearly in s, the shoulder-wrist direction and the hand orientation by slerp,
+//! the shoulder-wrist distance linearly (so every intermediate posture is reachable).
+//!
+//! Variability per trial: every key's hand position is offset by N(0, 1.5 cm) per axis
+//! (arm postures: direction by N(0, 3 deg), elbow flexion by N(0, 4 deg)), its hand
+//! orientation by a rotation of N(0, 4 deg) per axis, swivel N(0, 5 deg), trunk pitch
+//! N(0, 2 deg), squat N(0, 1 cm); each action's duration is its nominal value times
+//! exp(N(0, 0.15)), and the keys' times within an action are jittered by N(0, 0.03) of it.
+//!
+//! The motion is sampled at [`FRAME_RATE`] Hz into [`BodyFrame`]s with action labels, then
+//! reduced to demonstrations by the same code as a motion-capture recording
+//! ([`super::motion`]).
+
+use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::arm::Side;
+use super::arm_triangle::ArmPoints;
+use super::body::Body;
+use super::demonstrations::{Arms, Demonstrations, Frame, Kind};
+use super::manipulability::ManipulabilityError;
+use super::motion::{
+    ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
+};
+use super::task::{Action, Task};
+
+/// Frames per second of the synthetic motion (that of a typical Xsens recording).
+pub const FRAME_RATE: f64 = 60.0;
+
+/// A synthetic participant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Participant {
+    /// The task demonstrated.
+    pub task: Task,
+    /// Stature (m).
+    pub stature: f64,
+    /// Number of trials (demonstrations).
+    pub trials: usize,
+    /// Seed of the trial-to-trial variability (ChaCha8).
+    pub seed: u64,
+}
+
+/// What the demonstrations hold; [`Output::for_task`] gives the paper's choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Output {
+    /// Velocity or force ellipsoids.
+    pub kind: Kind,
+    /// Right arm, left arm or both (dual arm, neck frame).
+    pub arms: ArmSelection,
+}
+
+impl Output {
+    /// Screwing tasks: velocity, right arm, shoulder frame; carrying tasks: force, both
+    /// arms, neck frame.
+    pub fn for_task(task: Task) -> Self {
+        if task.is_carrying() {
+            Output {
+                kind: Kind::Force,
+                arms: ArmSelection::Both,
+            }
+        } else {
+            Output {
+                kind: Kind::Velocity,
+                arms: ArmSelection::Right,
+            }
+        }
+    }
+}
+
+/// A synthetic demonstration that cannot be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum SyntheticError {
+    /// Parameters out of range.
+    #[error("synthetic participant: {0}")]
+    Invalid(String),
+    /// An ellipsoid failed (a singular arm posture).
+    #[error("synthetic participant, trial {trial}, frame {frame}: {source}")]
+    Ellipsoid {
+        /// The trial.
+        trial: usize,
+        /// The frame.
+        frame: usize,
+        /// Why.
+        source: ManipulabilityError,
+    },
+}
+
+/// Where a hand goes at a key pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Target {
+    /// The grasp centre at this world position (m).
+    Point(Vector3<f64>),
+    /// Shoulder-wrist direction (for the right arm; mirrored for the left) and elbow
+    /// flexion (deg).
+    Posture(Vector3<f64>, f64),
+}
+
+/// One hand at a key pose; vectors for the right hand (the left is the mirror image).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HandKey {
+    target: Target,
+    /// Finger direction.
+    fingers: Vector3<f64>,
+    /// Palm normal (made orthogonal to the fingers).
+    palm: Vector3<f64>,
+    /// Elbow swivel about the shoulder-wrist line (deg).
+    swivel: f64,
+}
+
+/// Trunk and hands at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct KeyPose {
+    /// Forward lean about the hip joints (deg).
+    pitch: f64,
+    /// Lowering of the hips (m).
+    squat: f64,
+    /// Hip position along x (m).
+    hip_x: f64,
+    /// Right hand, then left hand (its vectors mirrored when built).
+    hands: [HandKey; 2],
+}
+
+/// An action: nominal duration (s) and key poses at fractions of it (the pose at
+/// fraction 0 is the previous action's last).
+#[derive(Debug, Clone)]
+struct ActionPlan {
+    action: Action,
+    duration: f64,
+    keys: Vec<(f64, KeyPose)>,
+}
+
+/// A task: the initial pose and the actions.
+#[derive(Debug, Clone)]
+struct Plan {
+    start: KeyPose,
+    actions: Vec<ActionPlan>,
+}
+
+fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
+    Vector3::new(x, y, z)
+}
+
+/// The shoulder joint of `side` for a trunk pose (world).
+fn shoulder(body: &Body, side: Side, pitch_deg: f64, squat: f64, hip_x: f64) -> Vector3<f64> {
+    let hip = v(hip_x, 0.0, body.hip_height - squat);
+    let lean = Rotation3::from_axis_angle(&Vector3::y_axis(), pitch_deg.to_radians());
+    hip + lean * v(0.0, -side.sign() * 0.5 * body.shoulder_width, body.trunk())
+}
+
+/// The hand resting along the body.
+fn rest_hand() -> HandKey {
+    HandKey {
+        target: Target::Posture(v(0.06, -0.05, -1.0), 10.0),
+        fingers: v(0.1, 0.0, -1.0),
+        palm: v(0.0, 1.0, 0.0),
+        swivel: 0.0,
+    }
+}
+
+fn rest_pose() -> KeyPose {
+    KeyPose {
+        pitch: 0.0,
+        squat: 0.0,
+        hip_x: 0.0,
+        hands: [rest_hand(), rest_hand()],
+    }
+}
+
+/// A right-hand point given relative to the right shoulder of a trunk pose: forward and
+/// lateral offsets in units of the stature, absolute height (m).
+fn point_rel(
+    body: &Body,
+    trunk: (f64, f64, f64),
+    forward_h: f64,
+    lateral_h: f64,
+    height: f64,
+) -> Target {
+    let s = shoulder(body, Side::Right, trunk.0, trunk.1, trunk.2);
+    Target::Point(v(
+        s.x + forward_h * body.stature,
+        s.y + lateral_h * body.stature,
+        height,
+    ))
+}
+
+/// Rotates the palm about the fingers by `deg` (screwing, fine manipulation).
+fn rolled(fingers: Vector3<f64>, palm: Vector3<f64>, deg: f64) -> Vector3<f64> {
+    let axis = Unit::new_normalize(fingers);
+    Rotation3::from_axis_angle(&axis, deg.to_radians()) * palm
+}
+
+/// The screwing tasks: pick a screw from a waist-high table, carry it to the board in
+/// front (screw at the task's height), place it, align it, screw, release.
+fn screwing_plan(body: &Body, height: f64) -> Plan {
+    let h = body.stature;
+    // Trunk at the screw: stoop for the low screw, upright otherwise.
+    let screw_trunk = if height < 0.9 {
+        (40.0, 0.22 * h / 1.75, -0.08)
+    } else {
+        (3.0, 0.0, 0.0)
+    };
+    let pick_trunk = (10.0, 0.0, 0.0);
+    let table = 0.95;
+    let forward = 0.26;
+    let screw = |dx: f64, dy: f64| point_rel(body, screw_trunk, forward + dx / h, dy / h, height);
+    let f_screw = v(1.0, 0.0, 0.0);
+    let p_screw = v(0.0, 1.0, 0.0);
+    let trunk_pose = |t: (f64, f64, f64), right: HandKey| KeyPose {
+        pitch: t.0,
+        squat: t.1,
+        hip_x: t.2,
+        hands: [right, rest_hand()],
+    };
+    let key = |target, fingers, palm, swivel| HandKey {
+        target,
+        fingers,
+        palm,
+        swivel,
+    };
+    let pick_f = v(1.0, 0.0, -1.0);
+    let pick_p = v(-1.0, 0.0, -1.0);
+    let pick = |dz: f64| {
+        key(
+            point_rel(body, pick_trunk, 0.23, -0.06, table + 0.05 + dz),
+            pick_f,
+            pick_p,
+            5.0,
+        )
+    };
+    let mid_trunk = (
+        (pick_trunk.0 + screw_trunk.0) / 2.0,
+        screw_trunk.1 / 2.0,
+        screw_trunk.2 / 2.0,
+    );
+    let s_mid = shoulder(body, Side::Right, mid_trunk.0, mid_trunk.1, mid_trunk.2);
+    let carry_height = |frac: f64| s_mid.z - 0.12 * h + frac * ((height - s_mid.z) + 0.12 * h);
+    let fine = |dx: f64, dy: f64, roll: f64| {
+        trunk_pose(
+            screw_trunk,
+            key(screw(dx, dy), f_screw, rolled(f_screw, p_screw, roll), 0.0),
+        )
+    };
+    let mut sc = Vec::new();
+    for i in 1..=6 {
+        let roll = if i % 2 == 1 { 40.0 } else { -40.0 };
+        sc.push((
+            i as f64 / 6.0,
+            fine(0.002 * i as f64, 0.0, if i == 6 { 0.0 } else { roll }),
+        ));
+    }
+    let actions = vec![
+        ActionPlan {
+            action: Action::Re,
+            duration: 1.0,
+            keys: vec![
+                (
+                    0.5,
+                    trunk_pose(
+                        (5.0, 0.0, 0.0),
+                        key(
+                            Target::Posture(v(0.5, -0.1, -1.0), 30.0),
+                            v(0.6, 0.0, -1.0),
+                            v(-0.3, 1.0, -0.2),
+                            5.0,
+                        ),
+                    ),
+                ),
+                (1.0, trunk_pose(pick_trunk, pick(0.0))),
+            ],
+        },
+        ActionPlan {
+            action: Action::Pi,
+            duration: 1.0,
+            keys: vec![
+                (0.35, trunk_pose(pick_trunk, pick(-0.015))),
+                (0.6, trunk_pose(pick_trunk, pick(0.0))),
+                (
+                    1.0,
+                    trunk_pose(
+                        mid_trunk,
+                        key(
+                            point_rel(body, mid_trunk, 0.19, -0.03, carry_height(0.0)),
+                            v(1.0, 0.0, -0.4),
+                            v(-0.3, 0.3, -1.0),
+                            5.0,
+                        ),
+                    ),
+                ),
+            ],
+        },
+        ActionPlan {
+            action: Action::Ca,
+            duration: 1.5,
+            keys: vec![
+                (
+                    0.5,
+                    trunk_pose(
+                        mid_trunk,
+                        key(
+                            point_rel(body, mid_trunk, 0.18, -0.01, carry_height(0.35)),
+                            v(1.0, 0.0, -0.2),
+                            v(0.0, 0.7, -1.0),
+                            0.0,
+                        ),
+                    ),
+                ),
+                (
+                    1.0,
+                    trunk_pose(
+                        screw_trunk,
+                        key(
+                            point_rel(body, screw_trunk, 0.2, 0.0, carry_height(0.8)),
+                            f_screw,
+                            v(0.0, 1.0, -0.3),
+                            0.0,
+                        ),
+                    ),
+                ),
+            ],
+        },
+        ActionPlan {
+            action: Action::Pl,
+            duration: 1.0,
+            keys: vec![
+                (
+                    0.6,
+                    trunk_pose(screw_trunk, key(screw(-0.03, 0.0), f_screw, p_screw, 0.0)),
+                ),
+                (
+                    1.0,
+                    trunk_pose(screw_trunk, key(screw(0.0, 0.0), f_screw, p_screw, 0.0)),
+                ),
+            ],
+        },
+        ActionPlan {
+            action: Action::Fm,
+            duration: 1.5,
+            keys: vec![
+                (0.25, fine(0.0, 0.01, 10.0)),
+                (0.5, fine(0.005, -0.01, -10.0)),
+                (0.75, fine(0.0, 0.005, 5.0)),
+                (1.0, fine(0.0, 0.0, 0.0)),
+            ],
+        },
+        ActionPlan {
+            action: Action::Sc,
+            duration: 3.0,
+            keys: sc,
+        },
+        ActionPlan {
+            action: Action::Rl,
+            duration: 1.0,
+            keys: vec![
+                (
+                    0.35,
+                    trunk_pose(screw_trunk, key(screw(-0.05, -0.02), f_screw, p_screw, 0.0)),
+                ),
+                (1.0, rest_pose()),
+            ],
+        },
+    ];
+    Plan {
+        start: rest_pose(),
+        actions,
+    }
+}
+
+/// The carrying tasks: grasp the box on the 0.55 m table (stooping, elbows bent), lift it
+/// to the carrying posture (arms hanging, box in front of the thighs), carry, and place it
+/// on the shelf.
+fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
+    let h = body.stature;
+    let half_box = 0.15;
+    let k = h / 1.75;
+    let grasp_trunk = (60.0, 0.25 * k, -0.10 * k);
+    let hand_at = |trunk: (f64, f64, f64), forward_h: f64, height: f64, fingers, swivel| {
+        let s = shoulder(body, Side::Right, trunk.0, trunk.1, trunk.2);
+        HandKey {
+            target: Target::Point(v(s.x + forward_h * h, -half_box, height)),
+            fingers,
+            palm: v(0.0, 1.0, 0.0),
+            swivel,
+        }
+    };
+    let pose = |trunk: (f64, f64, f64), hand: HandKey| KeyPose {
+        pitch: trunk.0,
+        squat: trunk.1,
+        hip_x: trunk.2,
+        hands: [hand, hand],
+    };
+    let carry = |dx: f64, flexion: f64| HandKey {
+        target: Target::Posture(v(0.35 + dx, 0.13, -1.0), flexion),
+        fingers: v(0.15, 0.0, -1.0),
+        palm: v(0.0, 1.0, 0.0),
+        swivel: 0.0,
+    };
+    let upright = (0.0, 0.0, 0.0);
+    let grasp = |dz: f64| {
+        pose(
+            grasp_trunk,
+            hand_at(
+                grasp_trunk,
+                0.10,
+                table + 0.10 + dz,
+                v(0.3, 0.0, -1.0),
+                20.0,
+            ),
+        )
+    };
+    // Place: on a low shelf stoop and bend the knees; on a high one stay upright.
+    let place_trunk = if shelf < table {
+        (72.0, 0.42 * k, -0.15 * k)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let place = |dz: f64| {
+        pose(
+            place_trunk,
+            hand_at(
+                place_trunk,
+                0.12,
+                shelf + 0.10 + dz,
+                v(0.3, 0.0, -1.0),
+                20.0,
+            ),
+        )
+    };
+    Plan {
+        start: grasp(0.0),
+        actions: vec![
+            ActionPlan {
+                action: Action::Pi,
+                duration: 1.4,
+                keys: vec![(0.3, grasp(0.01)), (1.0, pose(upright, carry(0.0, 20.0)))],
+            },
+            ActionPlan {
+                action: Action::Ca,
+                duration: 2.0,
+                keys: vec![
+                    (0.25, pose(upright, carry(-0.03, 24.0))),
+                    (0.5, pose(upright, carry(0.03, 17.0))),
+                    (0.75, pose(upright, carry(-0.02, 23.0))),
+                    (1.0, pose(upright, carry(0.0, 20.0))),
+                ],
+            },
+            ActionPlan {
+                action: Action::Pl,
+                duration: 1.4,
+                keys: vec![(0.35, place(0.02)), (0.7, place(0.0)), (1.0, place(0.0))],
+            },
+        ],
+    }
+}
+
+/// The plan of a task, with the heights of [`Task::screwing_height`] and
+/// [`Task::carrying_setup`].
+fn plan(task: Task, body: &Body) -> Plan {
+    match task {
+        Task::SL => screwing_plan(body, 0.60),
+        Task::SM => screwing_plan(body, 1.15),
+        Task::SH => screwing_plan(body, 1.75),
+        Task::C5 => carrying_plan(body, 0.55, 0.20),
+        Task::C10 => carrying_plan(body, 0.55, 1.10),
+    }
+}
+
+/// Standard normal draw (Box-Muller).
+fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.random_range(0.0..1.0);
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// A hand key resolved for one trial: shoulder-wrist direction and distance, swivel,
+/// hand orientation (all in world axes, for the actual arm side).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HandState {
+    direction: Unit<Vector3<f64>>,
+    distance: f64,
+    swivel: f64,
+    orientation: UnitQuaternion<f64>,
+}
+
+/// A key resolved for one trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ResolvedKey {
+    time: f64,
+    pitch: f64,
+    squat: f64,
+    hip_x: f64,
+    hands: [HandState; 2],
+}
+
+/// One synthetic trial: resolved keys and action boundaries (s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    body: Body,
+    keys: Vec<ResolvedKey>,
+    /// (action, start time, end time), in order.
+    actions: Vec<(Action, f64, f64)>,
+}
+
+fn mirror(side: Side, a: Vector3<f64>) -> Vector3<f64> {
+    match side {
+        Side::Right => a,
+        Side::Left => v(a.x, -a.y, a.z),
+    }
+}
+
+/// The hand orientation `R_hand = [sign f x p, sign p, -f]` of fingers and palm.
+fn hand_orientation(side: Side, fingers: Vector3<f64>, palm: Vector3<f64>) -> UnitQuaternion<f64> {
+    let f = fingers.normalize();
+    let p = (palm - f * f.dot(&palm)).normalize();
+    let s = side.sign();
+    let m = nalgebra::Matrix3::from_columns(&[s * f.cross(&p), s * p, -f]);
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
+}
+
+impl Trial {
+    fn resolve(body: &Body, key: &KeyPose, time: f64, rng: &mut ChaCha8Rng) -> ResolvedKey {
+        let pitch = key.pitch + 2.0 * normal(rng);
+        let squat = (key.squat + 0.01 * normal(rng)).max(0.0);
+        let hip_x = key.hip_x;
+        let sides = [(Side::Right, &key.hands[0]), (Side::Left, &key.hands[1])];
+        let hands = sides.map(|(side, hk)| {
+            let wobble = UnitQuaternion::from_scaled_axis(
+                v(normal(rng), normal(rng), normal(rng)) * 4f64.to_radians(),
+            );
+            let orientation =
+                wobble * hand_orientation(side, mirror(side, hk.fingers), mirror(side, hk.palm));
+            let fingers = -(orientation * Vector3::z());
+            let s = shoulder(body, side, pitch, squat, hip_x);
+            let (lu, lf) = (body.upper_arm, body.forearm);
+            let (min, max) = ((lu - lf).abs() * 1.05, (lu + lf) * 0.998);
+            let (direction, distance) = match hk.target {
+                Target::Point(p) => {
+                    let p = mirror(side, p) + v(normal(rng), normal(rng), normal(rng)) * 0.015;
+                    let w = p - fingers * body.grasp_offset();
+                    let d = w - s;
+                    (Unit::new_normalize(d), d.norm().clamp(min, max))
+                }
+                Target::Posture(dir, flexion) => {
+                    let tilt = UnitQuaternion::from_scaled_axis(
+                        v(normal(rng), normal(rng), 0.0) * 3f64.to_radians(),
+                    );
+                    let beta = (flexion + 4.0 * normal(rng)).clamp(2.0, 150.0).to_radians();
+                    let d = (lu * lu + lf * lf + 2.0 * lu * lf * beta.cos()).sqrt();
+                    (
+                        Unit::new_normalize(tilt * mirror(side, dir)),
+                        d.clamp(min, max),
+                    )
+                }
+            };
+            HandState {
+                direction,
+                distance,
+                swivel: hk.swivel + 5.0 * normal(rng),
+                orientation,
+            }
+        });
+        ResolvedKey {
+            time,
+            pitch,
+            squat,
+            hip_x,
+            hands,
+        }
+    }
+
+    fn new(task: Task, body: Body, rng: &mut ChaCha8Rng) -> Trial {
+        let plan = plan(task, &body);
+        let mut keys = vec![Self::resolve(&body, &plan.start, 0.0, rng)];
+        let mut actions = Vec::new();
+        let mut t0 = 0.0;
+        for a in &plan.actions {
+            let duration = a.duration * (0.15 * normal(rng)).exp();
+            let mut last = 0.0;
+            for (i, (frac, key)) in a.keys.iter().enumerate() {
+                let frac = if i + 1 == a.keys.len() {
+                    1.0
+                } else {
+                    (frac + 0.03 * normal(rng)).clamp(last + 0.05, 0.95)
+                };
+                last = frac;
+                keys.push(Self::resolve(&body, key, t0 + frac * duration, rng));
+            }
+            actions.push((a.action, t0, t0 + duration));
+            t0 += duration;
+        }
+        Trial {
+            body,
+            keys,
+            actions,
+        }
+    }
+
+    /// Duration of the trial (s).
+    pub fn duration(&self) -> f64 {
+        self.actions.last().map(|a| a.2).unwrap_or(0.0)
+    }
+
+    /// Number of frames at `rate` Hz: frames 0..n cover [0, duration].
+    pub fn frame_count(&self, rate: f64) -> usize {
+        (self.duration() * rate).floor() as usize + 1
+    }
+
+    /// The action labels at `rate` Hz: action k covers frames `round(start_k * rate)` to
+    /// the next action's first frame minus one (the last action: the last frame).
+    pub fn labels(&self, rate: f64) -> Vec<Label> {
+        let n = self.frame_count(rate);
+        let starts: Vec<usize> = self
+            .actions
+            .iter()
+            .map(|a| (a.1 * rate).round() as usize)
+            .collect();
+        self.actions
+            .iter()
+            .enumerate()
+            .map(|(k, a)| Label {
+                start_frame: starts[k],
+                end_frame: if k + 1 < starts.len() {
+                    starts[k + 1] - 1
+                } else {
+                    n - 1
+                },
+                action: a.0,
+            })
+            .collect()
+    }
+
+    /// The body at time `t` (s), clamped to the trial.
+    pub fn body_at(&self, t: f64) -> BodyFrame {
+        let t = t.clamp(0.0, self.duration());
+        let i = self
+            .keys
+            .windows(2)
+            .position(|w| t <= w[1].time)
+            .unwrap_or(self.keys.len().saturating_sub(2));
+        let (a, b) = (&self.keys[i], &self.keys[(i + 1).min(self.keys.len() - 1)]);
+        let span = b.time - a.time;
+        let tau = if span > 0.0 {
+            ((t - a.time) / span).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+        let lerp = |x: f64, y: f64| x + s * (y - x);
+        let pitch = lerp(a.pitch, b.pitch);
+        let squat = lerp(a.squat, b.squat);
+        let hip_x = lerp(a.hip_x, b.hip_x);
+        let arm = |i: usize, side: Side| {
+            let (ha, hb) = (&a.hands[i], &b.hands[i]);
+            let direction = ha.direction.slerp(&hb.direction, s);
+            let distance = lerp(ha.distance, hb.distance);
+            let swivel = lerp(ha.swivel, hb.swivel).to_radians();
+            let orientation = ha.orientation.slerp(&hb.orientation, s);
+            let sh = shoulder(&self.body, side, pitch, squat, hip_x);
+            ArmPoints {
+                shoulder: sh,
+                elbow: elbow_position(&self.body, side, sh, direction, distance, swivel),
+                wrist: sh + direction.into_inner() * distance,
+                hand_rotation: orientation.to_rotation_matrix(),
+            }
+        };
+        let (right, left) = (arm(0, Side::Right), arm(1, Side::Left));
+        BodyFrame {
+            trunk_rotation: Rotation3::from_axis_angle(&Vector3::y_axis(), pitch.to_radians()),
+            right,
+            left,
+        }
+    }
+
+    /// The body at frame `frame` of a `rate` Hz recording.
+    pub fn frame(&self, frame: usize, rate: f64) -> BodyFrame {
+        self.body_at(frame as f64 / rate)
+    }
+}
+
+/// The elbow on the circle of the shoulder-wrist line: at distance L_u from the shoulder
+/// and L_f from the wrist, turned by `swivel` from the reference direction (backward,
+/// outward and down: `(-1, -0.5 sign, -1)` made orthogonal to the line).
+fn elbow_position(
+    body: &Body,
+    side: Side,
+    shoulder: Vector3<f64>,
+    direction: Unit<Vector3<f64>>,
+    distance: f64,
+    swivel: f64,
+) -> Vector3<f64> {
+    let (a, b, d) = (body.upper_arm, body.forearm, distance);
+    let n = direction.into_inner();
+    let cos_g = ((a * a + d * d - b * b) / (2.0 * a * d)).clamp(-1.0, 1.0);
+    let centre = shoulder + n * a * cos_g;
+    let radius = a * (1.0 - cos_g * cos_g).sqrt();
+    let reference = v(-1.0, -0.5 * side.sign(), -1.0);
+    let mut r = reference - n * n.dot(&reference);
+    if r.norm() < 1e-6 {
+        r = v(0.0, -side.sign(), 0.0) - n * n.dot(&v(0.0, -side.sign(), 0.0));
+    }
+    let r = r.normalize();
+    let r2 = side.sign() * n.cross(&r);
+    centre + radius * (swivel.cos() * r + swivel.sin() * r2)
+}
+
+/// The trials of a participant, drawn in order from one ChaCha8 stream seeded with `seed`.
+pub fn trials(participant: &Participant) -> Result<Vec<Trial>, SyntheticError> {
+    if !(participant.stature > 1.2 && participant.stature < 2.3) {
+        return Err(SyntheticError::Invalid(format!(
+            "stature {} m is outside 1.2..2.3 m",
+            participant.stature
+        )));
+    }
+    if participant.trials == 0 {
+        return Err(SyntheticError::Invalid(
+            "at least one trial is needed".into(),
+        ));
+    }
+    let body = Body::from_stature(participant.stature);
+    let mut rng = ChaCha8Rng::seed_from_u64(participant.seed);
+    Ok((0..participant.trials)
+        .map(|_| Trial::new(participant.task, body, &mut rng))
+        .collect())
+}
+
+/// The participant's demonstrations with the paper's ellipsoid for the task
+/// ([`Output::for_task`]).
+pub fn demonstrate(
+    participant: &Participant,
+    samples_per_action: usize,
+) -> Result<Demonstrations, SyntheticError> {
+    demonstrate_with(
+        participant,
+        samples_per_action,
+        Output::for_task(participant.task),
+    )
+}
+
+/// The participant's demonstrations: every trial sampled at [`FRAME_RATE`], each action
+/// subsampled to `samples_per_action` frames, ellipsoids as `output` says.
+pub fn demonstrate_with(
+    participant: &Participant,
+    samples_per_action: usize,
+    output: Output,
+) -> Result<Demonstrations, SyntheticError> {
+    if samples_per_action == 0 {
+        return Err(SyntheticError::Invalid(
+            "samples per action must be at least 1".into(),
+        ));
+    }
+    let mut samples = Vec::new();
+    for (trial, tr) in trials(participant)?.iter().enumerate() {
+        let frames = needed_frames(&tr.labels(FRAME_RATE), samples_per_action);
+        let ellipsoids = frames
+            .iter()
+            .map(|&(_, f)| {
+                frame_ellipsoid(output.kind, output.arms, &tr.frame(f, FRAME_RATE)).map_err(
+                    |source| SyntheticError::Ellipsoid {
+                        trial,
+                        frame: f,
+                        source,
+                    },
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        samples.extend(trial_samples(trial, &frames, ellipsoids));
+    }
+    let frame = match output.arms.arms() {
+        Arms::Single => Frame::Shoulder,
+        Arms::Dual => Frame::Neck,
+    };
+    let mut d = Demonstrations::new(
+        output.kind,
+        output.arms.arms(),
+        frame,
+        participant.task,
+        samples,
+    );
+    d.provenance = vec![
+        ("source".into(), "synthetic participant".into()),
+        (
+            "arm".into(),
+            match output.arms {
+                ArmSelection::Right => "right",
+                ArmSelection::Left => "left",
+                ArmSelection::Both => "both",
+            }
+            .into(),
+        ),
+        ("stature".into(), participant.stature.to_string()),
+        ("trials".into(), participant.trials.to_string()),
+        ("seed".into(), participant.seed.to_string()),
+        ("samples_per_action".into(), samples_per_action.to_string()),
+    ];
+    Ok(d)
+}
