@@ -1,5 +1,6 @@
 //! `mantra demos`: produce demonstration files (synthetic participant).
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
