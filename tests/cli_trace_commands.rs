@@ -174,3 +174,23 @@ fn compare_writes_table_markdown_and_figure_for_runs_and_sweep_dirs() {
     assert_eq!(code, 1);
     assert!(err.contains("not a run directory"), "{err}");
 }
+
+#[test]
+fn plot_writes_svg_and_png_and_refuses_other_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    write_run(&run, "switching", 2.0);
+    let (code, _, err) = mantra(&["plot", s(&run)]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(run.join("figure6.svg")).unwrap();
+    assert!(svg.contains("synthetic (sm, switching)") && svg.contains("position error (m)"));
+    // 8 desired ellipses (filled polygons) per projection.
+    assert_eq!(svg.matches("<polygon").count(), 24, "{svg}");
+    let png = dir.path().join("f.png");
+    let (code, _, err) = mantra(&["plot", s(&run), "-o", s(&png)]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+    let (code, _, err) = mantra(&["plot", s(&run), "-o", s(&dir.path().join("f.pdf"))]);
+    assert_eq!(code, 1);
+    assert!(err.contains("unsupported figure format"), "{err}");
+}

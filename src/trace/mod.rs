@@ -8,6 +8,7 @@
 pub mod atomic;
 pub mod compare;
 pub mod error;
+pub mod figure6;
 pub mod golden;
 pub mod plotting;
 pub mod regression;

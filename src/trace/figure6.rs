@@ -1,0 +1,278 @@
+//! The run figure in the layout of the paper's figure 6: the desired (`md_*`) and the
+//! reproduced (`m_*`) manipulability ellipsoids at regular times, projected on the xy, xz
+//! and yz planes, and below them the manipulability distance and the position error over
+//! time, with the switch time marked.
+//!
+//! The projection of the ellipsoid `{M^1/2 u : |u| <= 1}` on the coordinate plane (i, j)
+//! is the ellipse of the 2 x 2 sub-matrix `[[M_ii, M_ij], [M_ij, M_jj]]`: its boundary is
+//! `V diag(sqrt(l)) (cos a, sin a)` with `V diag(l) V^T` that sub-matrix.
+
+use nalgebra::{Matrix2, Matrix3, SymmetricEigen, Vector2};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::compare::format_significant;
+use super::plotting::{FONT_FAMILY, Figure, PlotError};
+use super::table::{Priority, Trace};
+
+/// The three coordinate planes, with their axis indices.
+pub const PROJECTIONS: [(&str, usize, usize); 3] = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
+
+/// The boundary of the projection of the ellipsoid `m` on the plane of axes (i, j), as
+/// `points` points in ellipsoid units (see the module documentation).
+pub fn projected_ellipse(m: &Matrix3<f64>, i: usize, j: usize, points: usize) -> Vec<(f64, f64)> {
+    let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+    let eig = SymmetricEigen::new(sub);
+    let axes =
+        eig.eigenvectors * Matrix2::from_diagonal(&eig.eigenvalues.map(|l| l.max(0.0).sqrt()));
+    (0..=points)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / points as f64;
+            let p = axes * Vector2::new(a.cos(), a.sin());
+            (p.x, p.y)
+        })
+        .collect()
+}
+
+/// The time of the first row whose priority differs from the first row's, if any.
+pub fn switch_time_of(trace: &Trace) -> Option<f64> {
+    let p = trace.priorities().ok()?;
+    let first: Priority = *p.first()?;
+    p.iter().position(|&q| q != first).map(|k| trace.times()[k])
+}
+
+/// The figure of one run (see the module documentation).
+pub struct Figure6<'a> {
+    trace: &'a Trace,
+    /// Rows at which ellipsoids are drawn.
+    rows: Vec<usize>,
+    switch_time: Option<f64>,
+    title: String,
+}
+
+impl<'a> Figure6<'a> {
+    /// The figure of `trace` with `ellipses` ellipsoid pairs at regular times (at least
+    /// 2); `switch_time` marks the switch (by default the first change of priority).
+    pub fn new(
+        trace: &'a Trace,
+        ellipses: usize,
+        switch_time: Option<f64>,
+        title: String,
+    ) -> Result<Figure6<'a>, PlotError> {
+        if trace.len() < 2 {
+            return Err(PlotError::Data(format!(
+                "a trace of {} rows cannot be plotted (at least 2)",
+                trace.len()
+            )));
+        }
+        if ellipses < 2 {
+            return Err(PlotError::Data(format!(
+                "{ellipses} ellipses asked for, at least 2"
+            )));
+        }
+        for name in ["manip_dist", "pos_err"] {
+            trace.numbers(name)?;
+        }
+        for prefix in ["m", "md"] {
+            trace.matrix(prefix, 0)?;
+        }
+        let n = ellipses.min(trace.len());
+        let last = trace.len() - 1;
+        let rows = (0..n).map(|k| (k * last + (n - 1) / 2) / (n - 1)).collect();
+        Ok(Figure6 {
+            trace,
+            rows,
+            switch_time: switch_time.or_else(|| switch_time_of(trace)),
+            title,
+        })
+    }
+
+    fn time_range(&self) -> (f64, f64) {
+        let t = self.trace.times();
+        let (a, b) = (t[0], t[t.len() - 1]);
+        let pad = (b - a) / (self.rows.len() - 1) as f64 / 2.0;
+        (a - pad, b + pad)
+    }
+
+    fn draw_switch<DB: DrawingBackend>(
+        &self,
+        chart: &mut ChartContext<
+            DB,
+            Cartesian2d<
+                plotters::coord::types::RangedCoordf64,
+                plotters::coord::types::RangedCoordf64,
+            >,
+        >,
+        y: (f64, f64),
+    ) -> Result<(), PlotError> {
+        if let Some(ts) = self.switch_time {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(ts, y.0), (ts, y.1)],
+                    6,
+                    4,
+                    RED.stroke_width(2),
+                ))
+                .map_err(PlotError::draw)?;
+        }
+        Ok(())
+    }
+}
+
+impl Figure for Figure6<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1400, 1180)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let root = root
+            .titled(&self.title, (FONT_FAMILY, 22))
+            .map_err(PlotError::draw)?;
+        let (top, bottom) = root.split_vertically(650);
+        let ellipse_panels = top.split_evenly((3, 1));
+        let line_panels = bottom.split_evenly((2, 1));
+        let (t0, t1) = self.time_range();
+        let matrices: Vec<(Matrix3<f64>, Matrix3<f64>)> = self
+            .rows
+            .iter()
+            .map(|&r| Ok((self.trace.matrix("md", r)?, self.trace.matrix("m", r)?)))
+            .collect::<Result<_, PlotError>>()?;
+        // One scale for every ellipse of the figure: the largest semi-axis fills 45 % of
+        // the spacing between two ellipses.
+        let r_max = matrices
+            .iter()
+            .flat_map(|(a, b)| [a, b])
+            .flat_map(|m| {
+                PROJECTIONS.iter().map(move |&(_, i, j)| {
+                    let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+                    SymmetricEigen::new(sub).eigenvalues.max().max(0.0).sqrt()
+                })
+            })
+            .fold(0.0, f64::max);
+        let r_max = if r_max > 0.0 { r_max } else { 1.0 };
+        for (panel, &(plane, i, j)) in ellipse_panels.iter().zip(&PROJECTIONS) {
+            let mut chart = ChartBuilder::on(panel)
+                .margin(8)
+                .x_label_area_size(28)
+                .y_label_area_size(60)
+                .build_cartesian_2d(t0..t1, -1.0..1.0)
+                .map_err(PlotError::draw)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .y_labels(0)
+                .y_desc(plane)
+                .label_style((FONT_FAMILY, 13))
+                .axis_desc_style((FONT_FAMILY, 18))
+                .draw()
+                .map_err(PlotError::draw)?;
+            let (w, h) = chart.plotting_area().dim_in_pixel();
+            let spacing_px = w as f64 / self.rows.len() as f64;
+            let px_per_unit = (0.45 * spacing_px).min(0.45 * h as f64) / r_max;
+            let (sx, sy) = (
+                px_per_unit * (t1 - t0) / w as f64,
+                px_per_unit * 2.0 / h as f64,
+            );
+            for (&row, (md, m)) in self.rows.iter().zip(&matrices) {
+                let tc = self.trace.times()[row];
+                let place = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+                    pts.into_iter()
+                        .map(|(u, v)| (tc + u * sx, v * sy))
+                        .collect()
+                };
+                chart
+                    .draw_series([Polygon::new(
+                        place(projected_ellipse(md, i, j, 64)),
+                        GREEN.mix(0.35).filled(),
+                    )])
+                    .map_err(PlotError::draw)?;
+                chart
+                    .draw_series([PathElement::new(
+                        place(projected_ellipse(m, i, j, 64)),
+                        BLUE.stroke_width(2),
+                    )])
+                    .map_err(PlotError::draw)?;
+            }
+            self.draw_switch(&mut chart, (-1.0, 1.0))?;
+        }
+        for (panel, (name, label)) in line_panels.iter().zip([
+            ("manip_dist", "manipulability distance"),
+            ("pos_err", "position error (m)"),
+        ]) {
+            let v = self.trace.numbers(name)?;
+            let y_max = v.iter().copied().fold(0.0, f64::max);
+            let y_max = if y_max > 0.0 { 1.05 * y_max } else { 1.0 };
+            let mut chart = ChartBuilder::on(panel)
+                .margin(8)
+                .x_label_area_size(36)
+                .y_label_area_size(60)
+                .build_cartesian_2d(t0..t1, 0.0..y_max)
+                .map_err(PlotError::draw)?;
+            chart
+                .configure_mesh()
+                .x_desc("t (s)")
+                .y_desc(label)
+                .label_style((FONT_FAMILY, 13))
+                .axis_desc_style((FONT_FAMILY, 15))
+                .y_label_formatter(&|y| format_significant(*y))
+                .draw()
+                .map_err(PlotError::draw)?;
+            chart
+                .draw_series(LineSeries::new(
+                    self.trace.times().iter().copied().zip(v.iter().copied()),
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(PlotError::draw)?;
+            self.draw_switch(&mut chart, (0.0, y_max))?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projected_ellipse_has_the_sub_matrix_as_shape() {
+        let m = Matrix3::new(4.0, 1.0, 0.5, 1.0, 2.0, 0.3, 0.5, 0.3, 1.0);
+        for &(_, i, j) in &PROJECTIONS {
+            let pts = projected_ellipse(&m, i, j, 360);
+            let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+            let inv = sub.try_inverse().unwrap();
+            // Every boundary point p satisfies p^T S^-1 p = 1.
+            for (x, y) in &pts {
+                let p = Vector2::new(*x, *y);
+                assert!(((p.transpose() * inv * p)[0] - 1.0).abs() < 1e-12);
+            }
+            // Its extent along the first axis is sqrt(S_11), the shadow of the ellipsoid.
+            let x_max = pts.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+            assert!((x_max - m[(i, i)].sqrt()).abs() < 1e-3, "{x_max}");
+        }
+    }
+
+    #[test]
+    fn ellipse_rows_are_regular_and_switch_is_found() {
+        let mut trace = Trace::standard::<&str>(&[]).unwrap();
+        for k in 0..11 {
+            let mut cells = vec![
+                crate::trace::Cell::Number(k as f64 * 0.1),
+                crate::trace::Cell::Priority(if k < 4 {
+                    Priority::Manipulability
+                } else {
+                    Priority::Position
+                }),
+            ];
+            cells.extend(
+                (0..17).map(|c| crate::trace::Cell::Number(if c >= 5 { 0.2 } else { 0.1 })),
+            );
+            trace.push_row(&cells).unwrap();
+        }
+        let f = Figure6::new(&trace, 6, None, "x".into()).unwrap();
+        assert_eq!(f.rows, vec![0, 2, 4, 6, 8, 10]);
+        assert_eq!(f.switch_time, Some(0.4));
+        assert!(Figure6::new(&trace, 1, None, "x".into()).is_err());
+        let svg = crate::trace::plotting::render_svg(&f).unwrap();
+        assert!(svg.contains("manipulability distance"));
+    }
+}
