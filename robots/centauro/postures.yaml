@@ -3,8 +3,11 @@
 # A posture may also give `base: {position: [x, y, z], quaternion: [w, x, y, z]}`.
 #
 # home: the "home" group state of the public Centauro SRDF (legs spread and bent,
-# arms folded in front of the torso, neck pitched 0.45 rad down).
+# arms folded in front of the torso, neck pitched 0.45 rad down). Its base height puts the
+# four wheel centres (0.64085 m below the pelvis in this posture, by this project's
+# kinematics) one wheel radius (0.078 m) above the ground plane z = 0.
 home:
+  base: {position: [0.0, 0.0, 0.71885], quaternion: [1.0, 0.0, 0.0, 0.0]}
   hip_yaw_1: -0.746874
   hip_pitch_1: -1.25409
   knee_pitch_1: -1.55576

@@ -74,6 +74,8 @@ pub struct Link {
     pub mass: f64,
     /// Centre of mass of the link in its own frame.
     pub com: Vector3<f64>,
+    /// The parent link (index in the model's link order), `None` for the root.
+    pub(crate) parent: Option<usize>,
     /// The body: 0 is the root body, `i + 1` the body of actuated joint `i`.
     pub(crate) body: usize,
     /// The link frame in the body frame.
@@ -83,6 +85,13 @@ pub struct Link {
 /// Index of a link in a [`Model`] (see [`Model::link_id`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct LinkId(pub(crate) usize);
+
+impl LinkId {
+    /// Position of the link in [`Model::links`].
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
 
 /// The kinematic and mass model of a robot, immutable once built.
 #[derive(Debug, Clone)]
@@ -192,6 +201,11 @@ impl Model {
         &self.links
     }
 
+    /// The ids of every link, in the order of [`Model::links`].
+    pub fn link_ids(&self) -> impl Iterator<Item = LinkId> + use<> {
+        (0..self.links.len()).map(LinkId)
+    }
+
     /// The link of a given id.
     pub fn link(&self, id: LinkId) -> &Link {
         &self.links[id.0]
@@ -206,6 +220,11 @@ impl Model {
                 robot: self.name.clone(),
                 link: name.to_string(),
             })
+    }
+
+    /// The parent link of a link, `None` for the root.
+    pub fn link_parent(&self, link: LinkId) -> Option<LinkId> {
+        self.links[link.0].parent.map(LinkId)
     }
 
     /// Total mass of the robot (kg).
@@ -351,7 +370,7 @@ fn build(robot: urdf_rs::Robot, file: PathBuf, base: BaseKind) -> Result<Model, 
         links: Vec::new(),
         visited: vec![false; robot.links.len()],
     };
-    builder.visit(root, 0, Isometry3::identity())?;
+    builder.visit(root, None, 0, Isometry3::identity())?;
     if let Some(l) = builder.visited.iter().position(|v| !v) {
         return Err(KinematicsError::Cycle {
             file,
@@ -413,6 +432,7 @@ impl Builder<'_> {
     fn visit(
         &mut self,
         link: usize,
+        parent: Option<usize>,
         body: usize,
         offset: Isometry3<f64>,
     ) -> Result<(), KinematicsError> {
@@ -427,10 +447,12 @@ impl Builder<'_> {
                 element: format!("link `{}` inertial (mass or origin)", urdf.name),
             });
         }
+        let me = self.links.len();
         self.links.push(Link {
             name: urdf.name.clone(),
             mass,
             com,
+            parent,
             body,
             offset,
         });
@@ -451,7 +473,7 @@ impl Builder<'_> {
             use urdf_rs::JointType as T;
             let kind = match joint.joint_type {
                 T::Fixed => {
-                    self.visit(child, body, placement)?;
+                    self.visit(child, Some(me), body, placement)?;
                     continue;
                 }
                 T::Revolute => JointKind::Revolute,
@@ -487,7 +509,7 @@ impl Builder<'_> {
                 placement,
                 subtree_end: index + 1,
             });
-            self.visit(child, index + 1, Isometry3::identity())?;
+            self.visit(child, Some(me), index + 1, Isometry3::identity())?;
             self.joints[index].subtree_end = self.joints.len();
         }
         Ok(())
