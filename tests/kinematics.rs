@@ -429,24 +429,15 @@ fn home_posture_has_the_srdf_figures() {
             j.name
         );
     }
-    // Symmetric legs: the four wheel centres are at the same height below the pelvis.
-    let data = fk(
-        &model,
-        &Configuration {
-            base_orientation: UnitQuaternion::identity(),
-            ..q
-        },
-    );
-    let heights: Vec<f64> = (1..=4)
-        .map(|k| {
-            link_pose(&data, model.link_id(&format!("wheel_{k}")).unwrap())
-                .translation
-                .z
-        })
-        .collect();
-    for h in &heights {
-        assert!((h - heights[0]).abs() < 1e-5, "{heights:?}");
-        assert!(*h < -0.6, "{heights:?}");
+    // The posture's base height stands the robot on its wheels: the four wheel centres
+    // one wheel radius (0.078 m) above the ground z = 0.
+    assert_eq!(q.base_position, Vector3::new(0.0, 0.0, 0.71885));
+    let data = fk(&model, &q);
+    for k in 1..=4 {
+        let z = link_pose(&data, model.link_id(&format!("wheel_{k}")).unwrap())
+            .translation
+            .z;
+        assert!((z - 0.078).abs() < 1e-5, "wheel_{k} centre at z = {z}");
     }
 }
 

@@ -11,7 +11,9 @@ use super::error::KinematicsError;
 use super::kinematics_derivatives::column_derivative;
 use super::model::{LinkId, Model};
 
-/// Mandel vector of a symmetric 3 x 3 matrix: `[m11, m22, m33, s m12, s m23, s m13]`.
+/// Mandel vector of a symmetric 3 x 3 matrix: `[m11, m22, m33, s m12, s m23, s m13]`
+/// (the order of [`crate::spd::mandel`], fixed-size here so that the control step does not
+/// allocate).
 fn mandel(m: &Matrix3<f64>) -> Vector6<f64> {
     let s = std::f64::consts::SQRT_2;
     Vector6::new(
@@ -175,6 +177,8 @@ mod tests {
         assert_eq!(v[5], std::f64::consts::SQRT_2 * -0.4);
         assert!((v.norm() - m.norm()).abs() < 1e-14);
         assert!((unmandel(&v) - m).norm() < 1e-14);
+        let general = crate::spd::mandel(&m).unwrap();
+        assert_eq!(general.as_slice(), v.as_slice());
     }
 
     #[test]
