@@ -776,6 +776,20 @@ mod tests {
     }
 
     #[test]
+    fn shipped_sweeps_expand() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps");
+        let switch = Sweep::load(&dir.join("switch_time.yaml")).unwrap();
+        assert_eq!(switch.runs.len(), 10);
+        assert_eq!(switch.runs[9].name, "009_switch_time-2.0_seed-2");
+        let hierarchies = Sweep::load(&dir.join("hierarchies.yaml")).unwrap();
+        assert_eq!(hierarchies.runs.len(), 9);
+        assert_eq!(
+            hierarchies.runs[2].name,
+            "002_manipulability-1.5_hierarchy-switching_switch_time-1.0"
+        );
+    }
+
+    #[test]
     fn bad_sweeps_are_rejected_before_anything_runs() {
         let dir = tempfile::tempdir().unwrap();
         let err = |body: &str| {

@@ -5,6 +5,11 @@
 use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Makes temporary names unique between threads of one process (parallel sweep runs may
+/// write the same file, for instance a cached model, at the same time).
+static NEXT_TEMPORARY: AtomicU64 = AtomicU64::new(0);
 
 /// Writes `contents` to `path` atomically: a temporary sibling file is written, flushed
 /// to disk and renamed over `path`. Parent folders are created when missing. On error the
@@ -23,7 +28,11 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
     })?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
+    tmp_name.push(format!(
+        ".tmp-{}-{}",
+        std::process::id(),
+        NEXT_TEMPORARY.fetch_add(1, Ordering::Relaxed)
+    ));
     let tmp = parent.join(tmp_name);
     let result = (|| {
         let mut file = fs::File::create(&tmp)?;
@@ -53,6 +62,26 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("out.csv")]);
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_file_never_mix_their_contents() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("model.yaml");
+        let contents: Vec<Vec<u8>> = (0..8u8).map(|k| vec![b'a' + k; 100_000]).collect();
+        std::thread::scope(|scope| {
+            for c in &contents {
+                let path = &path;
+                scope.spawn(move || {
+                    for _ in 0..5 {
+                        write_atomic(path, c).unwrap();
+                    }
+                });
+            }
+        });
+        let written = fs::read(&path).unwrap();
+        assert!(contents.contains(&written));
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
     #[test]
