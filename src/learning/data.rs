@@ -1,0 +1,120 @@
+//! Training data: demonstrations as sequences of time-stamped SPD matrices, and their
+//! construction from a demonstration file with a choice of actions (method.md section 5,
+//! last paragraph).
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, DimDiff, DimSub, OMatrix, U1, U3};
+
+use super::LearnError;
+use crate::human::{Action, Demonstrations};
+
+/// One data point `(t_n, M_n)`: a normalized time and an SPD matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedSample<D: DimSub<U1>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    /// Normalized time, in [0, 1] over the demonstration.
+    pub t: f64,
+    /// The SPD matrix (a manipulability ellipsoid).
+    pub m: OMatrix<f64, D, D>,
+}
+
+/// The training set: one sample sequence per demonstration (trial), in time order, and the
+/// actions they were taken from (empty when unknown or all).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainingData<D: DimSub<U1>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    /// One entry per demonstration.
+    pub demonstrations: Vec<Vec<TimedSample<D>>>,
+    /// The actions the samples belong to, in the task's order (recorded in the model).
+    pub actions: Vec<String>,
+    /// The file the samples were read from, if any (for error messages).
+    pub source: Option<String>,
+    /// `lines[d][i]`: the file line of sample i of demonstration d (empty when unknown).
+    pub lines: Vec<Vec<usize>>,
+}
+
+impl<D: DimSub<U1>> TrainingData<D>
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D> + Allocator<DimDiff<D, U1>>,
+{
+    /// Training data built in memory: no actions, no source file.
+    pub fn new(demonstrations: Vec<Vec<TimedSample<D>>>) -> Self {
+        TrainingData {
+            demonstrations,
+            actions: Vec::new(),
+            source: None,
+            lines: Vec::new(),
+        }
+    }
+
+    /// Total number of samples.
+    pub fn len(&self) -> usize {
+        self.demonstrations.iter().map(Vec::len).sum()
+    }
+
+    /// True when there is no sample.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Where sample `sample` of demonstration `demo` came from, for error messages:
+    /// `"<file>: line <n> (demonstration d, sample i)"` when known.
+    pub fn locate(&self, demo: usize, sample: usize) -> String {
+        let here = format!("demonstration {demo}, sample {sample}");
+        match (
+            &self.source,
+            self.lines.get(demo).and_then(|l| l.get(sample)),
+        ) {
+            (Some(path), Some(line)) => format!("{path}: line {line} ({here})"),
+            _ => here,
+        }
+    }
+}
+
+impl TrainingData<U3> {
+    /// The training set of a demonstration file: with `actions = Some(list)` only the
+    /// samples of those actions, kept in the task's order, with time renormalized to [0, 1]
+    /// over the subset ([`Demonstrations::select_actions`], method.md section 5); with
+    /// `None` every sample as it is. One demonstration per trial, in file order; the file
+    /// lines are kept for error messages.
+    pub fn from_demonstrations(
+        demos: &Demonstrations,
+        actions: Option<&[Action]>,
+    ) -> Result<Self, LearnError> {
+        let selected = match actions {
+            Some(list) => demos.select_actions(list)?,
+            None => demos.clone(),
+        };
+        let chosen: Vec<String> = selected
+            .actions()
+            .iter()
+            .map(|a| a.code().to_string())
+            .collect();
+        let trials = selected.trials();
+        let mut demonstrations = vec![Vec::new(); trials.len()];
+        let mut lines = vec![Vec::new(); trials.len()];
+        for (i, s) in selected.samples.iter().enumerate() {
+            let k = trials.iter().position(|&t| t == s.trial).unwrap_or(0);
+            demonstrations[k].push(TimedSample { t: s.t, m: s.m });
+            let line = selected
+                .origin
+                .as_ref()
+                .and_then(|o| o.lines.get(i).copied());
+            lines[k].push(line.unwrap_or(0));
+        }
+        let source = selected
+            .origin
+            .as_ref()
+            .map(|o| o.path.display().to_string());
+        Ok(TrainingData {
+            demonstrations,
+            actions: chosen,
+            source: source.clone(),
+            lines: if source.is_some() { lines } else { Vec::new() },
+        })
+    }
+}
