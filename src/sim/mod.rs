@@ -1,1 +1,26 @@
-//! The Rapier world: the robot multibody, ground, load and props; stepping; state readout.
+//! The Rapier world: the Centauro robot as one multibody with a free-floating root standing on
+//! its (locked) wheels, the ground, an optional carried load and static props; stepping under
+//! a joint-velocity command; state readout; failure detection.
+//!
+//! The controller sees only [`World::read_state`] ([`RobotState`]), [`World::send_command`]
+//! and [`World::step`]. Joint vectors follow the kinematics' coordinate order.
+//!
+//! Modules: [`config`] (the plain, serde-readable settings), `description` (the URDF as the
+//! simulator uses it: frozen joints, merged fixed links), `robot` (the multibody), `props`
+//! (ground, boxes, load), `actuation` (kinematic joints or motors), [`state`] (readout),
+//! `failure` (checks), [`error`] and [`world`].
+
+mod actuation;
+pub mod config;
+mod description;
+pub mod error;
+mod failure;
+mod props;
+mod robot;
+pub mod state;
+pub mod world;
+
+pub use config::{Actuation, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig};
+pub use error::{Failure, SimError};
+pub use state::RobotState;
+pub use world::World;

@@ -1,0 +1,245 @@
+//! The robot as one Rapier multibody with a free-floating root, built by rapier3d-urdf from
+//! the prepared description, and access to its joint coordinates in the kinematics' order.
+
+use std::collections::HashMap;
+
+use nalgebra::{DVector, Isometry3, Quaternion, Translation3, UnitQuaternion};
+use rapier3d::prelude::*;
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+
+use super::config::{Actuation, MotorGains};
+use super::description::{Description, JointKind};
+use super::error::SimError;
+
+/// Collision group of the robot's colliders.
+pub(crate) const ROBOT_GROUP: Group = Group::GROUP_1;
+/// Collision group of the load.
+pub(crate) const LOAD_GROUP: Group = Group::GROUP_2;
+/// Collision group of the ground and the props.
+pub(crate) const WORLD_GROUP: Group = Group::GROUP_3;
+
+/// Converts a nalgebra pose to Rapier's f32 pose.
+pub(crate) fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector;
+    let q = iso.rotation.quaternion();
+    Pose::from_parts(
+        Vector::new(t.x as Real, t.y as Real, t.z as Real),
+        Rotation::from_xyzw(q.i as Real, q.j as Real, q.k as Real, q.w as Real).normalize(),
+    )
+}
+
+/// Converts Rapier's f32 pose to a nalgebra f64 pose.
+pub(crate) fn to_iso(pose: &Pose) -> Isometry3<f64> {
+    let t = pose.translation;
+    let q = pose.rotation;
+    Isometry3::from_parts(
+        Translation3::new(t.x as f64, t.y as f64, t.z as f64),
+        UnitQuaternion::from_quaternion(Quaternion::new(
+            q.w as f64, q.x as f64, q.y as f64, q.z as f64,
+        )),
+    )
+}
+
+/// Where a joint of the kinematics' order lives in the multibody.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct JointSlot {
+    /// The multibody joint (its child body's handle).
+    pub handle: MultibodyJointHandle,
+    /// Index of the coordinate in the joint's 6-vector (`AngX` = 3 or `LinX` = 0).
+    pub coordinate: usize,
+    /// The Rapier axis.
+    pub axis: JointAxis,
+}
+
+/// The inserted robot.
+#[derive(Debug, Clone)]
+pub(crate) struct RobotMultibody {
+    /// The root body (the base link).
+    pub root: RigidBodyHandle,
+    /// Body of every link of the prepared description.
+    pub bodies: HashMap<String, RigidBodyHandle>,
+    /// Per joint in kinematics order: its multibody slot, `None` for frozen joints.
+    pub slots: Vec<Option<JointSlot>>,
+}
+
+impl RobotMultibody {
+    /// Inserts the prepared robot with its root at `base`, its joints at `q0` (kinematics
+    /// order), every body unable to sleep, self-contacts disabled. In kinematic mode the URDF
+    /// limits and motors are cleared (a kinematic joint carrying them panics in rapier 0.36);
+    /// in motor mode every joint gets a motor holding `q0` within its effort limit.
+    pub(crate) fn insert(
+        description: &Description,
+        base: &Isometry3<f64>,
+        q0: &[f64],
+        actuation: Actuation,
+        gains: MotorGains,
+        wheel_friction: f64,
+        physics: &mut PhysicsWorld,
+    ) -> Result<Self, SimError> {
+        let options = UrdfLoaderOptions {
+            create_colliders_from_collision_shapes: true,
+            create_colliders_from_visual_shapes: false,
+            apply_imported_mass_props: true,
+            enable_joint_collisions: false,
+            make_roots_fixed: false,
+            shift: to_pose(base),
+            collider_blueprint: ColliderBuilder::default()
+                .density(0.0)
+                .friction(wheel_friction as Real)
+                .collision_groups(InteractionGroups::new(
+                    ROBOT_GROUP,
+                    WORLD_GROUP,
+                    InteractionTestMode::And,
+                )),
+            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+            squeeze_empty_fixed_links: false,
+            ..UrdfLoaderOptions::default()
+        };
+        let mut urdf = UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
+        let index: HashMap<&str, usize> = description
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(k, j)| (j.name.as_str(), k))
+            .collect();
+        // Kinematics index of every joint of `urdf.joints`.
+        let mut kin_index = Vec::with_capacity(urdf.joints.len());
+        for joint in &mut urdf.joints {
+            let name = &description.robot.joints[joint.urdf_joint_index].name;
+            let k = index.get(name.as_str()).copied();
+            if let Some(k) = k {
+                let info = &description.joints[k];
+                let axis = match info.kind {
+                    JointKind::Revolute => JointAxis::AngX,
+                    JointKind::Prismatic => JointAxis::LinX,
+                };
+                let data = &mut joint.joint;
+                match actuation {
+                    Actuation::Kinematic => {
+                        data.limit_axes = JointAxesMask::empty();
+                        data.motor_axes = JointAxesMask::empty();
+                    }
+                    Actuation::Motors => {
+                        data.set_motor(
+                            axis,
+                            q0[k] as Real,
+                            0.0,
+                            gains.stiffness as Real,
+                            gains.damping as Real,
+                        );
+                        data.set_motor_max_force(axis, info.effort as Real);
+                    }
+                }
+            }
+            kin_index.push(k);
+        }
+        let link_names: Vec<String> = urdf
+            .links
+            .iter()
+            .map(|l| description.robot.links[l.urdf_link_index].name.clone())
+            .collect();
+        let flags = match actuation {
+            Actuation::Kinematic => {
+                UrdfMultibodyOptions::JOINTS_ARE_KINEMATIC
+                    | UrdfMultibodyOptions::DISABLE_SELF_CONTACTS
+            }
+            Actuation::Motors => UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        };
+        let handles = urdf.insert_using_multibody_joints(
+            &mut physics.bodies,
+            &mut physics.colliders,
+            &mut physics.multibody_joints,
+            flags,
+        );
+        let bodies: HashMap<String, RigidBodyHandle> = link_names
+            .into_iter()
+            .zip(handles.links.iter().map(|l| l.body))
+            .collect();
+        let root = *bodies.get(&description.root).ok_or_else(|| {
+            SimError::Robot(format!("root link `{}` has no body", description.root))
+        })?;
+        let mut slots = vec![None; description.joints.len()];
+        for (joint, k) in handles.joints.iter().zip(kin_index) {
+            let Some(k) = k else { continue };
+            let handle = joint.joint.ok_or_else(|| {
+                SimError::Robot(format!(
+                    "joint `{}` could not be inserted into the multibody",
+                    description.joints[k].name
+                ))
+            })?;
+            let (axis, coordinate) = match description.joints[k].kind {
+                JointKind::Revolute => (JointAxis::AngX, 3),
+                JointKind::Prismatic => (JointAxis::LinX, 0),
+            };
+            slots[k] = Some(JointSlot {
+                handle,
+                coordinate,
+                axis,
+            });
+        }
+        let robot = Self {
+            root,
+            bodies,
+            slots,
+        };
+        robot.set_configuration(q0, physics)?;
+        Ok(robot)
+    }
+
+    /// Puts the joints at `q` (kinematics order; frozen entries ignored) and the bodies where
+    /// the multibody's forward kinematics places them, the root at its body's pose.
+    fn set_configuration(&self, q: &[f64], physics: &mut PhysicsWorld) -> Result<(), SimError> {
+        let Some(first) = self.slots.iter().flatten().next() else {
+            return Ok(());
+        };
+        let missing = || SimError::Robot("a multibody joint is missing".to_string());
+        let ndofs = physics
+            .multibody_joints
+            .get(first.handle)
+            .ok_or_else(missing)?
+            .0
+            .ndofs();
+        let mut displacement = vec![0.0 as Real; ndofs];
+        for (k, slot) in self.slots.iter().enumerate() {
+            let Some(slot) = slot else { continue };
+            let (multibody, link_id) = physics
+                .multibody_joints
+                .get(slot.handle)
+                .ok_or_else(missing)?;
+            let link = multibody.link(link_id).ok_or_else(missing)?;
+            displacement[link.assembly_id()] = q[k] as Real;
+        }
+        let (multibody, _) = physics
+            .multibody_joints
+            .get_mut(first.handle)
+            .ok_or_else(missing)?;
+        multibody.apply_displacements(&displacement);
+        multibody.forward_kinematics(&physics.bodies, true);
+        multibody.update_rigid_bodies(&mut physics.bodies, true);
+        Ok(())
+    }
+
+    /// The multibody (read-only).
+    pub(crate) fn multibody<'a>(&self, physics: &'a PhysicsWorld) -> Option<&'a Multibody> {
+        let first = self.slots.iter().flatten().next()?;
+        physics.multibody_joints.get(first.handle).map(|(mb, _)| mb)
+    }
+
+    /// Joint positions and velocities of the unfrozen joints (frozen entries left as given).
+    pub(crate) fn read_joints(
+        &self,
+        physics: &PhysicsWorld,
+        q: &mut DVector<f64>,
+        qdot: &mut DVector<f64>,
+    ) {
+        for (k, slot) in self.slots.iter().enumerate() {
+            let Some(slot) = slot else { continue };
+            if let Some((multibody, link_id)) = physics.multibody_joints.get(slot.handle)
+                && let Some(link) = multibody.link(link_id)
+            {
+                q[k] = link.joint.coords()[slot.coordinate] as f64;
+                qdot[k] = multibody.joint_velocity(link)[0] as f64;
+            }
+        }
+    }
+}

@@ -1,0 +1,29 @@
+//! What the controller may know about the simulated robot.
+
+use nalgebra::{DVector, Isometry3, Vector3};
+
+/// The state the simulator reports after a step, in world coordinates (z up) and SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotState {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Pose of the base (root) link frame.
+    pub base_pose: Isometry3<f64>,
+    /// Linear velocity of the base link origin, world axes.
+    pub base_linear_velocity: Vector3<f64>,
+    /// Angular velocity of the base, world axes.
+    pub base_angular_velocity: Vector3<f64>,
+    /// Joint positions in the kinematics' coordinate order (frozen joints at their value).
+    pub q: DVector<f64>,
+    /// Joint velocities in the same order (zero for frozen joints).
+    pub qdot: DVector<f64>,
+    /// Poses of the left and the right hand link frames (`None` for a robot without hands).
+    pub hands: Option<[Isometry3<f64>; 2]>,
+    /// Pose of the load's centre, axes along its edges (`None` without a load).
+    pub load_pose: Option<Isometry3<f64>>,
+    /// Contact force of the ground on each foot (config order), world axes, N: the normal
+    /// impulses of the last physics step divided by its length.
+    pub foot_forces: Vec<Vector3<f64>>,
+    /// Whether each foot had an active contact with the ground in the last physics step.
+    pub feet_in_contact: Vec<bool>,
+}

@@ -1,0 +1,592 @@
+//! The simulated world: building it from a URDF, an initial posture and a [`SimConfig`];
+//! the controller interface `read_state` / `send_command` / `step`.
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+use rapier3d_urdf::urdf_rs;
+
+use crate::kinematics::{BaseKind, Model, Postures};
+
+use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
+use super::config::{Actuation, SimConfig};
+use super::description::{Description, actuated_joint_names};
+use super::error::{Failure, SimError};
+use super::failure::{Snapshot, check};
+use super::props::{insert_box, insert_ground, insert_load};
+use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, to_iso, to_pose};
+use super::state::RobotState;
+
+/// A foot: the body carrying the wheel and the wheel's ball collider.
+#[derive(Debug, Clone, Copy)]
+struct Foot {
+    collider: ColliderHandle,
+}
+
+/// A link frame attached to a body.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    body: RigidBodyHandle,
+    offset: Isometry3<f64>,
+}
+
+/// The Rapier world holding the robot, the ground, the optional load and the props.
+///
+/// The controller talks to it only through [`World::read_state`], [`World::send_command`]
+/// and [`World::step`]; joint vectors follow the kinematics' coordinate order (actuated URDF
+/// joints in depth-first order from the root, children in file order), see
+/// [`World::joint_names`].
+pub struct World {
+    config: SimConfig,
+    physics: PhysicsWorld,
+    description: Description,
+    robot: RobotMultibody,
+    feet: Vec<Foot>,
+    ground: ColliderHandle,
+    hands: Option<[Frame; 2]>,
+    load: Option<RigidBodyHandle>,
+    wheel_radius: f64,
+    q0: DVector<f64>,
+    command: DVector<f64>,
+    motor_reference: DVector<f64>,
+    initial_height: f64,
+    physics_steps: u64,
+    failure: Option<Failure>,
+}
+
+fn read_urdf(path: &Path) -> Result<urdf_rs::Robot, SimError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    urdf_rs::read_from_string(&text).map_err(|e| SimError::Urdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// Radius of the wheel collision of `link`: its URDF cylinder or sphere.
+fn wheel_radius_from_urdf(link: &urdf_rs::Link) -> Option<f64> {
+    link.collision.iter().find_map(|c| match c.geometry {
+        urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
+            Some(radius)
+        }
+        _ => None,
+    })
+}
+
+impl World {
+    /// Builds the world from the URDF file at `path` with the joints at `q0` (kinematics
+    /// order; see [`World::from_robot`]).
+    pub fn from_urdf_file(path: &Path, q0: &[f64], config: SimConfig) -> Result<Self, SimError> {
+        Self::from_robot(&read_urdf(path)?, q0, config)
+    }
+
+    /// Builds the world: the robot as one multibody with a free-floating root (bodies that
+    /// never sleep, self-contacts off), every foot a ball of the wheel radius at the wheel
+    /// link origin, the base level at x = y = 0 with its height chosen so that the lowest
+    /// wheel just touches the ground (`z_base = r - min_i z_wheel_i` for the base at the
+    /// origin), all at rest; then the ground, the props and the load (centred between the
+    /// hands, axes along the base's, attached to both hands by fixed joints).
+    pub fn from_robot(
+        urdf: &urdf_rs::Robot,
+        q0: &[f64],
+        config: SimConfig,
+    ) -> Result<Self, SimError> {
+        config.validate()?;
+        let links: HashSet<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
+        for (i, foot) in config.links.feet.iter().enumerate() {
+            if !links.contains(foot.as_str()) {
+                return Err(SimError::UnknownLink {
+                    key: format!("links.feet[{i}]"),
+                    link: foot.clone(),
+                });
+            }
+        }
+        if config.links.feet.is_empty() {
+            return Err(SimError::InvalidConfig {
+                key: "links.feet".to_string(),
+                message: "the robot needs at least one foot".to_string(),
+            });
+        }
+        match (&config.links.hands, &config.load) {
+            (None, Some(_)) => {
+                return Err(SimError::LoadWithoutHands(
+                    "the configuration names no hand links (`links.hands`)".to_string(),
+                ));
+            }
+            (Some(hands), load) => {
+                for (i, hand) in hands.iter().enumerate() {
+                    if !links.contains(hand.as_str()) {
+                        return Err(if load.is_some() {
+                            SimError::LoadWithoutHands(format!(
+                                "the URDF has no link `{hand}` (`links.hands[{i}]`)"
+                            ))
+                        } else {
+                            SimError::UnknownLink {
+                                key: format!("links.hands[{i}]"),
+                                link: hand.clone(),
+                            }
+                        });
+                    }
+                }
+            }
+            (None, None) => {}
+        }
+        let foot_link = |name: &str| urdf.links.iter().find(|l| l.name == name);
+        let wheel_radius = match config.links.wheel_radius {
+            Some(r) => r,
+            None => config
+                .links
+                .feet
+                .first()
+                .and_then(|f| foot_link(f))
+                .and_then(wheel_radius_from_urdf)
+                .ok_or_else(|| SimError::InvalidConfig {
+                    key: "links.wheel_radius".to_string(),
+                    message: format!(
+                        "wheel link `{}` has no cylinder or sphere collision to take the radius from; give it",
+                        config.links.feet[0]
+                    ),
+                })?,
+        };
+        // The wheels touch the ground through the simulator's ball colliders only.
+        let mut robot = urdf.clone();
+        for link in &mut robot.links {
+            if config.links.feet.contains(&link.name) {
+                link.collision.clear();
+            }
+        }
+        let actuated: HashSet<&str> = urdf
+            .joints
+            .iter()
+            .filter(|j| {
+                matches!(
+                    j.joint_type,
+                    urdf_rs::JointType::Revolute
+                        | urdf_rs::JointType::Continuous
+                        | urdf_rs::JointType::Prismatic
+                )
+            })
+            .map(|j| j.name.as_str())
+            .collect();
+        let mut frozen = HashSet::new();
+        for (i, name) in config.frozen_joints.iter().enumerate() {
+            if !actuated.contains(name.as_str()) {
+                return Err(SimError::UnknownJoint {
+                    key: format!("frozen_joints[{i}]"),
+                    joint: name.clone(),
+                });
+            }
+            frozen.insert(name.clone());
+        }
+        for joint in &urdf.joints {
+            if config.links.feet.contains(&joint.child.link) && actuated.contains(joint.name.as_str())
+            {
+                frozen.insert(joint.name.clone());
+            }
+        }
+        let description = Description::new(&robot, &frozen, q0, config.merge_fixed_links)?;
+        for (k, joint) in description.joints.iter().enumerate() {
+            if !q0[k].is_finite() {
+                return Err(SimError::NonFiniteInput {
+                    what: "initial joint positions".to_string(),
+                    index: k,
+                    joint: joint.name.clone(),
+                    value: q0[k],
+                });
+            }
+            if q0[k] < joint.lower || q0[k] > joint.upper {
+                return Err(SimError::InitialOutOfRange {
+                    joint: joint.name.clone(),
+                    q: q0[k],
+                    lower: joint.lower,
+                    upper: joint.upper,
+                });
+            }
+        }
+        // Base height: lowest wheel centre one radius above the ground.
+        let poses = description.body_poses(q0);
+        let frame_pose = |link: &str| -> Result<Isometry3<f64>, SimError> {
+            let (body, offset) = description
+                .link_frames
+                .get(link)
+                .ok_or_else(|| SimError::Robot(format!("link `{link}` has no frame")))?;
+            let body_pose = poses
+                .get(body)
+                .ok_or_else(|| SimError::Robot(format!("link `{body}` is not reachable")))?;
+            Ok(body_pose * offset)
+        };
+        let mut lowest = f64::INFINITY;
+        for foot in &config.links.feet {
+            lowest = lowest.min(frame_pose(foot)?.translation.vector.z);
+        }
+        let initial_height = wheel_radius - lowest;
+        let base = Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, initial_height),
+            UnitQuaternion::identity(),
+        );
+
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(
+            config.gravity[0] as Real,
+            config.gravity[1] as Real,
+            config.gravity[2] as Real,
+        );
+        physics.integration_parameters.dt = config.physics_step as Real;
+        physics.integration_parameters.num_solver_iterations = config.solver_iterations;
+        let robot = RobotMultibody::insert(
+            &description,
+            &base,
+            q0,
+            config.actuation,
+            config.motor_gains,
+            config.ground_friction,
+            &mut physics,
+        )?;
+        let frame = |link: &str| -> Result<Frame, SimError> {
+            let (body, offset) = description
+                .link_frames
+                .get(link)
+                .ok_or_else(|| SimError::Robot(format!("link `{link}` has no frame")))?;
+            let body = *robot
+                .bodies
+                .get(body)
+                .ok_or_else(|| SimError::Robot(format!("link `{body}` has no body")))?;
+            Ok(Frame {
+                body,
+                offset: *offset,
+            })
+        };
+        let mut feet = Vec::with_capacity(config.links.feet.len());
+        for foot in &config.links.feet {
+            let f = frame(foot)?;
+            let collider = physics.insert_collider(
+                ColliderBuilder::ball(wheel_radius as Real)
+                    .position(to_pose(&f.offset))
+                    .density(0.0)
+                    .friction(config.ground_friction as Real)
+                    .collision_groups(InteractionGroups::new(
+                        ROBOT_GROUP,
+                        WORLD_GROUP,
+                        InteractionTestMode::And,
+                    )),
+                Some(f.body),
+            );
+            feet.push(Foot { collider });
+        }
+        let ground = insert_ground(&mut physics, config.ground_friction);
+        for prop in &config.props {
+            insert_box(&mut physics, prop);
+        }
+        let hands = match &config.links.hands {
+            Some([left, right]) => Some([frame(left)?, frame(right)?]),
+            None => None,
+        };
+        let load = match (&config.load, &hands) {
+            (Some(load), Some(hands)) => {
+                let pose_of = |f: &Frame| to_iso(physics.bodies[f.body].position()) * f.offset;
+                let centre = (pose_of(&hands[0]).translation.vector
+                    + pose_of(&hands[1]).translation.vector)
+                    / 2.0;
+                let pose = Isometry3::from_parts(Translation3::from(centre), base.rotation);
+                Some(insert_load(
+                    &mut physics,
+                    load,
+                    &pose,
+                    [hands[0].body, hands[1].body],
+                ))
+            }
+            _ => None,
+        };
+        let n = description.joints.len();
+        let q0 = DVector::from_column_slice(q0);
+        Ok(Self {
+            physics,
+            description,
+            robot,
+            feet,
+            ground,
+            hands,
+            load,
+            wheel_radius,
+            command: DVector::zeros(n),
+            motor_reference: q0.clone(),
+            q0,
+            initial_height,
+            physics_steps: 0,
+            failure: None,
+            config,
+        })
+    }
+
+    /// Builds the world from the URDF file `urdf` with the robot in the posture `posture` of
+    /// the postures file `postures` (read by the kinematics, whose joint order this world
+    /// checks it shares). The posture's base pose is not used: the base starts level at the
+    /// height that puts the wheels on the ground.
+    pub fn from_posture(
+        urdf: &Path,
+        postures: &Path,
+        posture: &str,
+        config: SimConfig,
+    ) -> Result<Self, SimError> {
+        let kin = |e: crate::kinematics::KinematicsError| SimError::Posture(e.to_string());
+        let model = Model::from_urdf_file(urdf, BaseKind::Floating).map_err(kin)?;
+        let q0 = Postures::read(postures)
+            .and_then(|p| p.configuration(&model, posture))
+            .map_err(kin)?;
+        let world = Self::from_urdf_file(urdf, q0.joints.as_slice(), config)?;
+        if world.joint_names() != model.joint_names() {
+            return Err(SimError::Robot(format!(
+                "the simulator's joint order differs from the kinematics' for {}",
+                urdf.display()
+            )));
+        }
+        Ok(world)
+    }
+
+    /// Names of the actuated joints of the URDF at `path` in the kinematics' coordinate
+    /// order (the order of `q0` for [`World::from_urdf_file`]).
+    pub fn joint_names_of(path: &Path) -> Result<Vec<String>, SimError> {
+        actuated_joint_names(&read_urdf(path)?)
+    }
+
+    /// The configuration the world was built with.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Names of the actuated joints in the kinematics' coordinate order: the order of every
+    /// joint vector of this interface.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.description
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect()
+    }
+
+    /// Per joint (kinematics order), whether it is frozen: held at its initial value, its
+    /// command ignored. Wheel joints are always frozen.
+    pub fn frozen_joints(&self) -> Vec<bool> {
+        self.description.joints.iter().map(|j| j.frozen).collect()
+    }
+
+    /// Per joint (kinematics order), its URDF position range `(lower, upper)` (infinite for
+    /// continuous joints).
+    pub fn joint_limits(&self) -> Vec<(f64, f64)> {
+        self.description
+            .joints
+            .iter()
+            .map(|j| (j.lower, j.upper))
+            .collect()
+    }
+
+    /// The initial joint positions.
+    pub fn initial_q(&self) -> &DVector<f64> {
+        &self.q0
+    }
+
+    /// The initial base height (wheels just touching the ground), m.
+    pub fn initial_base_height(&self) -> f64 {
+        self.initial_height
+    }
+
+    /// The wheel radius used for the foot contacts, m.
+    pub fn wheel_radius(&self) -> f64 {
+        self.wheel_radius
+    }
+
+    /// Number of physics steps simulated so far.
+    pub fn physics_steps(&self) -> u64 {
+        self.physics_steps
+    }
+
+    /// Simulated time, s (`physics_steps * physics_step`).
+    pub fn time(&self) -> f64 {
+        self.physics_steps as f64 * self.config.physics_step
+    }
+
+    /// The failure that stopped the run, if any.
+    pub fn failure(&self) -> Option<&Failure> {
+        self.failure.as_ref()
+    }
+
+    /// Number of rigid bodies of the robot multibody (after merging fixed links).
+    pub fn robot_body_count(&self) -> usize {
+        self.robot.bodies.len()
+    }
+
+    /// Number of degrees of freedom of the robot multibody (6 for the free root plus the
+    /// unfrozen joints).
+    pub fn robot_dof_count(&self) -> usize {
+        self.robot.multibody(&self.physics).map_or(6, |m| m.ndofs())
+    }
+
+    /// World pose of the frame of any link of the original URDF (merged links included), or
+    /// `None` for an unknown link.
+    pub fn link_pose(&self, link: &str) -> Option<Isometry3<f64>> {
+        let (body, offset) = self.description.link_frames.get(link)?;
+        let handle = self.robot.bodies.get(body)?;
+        Some(to_iso(self.physics.bodies.get(*handle)?.position()) * offset)
+    }
+
+    fn frame_pose(&self, frame: &Frame) -> Isometry3<f64> {
+        to_iso(self.physics.bodies[frame.body].position()) * frame.offset
+    }
+
+    fn joint_state(&self) -> (DVector<f64>, DVector<f64>) {
+        let mut q = self.q0.clone();
+        let mut qdot = DVector::zeros(q.len());
+        self.robot.read_joints(&self.physics, &mut q, &mut qdot);
+        (q, qdot)
+    }
+
+    /// The current state: base pose and twist (the linear velocity is that of the base link
+    /// origin), joint positions and velocities, hand and load poses, foot contact forces.
+    pub fn read_state(&self) -> RobotState {
+        let root = &self.physics.bodies[self.robot.root];
+        let base_pose = to_iso(root.position());
+        let origin = root.position().translation;
+        let v = root.velocity_at_point(origin);
+        let w = root.angvel();
+        let (q, qdot) = self.joint_state();
+        let h = self.config.physics_step;
+        let mut foot_forces = Vec::with_capacity(self.feet.len());
+        let mut feet_in_contact = Vec::with_capacity(self.feet.len());
+        for foot in &self.feet {
+            let pair = self
+                .physics
+                .narrow_phase
+                .contact_pair(foot.collider, self.ground);
+            let (force, contact) = match pair {
+                Some(pair) => {
+                    // `total_impulse` is the normal impulse along the manifold normal, which
+                    // points out of the pair's first collider: the ground pushes the foot
+                    // the other way.
+                    let impulse = pair.total_impulse();
+                    let sign = if pair.collider1 == foot.collider { -1.0 } else { 1.0 };
+                    let f = Vector3::new(impulse.x as f64, impulse.y as f64, impulse.z as f64)
+                        * (sign / h);
+                    (f, pair.has_any_active_contact())
+                }
+                None => (Vector3::zeros(), false),
+            };
+            foot_forces.push(force);
+            feet_in_contact.push(contact);
+        }
+        RobotState {
+            time: self.time(),
+            base_pose,
+            base_linear_velocity: Vector3::new(v.x as f64, v.y as f64, v.z as f64),
+            base_angular_velocity: Vector3::new(w.x as f64, w.y as f64, w.z as f64),
+            q,
+            qdot,
+            hands: self
+                .hands
+                .as_ref()
+                .map(|[l, r]| [self.frame_pose(l), self.frame_pose(r)]),
+            load_pose: self
+                .load
+                .map(|h| to_iso(self.physics.bodies[h].position())),
+            foot_forces,
+            feet_in_contact,
+        }
+    }
+
+    /// Sets the joint-velocity command (kinematics order, one entry per actuated joint),
+    /// held until the next call. Entries of frozen joints are ignored. The command is
+    /// realized by the next [`World::step`]s: exactly in kinematic mode (clamped so that no
+    /// joint leaves its range within a control period), through the joint motors otherwise.
+    pub fn send_command(&mut self, qdot: &[f64]) -> Result<(), SimError> {
+        let n = self.description.joints.len();
+        if qdot.len() != n {
+            return Err(SimError::Length {
+                what: "joint velocity command".to_string(),
+                got: qdot.len(),
+                expected: n,
+            });
+        }
+        for (k, (value, joint)) in qdot.iter().zip(&self.description.joints).enumerate() {
+            if !value.is_finite() {
+                return Err(SimError::NonFiniteInput {
+                    what: "joint velocity command".to_string(),
+                    index: k,
+                    joint: joint.name.clone(),
+                    value: *value,
+                });
+            }
+            self.command[k] = if joint.frozen { 0.0 } else { *value };
+        }
+        Ok(())
+    }
+
+    /// Advances one control period (`control_period / physics_step` physics steps) under the
+    /// current command. After every physics step the state is checked; the first failure
+    /// (non-finite state, fall, joint beyond its limit) stops the run and is returned, naming
+    /// the physics step, and every later call returns it again. The world keeps the state
+    /// reached at that step.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        if let Some(failure) = &self.failure {
+            return Err(failure.clone().into());
+        }
+        let period = self.config.control_period;
+        let h = self.config.physics_step;
+        let kinematic = self.config.actuation == Actuation::Kinematic;
+        let velocities = if kinematic {
+            let (q, _) = self.joint_state();
+            DVector::from_iterator(
+                q.len(),
+                self.description
+                    .joints
+                    .iter()
+                    .enumerate()
+                    .map(|(k, j)| limited_velocity(j, q[k], self.command[k], period)),
+            )
+        } else {
+            self.command.clone()
+        };
+        for _ in 0..self.config.substeps() {
+            if kinematic {
+                set_kinematic_velocities(&self.robot, &mut self.physics, &velocities);
+            } else {
+                advance_motor_targets(
+                    &self.robot,
+                    &mut self.physics,
+                    &self.description.joints,
+                    &mut self.motor_reference,
+                    &velocities,
+                    h,
+                    self.config.motor_gains,
+                );
+            }
+            self.physics.step();
+            self.physics_steps += 1;
+            let root = &self.physics.bodies[self.robot.root];
+            let base = to_iso(root.position());
+            let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
+            let (q, qdot) = self.joint_state();
+            let snapshot = Snapshot {
+                step: self.physics_steps,
+                time: self.time(),
+                base: &base,
+                twist_finite,
+                q: &q,
+                qdot: &qdot,
+            };
+            if let Some(failure) = check(
+                &snapshot,
+                &self.description.joints,
+                self.initial_height,
+                &self.config.fall,
+                self.config.joint_limit_tolerance,
+            ) {
+                self.failure = Some(failure.clone());
+                return Err(failure.into());
+            }
+        }
+        Ok(())
+    }
+}
