@@ -51,7 +51,11 @@ pub(crate) fn advance_motor_targets(
         let joint = &joints[k];
         let unclamped = reference[k] + h * qdot[k];
         reference[k] = unclamped.clamp(joint.lower, joint.upper);
-        let velocity = if reference[k] == unclamped { qdot[k] } else { 0.0 };
+        let velocity = if reference[k] == unclamped {
+            qdot[k]
+        } else {
+            0.0
+        };
         if let Some((multibody, link_id)) = physics.multibody_joints.get_mut(slot.handle)
             && let Some(link) = multibody.link_mut(link_id)
         {

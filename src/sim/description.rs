@@ -68,15 +68,14 @@ fn iso_to_origin(iso: &Isometry3<f64>) -> urdf_rs::Pose {
 pub(crate) fn joint_motion(joint: &urdf_rs::Joint, q: f64) -> Isometry3<f64> {
     let axis = Vector3::new(joint.axis.xyz[0], joint.axis.xyz[1], joint.axis.xyz[2]);
     match joint.joint_type {
-        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-            Isometry3::from_parts(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), q),
-            )
-        }
-        urdf_rs::JointType::Prismatic => {
-            Isometry3::from_parts(Translation3::from(axis.normalize() * q), UnitQuaternion::identity())
-        }
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), q),
+        ),
+        urdf_rs::JointType::Prismatic => Isometry3::from_parts(
+            Translation3::from(axis.normalize() * q),
+            UnitQuaternion::identity(),
+        ),
         _ => Isometry3::identity(),
     }
 }
@@ -128,9 +127,16 @@ fn tree(robot: &urdf_rs::Robot) -> Result<(String, HashMap<&str, Vec<usize>>), S
 }
 
 /// Indices of the URDF joints in depth-first order from the root, children in file order.
-fn depth_first(root: &str, children: &HashMap<&str, Vec<usize>>, robot: &urdf_rs::Robot) -> Vec<usize> {
+fn depth_first(
+    root: &str,
+    children: &HashMap<&str, Vec<usize>>,
+    robot: &urdf_rs::Robot,
+) -> Vec<usize> {
     let mut order = Vec::new();
-    let mut stack: Vec<usize> = children.get(root).map(|c| c.iter().rev().copied().collect()).unwrap_or_default();
+    let mut stack: Vec<usize> = children
+        .get(root)
+        .map(|c| c.iter().rev().copied().collect())
+        .unwrap_or_default();
     while let Some(j) = stack.pop() {
         order.push(j);
         if let Some(c) = children.get(robot.joints[j].child.link.as_str()) {
@@ -151,7 +157,9 @@ struct Inertia {
 impl Inertia {
     fn of(link: &urdf_rs::Link) -> Self {
         let i = &link.inertial.inertia;
-        let local = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let local = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
         let frame = origin_to_iso(&link.inertial.origin);
         let r = frame.rotation.to_rotation_matrix();
         Self {
@@ -242,7 +250,10 @@ impl Description {
                 "some joints are not reachable from the root link".to_string(),
             ));
         }
-        let actuated: Vec<usize> = order.into_iter().filter(|&j| is_actuated(&robot.joints[j])).collect();
+        let actuated: Vec<usize> = order
+            .into_iter()
+            .filter(|&j| is_actuated(&robot.joints[j]))
+            .collect();
         if q0.len() != actuated.len() {
             return Err(SimError::Length {
                 what: "initial joint positions".to_string(),
@@ -268,8 +279,16 @@ impl Description {
                 } else {
                     JointKind::Revolute
                 },
-                lower: if continuous { f64::NEG_INFINITY } else { urdf.limit.lower },
-                upper: if continuous { f64::INFINITY } else { urdf.limit.upper },
+                lower: if continuous {
+                    f64::NEG_INFINITY
+                } else {
+                    urdf.limit.lower
+                },
+                upper: if continuous {
+                    f64::INFINITY
+                } else {
+                    urdf.limit.upper
+                },
                 effort,
                 frozen: is_frozen,
             });
@@ -306,7 +325,9 @@ impl Description {
                     .links
                     .iter_mut()
                     .find(|l| l.name == joint.parent.link)
-                    .ok_or_else(|| SimError::Robot(format!("missing link {}", joint.parent.link)))?;
+                    .ok_or_else(|| {
+                        SimError::Robot(format!("missing link {}", joint.parent.link))
+                    })?;
                 Inertia::of(parent)
                     .combined(&Inertia::of(&child).transformed(&offset))
                     .write(parent);

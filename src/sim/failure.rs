@@ -3,7 +3,6 @@
 
 use nalgebra::{DVector, Isometry3, Vector3};
 
-
 use super::config::FallLimits;
 use super::description::ActuatedJoint;
 use super::error::Failure;

@@ -27,9 +27,13 @@ pub(crate) fn insert_ground(physics: &mut PhysicsWorld, friction: f64) -> Collid
         -GROUND_HALF_THICKNESS,
     )));
     physics.insert_collider(
-        ColliderBuilder::cuboid(GROUND_HALF_EXTENT, GROUND_HALF_EXTENT, GROUND_HALF_THICKNESS)
-            .friction(friction as Real)
-            .collision_groups(world_groups()),
+        ColliderBuilder::cuboid(
+            GROUND_HALF_EXTENT,
+            GROUND_HALF_EXTENT,
+            GROUND_HALF_THICKNESS,
+        )
+        .friction(friction as Real)
+        .collision_groups(world_groups()),
         Some(body),
     )
 }
@@ -64,11 +68,7 @@ pub(crate) fn insert_load(
     hands: [RigidBodyHandle; 2],
 ) -> RigidBodyHandle {
     let load_pose = to_pose(pose);
-    let body = physics.insert_body(
-        RigidBodyBuilder::dynamic()
-            .pose(load_pose)
-            .can_sleep(false),
-    );
+    let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(load_pose).can_sleep(false));
     physics.insert_collider(
         ColliderBuilder::cuboid(
             (load.size[0] / 2.0) as Real,

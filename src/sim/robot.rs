@@ -95,7 +95,8 @@ impl RobotMultibody {
             squeeze_empty_fixed_links: false,
             ..UrdfLoaderOptions::default()
         };
-        let mut urdf = UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
+        let mut urdf =
+            UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
         let index: HashMap<&str, usize> = description
             .joints
             .iter()
@@ -199,7 +200,7 @@ impl RobotMultibody {
             .ok_or_else(missing)?
             .0
             .ndofs();
-        let mut displacement = vec![0.0 as Real; ndofs];
+        let mut displacement: Vec<Real> = vec![0.0; ndofs];
         for (k, slot) in self.slots.iter().enumerate() {
             let Some(slot) = slot else { continue };
             let (multibody, link_id) = physics

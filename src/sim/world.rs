@@ -183,7 +183,8 @@ impl World {
             frozen.insert(name.clone());
         }
         for joint in &urdf.joints {
-            if config.links.feet.contains(&joint.child.link) && actuated.contains(joint.name.as_str())
+            if config.links.feet.contains(&joint.child.link)
+                && actuated.contains(joint.name.as_str())
             {
                 frozen.insert(joint.name.clone());
             }
@@ -467,7 +468,11 @@ impl World {
                     // points out of the pair's first collider: the ground pushes the foot
                     // the other way.
                     let impulse = pair.total_impulse();
-                    let sign = if pair.collider1 == foot.collider { -1.0 } else { 1.0 };
+                    let sign = if pair.collider1 == foot.collider {
+                        -1.0
+                    } else {
+                        1.0
+                    };
                     let f = Vector3::new(impulse.x as f64, impulse.y as f64, impulse.z as f64)
                         * (sign / h);
                     (f, pair.has_any_active_contact())
@@ -488,9 +493,7 @@ impl World {
                 .hands
                 .as_ref()
                 .map(|[l, r]| [self.frame_pose(l), self.frame_pose(r)]),
-            load_pose: self
-                .load
-                .map(|h| to_iso(self.physics.bodies[h].position())),
+            load_pose: self.load.map(|h| to_iso(self.physics.bodies[h].position())),
             foot_forces,
             feet_in_contact,
         }
