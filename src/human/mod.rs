@@ -1,9 +1,11 @@
 //! Human arm model, motion-data readers, the synthetic participant and per-action statistics (method.md section 4).
 
+pub mod analysis;
 pub mod arm;
 pub mod arm_triangle;
 pub mod body;
 pub mod demonstrations;
+pub mod figure;
 pub mod jacobian;
 pub mod manipulability;
 pub mod motion;

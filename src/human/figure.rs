@@ -1,0 +1,159 @@
+//! The layout of the paper's figures 4 and 5: three rows of 2-D projections (xy, xz, yz)
+//! of the mean ellipsoids along the task, with the vertical-axis standard deviation as
+//! error bars and the action boundaries labelled with their codes, then a row for det
+//! and one for cond (mean and a one-standard-deviation band).
+//!
+//! Text uses the bundled DejaVu Sans font ([`crate::trace::plotting`]), so no system font
+//! is needed.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::analysis::Analysis;
+use crate::trace::plotting::{Figure, PlotError};
+
+/// The analysis figure of one demonstration set.
+pub struct AnalysisFigure<'a> {
+    /// The statistics drawn.
+    pub analysis: &'a Analysis,
+    /// Draw one ellipse every `stride` subsamples (1: every one).
+    pub stride: usize,
+}
+
+const WIDTH: u32 = 1400;
+const ROW: u32 = 190;
+
+/// Semi-axes and angle of the 2-D projection (rows/columns `i`, `j`) of an ellipsoid:
+/// the points `c + V diag(sqrt(l)) [cos t, sin t]` of the 2 x 2 block's eigen pairs.
+fn projection(m: &nalgebra::Matrix3<f64>, i: usize, j: usize) -> Vec<(f64, f64)> {
+    let block = nalgebra::Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+    let e = block.symmetric_eigen();
+    let (a, b) = (e.eigenvalues[0].max(0.0).sqrt(), e.eigenvalues[1].max(0.0).sqrt());
+    let (v0, v1) = (e.eigenvectors.column(0), e.eigenvectors.column(1));
+    (0..=48)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 48.0;
+            let (c, s) = (a * t.cos(), b * t.sin());
+            (c * v0[0] + s * v1[0], c * v0[1] + s * v1[1])
+        })
+        .collect()
+}
+
+impl Figure for AnalysisFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (WIDTH, 5 * ROW + 40)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let a = self.analysis;
+        let n = a.stats.len();
+        if n == 0 {
+            return Err(PlotError::Data("no statistics to draw".into()));
+        }
+        let title = format!(
+            "{} - {} manipulability ({} arm, {} frame), {} trials",
+            a.task, a.kind, a.arms, a.frame, a.trials
+        );
+        let (top, body) = root.split_vertically(40);
+        top.draw(&Text::new(title, (10, 10), ("sans-serif", 20).into_font()))
+            .map_err(PlotError::draw)?;
+        let rows = body.split_evenly((5, 1));
+        // Action boundaries: first subsample of each action.
+        let mut bounds = Vec::new();
+        for (k, s) in a.stats.iter().enumerate() {
+            if k == 0 || a.stats[k - 1].action != s.action {
+                bounds.push((k, s.action));
+            }
+        }
+        let x_max = n as f64;
+        // Ellipse scale: the largest semi-axis of all projections spans 2.5 subsamples.
+        let largest = a
+            .stats
+            .iter()
+            .map(|s| s.mean.symmetric_eigenvalues().max().sqrt())
+            .fold(0.0, f64::max);
+        let scale = if largest > 0.0 { 2.5 / largest } else { 1.0 };
+        let max_std = a.stats.iter().map(|s| s.std_vertical).fold(0.0, f64::max);
+        let std_scale = if max_std > 0.0 { 3.0 / max_std } else { 0.0 };
+        let plot_w = (WIDTH - 90) as f64;
+        let half_h = 0.5 * (ROW - 40) as f64 * x_max / plot_w;
+        let projections = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
+        for (r, (name, i, j)) in projections.iter().enumerate() {
+            let mut chart = ChartBuilder::on(&rows[r])
+                .margin(5)
+                .x_label_area_size(20)
+                .y_label_area_size(60)
+                .caption(format!("mean ellipsoids, {name} projection (bars: std along z)"), ("sans-serif", 14))
+                .build_cartesian_2d(-1.0..x_max, -half_h..half_h)
+                .map_err(PlotError::draw)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .y_labels(0)
+                .x_desc("subsample along the task")
+                .draw()
+                .map_err(PlotError::draw)?;
+            for &(k, action) in &bounds {
+                let x = k as f64 - 0.5;
+                chart
+                    .draw_series(LineSeries::new([(x, -half_h), (x, half_h)], BLACK.mix(0.4)))
+                    .map_err(PlotError::draw)?;
+                if r == 0 {
+                    chart
+                        .draw_series([Text::new(action.code().to_string(), (x + 0.3, half_h * 0.95), ("sans-serif", 14).into_font())])
+                        .map_err(PlotError::draw)?;
+                }
+            }
+            for (k, s) in a.stats.iter().enumerate().step_by(self.stride.max(1)) {
+                let pts: Vec<(f64, f64)> = projection(&s.mean, *i, *j)
+                    .into_iter()
+                    .map(|(x, y)| (k as f64 + scale * x, scale * y))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(pts, BLUE.mix(0.6)))
+                    .map_err(PlotError::draw)?;
+                let e = std_scale * s.std_vertical * half_h / 3.5;
+                chart
+                    .draw_series(LineSeries::new([(k as f64, -e), (k as f64, e)], RED.mix(0.7)))
+                    .map_err(PlotError::draw)?;
+            }
+        }
+        let series: [(&str, Vec<(f64, f64)>); 2] = [
+            ("det", a.stats.iter().map(|s| (s.det_mean, s.det_std)).collect()),
+            ("cond", a.stats.iter().map(|s| (s.cond_mean, s.cond_std)).collect()),
+        ];
+        for (r, (name, values)) in series.iter().enumerate() {
+            let lo = values.iter().map(|(m, s)| m - s).fold(f64::INFINITY, f64::min);
+            let hi = values.iter().map(|(m, s)| m + s).fold(f64::NEG_INFINITY, f64::max);
+            let pad = 0.05 * (hi - lo).abs().max(1e-12);
+            let mut chart = ChartBuilder::on(&rows[3 + r])
+                .margin(5)
+                .x_label_area_size(20)
+                .y_label_area_size(60)
+                .caption(format!("{name}: mean and one standard deviation"), ("sans-serif", 14))
+                .build_cartesian_2d(-1.0..x_max, (lo - pad)..(hi + pad))
+                .map_err(PlotError::draw)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .y_labels(4)
+                .draw()
+                .map_err(PlotError::draw)?;
+            let mut band: Vec<(f64, f64)> = values.iter().enumerate().map(|(k, (m, s))| (k as f64, m + s)).collect();
+            band.extend(values.iter().enumerate().rev().map(|(k, (m, s))| (k as f64, m - s)));
+            chart
+                .draw_series([Polygon::new(band, BLUE.mix(0.2).filled())])
+                .map_err(PlotError::draw)?;
+            chart
+                .draw_series(LineSeries::new(values.iter().enumerate().map(|(k, (m, _))| (k as f64, *m)), BLUE.stroke_width(2)))
+                .map_err(PlotError::draw)?;
+            for &(k, _) in &bounds {
+                let x = k as f64 - 0.5;
+                chart
+                    .draw_series(LineSeries::new([(x, lo - pad), (x, hi + pad)], BLACK.mix(0.4)))
+                    .map_err(PlotError::draw)?;
+            }
+        }
+        Ok(())
+    }
+}
