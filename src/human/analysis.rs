@@ -90,7 +90,11 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 }
 
 /// The statistics of one group of aligned samples (one per trial).
-pub fn group_stats(action: Action, sample: usize, group: &[Matrix3<f64>]) -> Result<SampleStats, SpdError> {
+pub fn group_stats(
+    action: Action,
+    sample: usize,
+    group: &[Matrix3<f64>],
+) -> Result<SampleStats, SpdError> {
     let mean = spd::frechet_mean(group)?;
     let covariance = spd::covariance_tensor(group, &mean)?;
     let dets = group.iter().map(spd::det).collect::<Result<Vec<_>, _>>()?;
@@ -163,8 +167,19 @@ pub fn analyze(demos: &Demonstrations) -> Result<Analysis, AnalysisError> {
 /// the Mandel covariance.
 pub fn stats_columns() -> Vec<String> {
     let mut c: Vec<String> = [
-        "action", "sample", "mean_m_xx", "mean_m_xy", "mean_m_xz", "mean_m_yy", "mean_m_yz",
-        "mean_m_zz", "std_vertical", "det_mean", "det_std", "cond_mean", "cond_std",
+        "action",
+        "sample",
+        "mean_m_xx",
+        "mean_m_xy",
+        "mean_m_xz",
+        "mean_m_yy",
+        "mean_m_yz",
+        "mean_m_zz",
+        "std_vertical",
+        "det_mean",
+        "det_std",
+        "cond_mean",
+        "cond_std",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -236,14 +251,19 @@ impl Analysis {
             .map(|a| {
                 let st = self.action_stats(a);
                 let n = st.len() as f64;
-                let avg = |f: &dyn Fn(&SampleStats) -> f64| st.iter().map(|s| f(s)).sum::<f64>() / n;
+                let avg =
+                    |f: &dyn Fn(&SampleStats) -> f64| st.iter().map(|s| f(s)).sum::<f64>() / n;
                 let log_det: Vec<f64> = st.iter().map(|s| s.det_mean.ln()).collect();
                 let log_cond: Vec<f64> = st.iter().map(|s| s.cond_mean.ln()).collect();
                 let mid = st[st.len() / 2];
                 let eig = mid.mean.symmetric_eigen();
                 let imax = eig.eigenvalues.imax();
                 let axis = eig.eigenvectors.column(imax).into_owned();
-                let axis = if axis.iter().fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m }) < 0.0 {
+                let axis = if axis
+                    .iter()
+                    .fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m })
+                    < 0.0
+                {
                     -axis
                 } else {
                     axis
@@ -294,7 +314,14 @@ pub fn summary_table(analysis: &Analysis) -> String {
     );
     out.push_str(&format!(
         "{:<6} {:>7} {:>12} {:>10} {:>12} {:>12} {:>12}  {}\n",
-        "action", "samples", "det", "cond", "std_vert", "sd ln det", "sd ln cond", "main axis (mid)"
+        "action",
+        "samples",
+        "det",
+        "cond",
+        "std_vert",
+        "sd ln det",
+        "sd ln cond",
+        "main axis (mid)"
     ));
     for s in analysis.summaries() {
         out.push_str(&format!(
@@ -325,7 +352,8 @@ mod tests {
         // Two trials of Pi (2 samples), diagonal matrices: the Frechet mean of commuting
         // matrices is the geometric mean; the covariance of their logs is known.
         let t = normalized_times(2);
-        let diag = |a: f64, b: f64, c: f64| Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c));
+        let diag =
+            |a: f64, b: f64, c: f64| Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c));
         let mut samples = Vec::new();
         for (trial, zz) in [(0, 1.0), (1, 4.0)] {
             for j in 0..2 {
@@ -342,9 +370,10 @@ mod tests {
         assert_eq!(a.stats.len(), 2);
         let s = &a.stats[0];
         assert!((s.mean - diag(2.0, 3.0, 2.0)).amax() < 1e-9);
-        // Logs at the mean: zz = ln(1/2), ln(2): covariance = (ln2^2 + ln2^2) / 1.
+        // Log at the mean X of commuting matrices: X log(X^-1 S); zz = 2 ln(1/2), 2 ln 2:
+        // covariance (4 ln2^2 + 4 ln2^2) / (2 - 1).
         let ln2 = 2f64.ln();
-        assert!((s.std_vertical - (2.0 * ln2 * ln2).sqrt()).abs() < 1e-9);
+        assert!((s.std_vertical - (8.0 * ln2 * ln2).sqrt()).abs() < 1e-9);
         assert!(s.covariance[(0, 0)].abs() < 1e-12);
         assert!((s.det_mean - (6.0 + 24.0) / 2.0).abs() < 1e-9);
         assert!((s.det_std - 162f64.sqrt()).abs() < 1e-9);

@@ -28,7 +28,10 @@ const ROW: u32 = 190;
 fn projection(m: &nalgebra::Matrix3<f64>, i: usize, j: usize) -> Vec<(f64, f64)> {
     let block = nalgebra::Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
     let e = block.symmetric_eigen();
-    let (a, b) = (e.eigenvalues[0].max(0.0).sqrt(), e.eigenvalues[1].max(0.0).sqrt());
+    let (a, b) = (
+        e.eigenvalues[0].max(0.0).sqrt(),
+        e.eigenvalues[1].max(0.0).sqrt(),
+    );
     let (v0, v1) = (e.eigenvectors.column(0), e.eigenvectors.column(1));
     (0..=48)
         .map(|k| {
@@ -83,7 +86,10 @@ impl Figure for AnalysisFigure<'_> {
                 .margin(5)
                 .x_label_area_size(20)
                 .y_label_area_size(60)
-                .caption(format!("mean ellipsoids, {name} projection (bars: std along z)"), ("sans-serif", 14))
+                .caption(
+                    format!("mean ellipsoids, {name} projection (bars: std along z)"),
+                    ("sans-serif", 14),
+                )
                 .build_cartesian_2d(-1.0..x_max, -half_h..half_h)
                 .map_err(PlotError::draw)?;
             chart
@@ -100,7 +106,11 @@ impl Figure for AnalysisFigure<'_> {
                     .map_err(PlotError::draw)?;
                 if r == 0 {
                     chart
-                        .draw_series([Text::new(action.code().to_string(), (x + 0.3, half_h * 0.95), ("sans-serif", 14).into_font())])
+                        .draw_series([Text::new(
+                            action.code().to_string(),
+                            (x + 0.3, half_h * 0.95),
+                            ("sans-serif", 14).into_font(),
+                        )])
                         .map_err(PlotError::draw)?;
                 }
             }
@@ -114,23 +124,41 @@ impl Figure for AnalysisFigure<'_> {
                     .map_err(PlotError::draw)?;
                 let e = std_scale * s.std_vertical * half_h / 3.5;
                 chart
-                    .draw_series(LineSeries::new([(k as f64, -e), (k as f64, e)], RED.mix(0.7)))
+                    .draw_series(LineSeries::new(
+                        [(k as f64, -e), (k as f64, e)],
+                        RED.mix(0.7),
+                    ))
                     .map_err(PlotError::draw)?;
             }
         }
         let series: [(&str, Vec<(f64, f64)>); 2] = [
-            ("det", a.stats.iter().map(|s| (s.det_mean, s.det_std)).collect()),
-            ("cond", a.stats.iter().map(|s| (s.cond_mean, s.cond_std)).collect()),
+            (
+                "det",
+                a.stats.iter().map(|s| (s.det_mean, s.det_std)).collect(),
+            ),
+            (
+                "cond",
+                a.stats.iter().map(|s| (s.cond_mean, s.cond_std)).collect(),
+            ),
         ];
         for (r, (name, values)) in series.iter().enumerate() {
-            let lo = values.iter().map(|(m, s)| m - s).fold(f64::INFINITY, f64::min);
-            let hi = values.iter().map(|(m, s)| m + s).fold(f64::NEG_INFINITY, f64::max);
+            let lo = values
+                .iter()
+                .map(|(m, s)| m - s)
+                .fold(f64::INFINITY, f64::min);
+            let hi = values
+                .iter()
+                .map(|(m, s)| m + s)
+                .fold(f64::NEG_INFINITY, f64::max);
             let pad = 0.05 * (hi - lo).abs().max(1e-12);
             let mut chart = ChartBuilder::on(&rows[3 + r])
                 .margin(5)
                 .x_label_area_size(20)
                 .y_label_area_size(60)
-                .caption(format!("{name}: mean and one standard deviation"), ("sans-serif", 14))
+                .caption(
+                    format!("{name}: mean and one standard deviation"),
+                    ("sans-serif", 14),
+                )
                 .build_cartesian_2d(-1.0..x_max, (lo - pad)..(hi + pad))
                 .map_err(PlotError::draw)?;
             chart
@@ -139,18 +167,34 @@ impl Figure for AnalysisFigure<'_> {
                 .y_labels(4)
                 .draw()
                 .map_err(PlotError::draw)?;
-            let mut band: Vec<(f64, f64)> = values.iter().enumerate().map(|(k, (m, s))| (k as f64, m + s)).collect();
-            band.extend(values.iter().enumerate().rev().map(|(k, (m, s))| (k as f64, m - s)));
+            let mut band: Vec<(f64, f64)> = values
+                .iter()
+                .enumerate()
+                .map(|(k, (m, s))| (k as f64, m + s))
+                .collect();
+            band.extend(
+                values
+                    .iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(k, (m, s))| (k as f64, m - s)),
+            );
             chart
                 .draw_series([Polygon::new(band, BLUE.mix(0.2).filled())])
                 .map_err(PlotError::draw)?;
             chart
-                .draw_series(LineSeries::new(values.iter().enumerate().map(|(k, (m, _))| (k as f64, *m)), BLUE.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    values.iter().enumerate().map(|(k, (m, _))| (k as f64, *m)),
+                    BLUE.stroke_width(2),
+                ))
                 .map_err(PlotError::draw)?;
             for &(k, _) in &bounds {
                 let x = k as f64 - 0.5;
                 chart
-                    .draw_series(LineSeries::new([(x, lo - pad), (x, hi + pad)], BLACK.mix(0.4)))
+                    .draw_series(LineSeries::new(
+                        [(x, lo - pad), (x, hi + pad)],
+                        BLACK.mix(0.4),
+                    ))
                     .map_err(PlotError::draw)?;
             }
         }

@@ -18,6 +18,8 @@
 //! orientation by a rotation of N(0, 4 deg) per axis, swivel N(0, 5 deg), trunk pitch
 //! N(0, 2 deg), squat N(0, 1 cm); each action's duration is its nominal value times
 //! exp(N(0, 0.15)), and the keys' times within an action are jittered by N(0, 0.03) of it.
+//! The intermediate keys of free-space motions (reaching Re, releasing Rl), which no task
+//! constraint holds, vary three times as much in posture and twice as much in timing.
 //!
 //! The motion is sampled at [`FRAME_RATE`] Hz into [`BodyFrame`]s with action labels, then
 //! reduced to demonstrations by the same code as a motion-capture recording
@@ -139,6 +141,9 @@ struct KeyPose {
 struct ActionPlan {
     action: Action,
     duration: f64,
+    /// Free-space motion (reaching, releasing): its intermediate keys vary three times as
+    /// much in posture, and twice as much in timing, as the task-constrained ones.
+    free: bool,
     keys: Vec<(f64, KeyPose)>,
 }
 
@@ -265,6 +270,7 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Re,
             duration: 1.0,
+            free: true,
             keys: vec![
                 (
                     0.5,
@@ -284,6 +290,7 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Pi,
             duration: 1.0,
+            free: false,
             keys: vec![
                 (0.35, trunk_pose(pick_trunk, pick(-0.015))),
                 (0.6, trunk_pose(pick_trunk, pick(0.0))),
@@ -304,6 +311,7 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Ca,
             duration: 1.5,
+            free: false,
             keys: vec![
                 (
                     0.5,
@@ -334,6 +342,7 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Pl,
             duration: 1.0,
+            free: false,
             keys: vec![
                 (
                     0.6,
@@ -348,6 +357,7 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Fm,
             duration: 1.5,
+            free: false,
             keys: vec![
                 (0.25, fine(0.0, 0.01, 10.0)),
                 (0.5, fine(0.005, -0.01, -10.0)),
@@ -358,15 +368,29 @@ fn screwing_plan(body: &Body, height: f64) -> Plan {
         ActionPlan {
             action: Action::Sc,
             duration: 3.0,
+            free: false,
             keys: sc,
         },
         ActionPlan {
             action: Action::Rl,
             duration: 1.0,
+            free: true,
             keys: vec![
                 (
                     0.35,
                     trunk_pose(screw_trunk, key(screw(-0.05, -0.02), f_screw, p_screw, 0.0)),
+                ),
+                (
+                    0.7,
+                    trunk_pose(
+                        (5.0, 0.0, 0.0),
+                        key(
+                            Target::Posture(v(0.5, -0.1, -1.0), 30.0),
+                            v(0.6, 0.0, -1.0),
+                            v(-0.3, 1.0, -0.2),
+                            5.0,
+                        ),
+                    ),
                 ),
                 (1.0, rest_pose()),
             ],
@@ -422,7 +446,7 @@ fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
     };
     // Place: on a low shelf stoop and bend the knees; on a high one stay upright.
     let place_trunk = if shelf < table {
-        (72.0, 0.42 * k, -0.15 * k)
+        (72.0, 0.50 * k, -0.15 * k)
     } else {
         (0.0, 0.0, 0.0)
     };
@@ -431,7 +455,7 @@ fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
             place_trunk,
             hand_at(
                 place_trunk,
-                0.12,
+                0.10,
                 shelf + 0.10 + dz,
                 v(0.3, 0.0, -1.0),
                 20.0,
@@ -444,11 +468,13 @@ fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
             ActionPlan {
                 action: Action::Pi,
                 duration: 1.4,
+                free: false,
                 keys: vec![(0.3, grasp(0.01)), (1.0, pose(upright, carry(0.0, 20.0)))],
             },
             ActionPlan {
                 action: Action::Ca,
                 duration: 2.0,
+                free: false,
                 keys: vec![
                     (0.25, pose(upright, carry(-0.03, 24.0))),
                     (0.5, pose(upright, carry(0.03, 17.0))),
@@ -459,7 +485,8 @@ fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
             ActionPlan {
                 action: Action::Pl,
                 duration: 1.4,
-                keys: vec![(0.35, place(0.02)), (0.7, place(0.0)), (1.0, place(0.0))],
+                free: false,
+                keys: vec![(0.3, place(0.02)), (0.7, place(0.0)), (1.0, place(0.0))],
             },
         ],
     }
@@ -530,8 +557,14 @@ fn hand_orientation(side: Side, fingers: Vector3<f64>, palm: Vector3<f64>) -> Un
 }
 
 impl Trial {
-    fn resolve(body: &Body, key: &KeyPose, time: f64, rng: &mut ChaCha8Rng) -> ResolvedKey {
-        let pitch = key.pitch + 2.0 * normal(rng);
+    fn resolve(
+        body: &Body,
+        key: &KeyPose,
+        time: f64,
+        spread: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> ResolvedKey {
+        let pitch = key.pitch + 2.0 * spread * normal(rng);
         let squat = (key.squat + 0.01 * normal(rng)).max(0.0);
         let hip_x = key.hip_x;
         let sides = [(Side::Right, &key.hands[0]), (Side::Left, &key.hands[1])];
@@ -547,16 +580,19 @@ impl Trial {
             let (min, max) = ((lu - lf).abs() * 1.05, (lu + lf) * 0.998);
             let (direction, distance) = match hk.target {
                 Target::Point(p) => {
-                    let p = mirror(side, p) + v(normal(rng), normal(rng), normal(rng)) * 0.015;
+                    let p = mirror(side, p)
+                        + v(normal(rng), normal(rng), normal(rng)) * (0.015 * spread);
                     let w = p - fingers * body.grasp_offset();
                     let d = w - s;
                     (Unit::new_normalize(d), d.norm().clamp(min, max))
                 }
                 Target::Posture(dir, flexion) => {
                     let tilt = UnitQuaternion::from_scaled_axis(
-                        v(normal(rng), normal(rng), 0.0) * 3f64.to_radians(),
+                        v(normal(rng), normal(rng), 0.0) * (3.0 * spread).to_radians(),
                     );
-                    let beta = (flexion + 4.0 * normal(rng)).clamp(2.0, 150.0).to_radians();
+                    let beta = (flexion + 4.0 * spread * normal(rng))
+                        .clamp(2.0, 150.0)
+                        .to_radians();
                     let d = (lu * lu + lf * lf + 2.0 * lu * lf * beta.cos()).sqrt();
                     (
                         Unit::new_normalize(tilt * mirror(side, dir)),
@@ -567,7 +603,7 @@ impl Trial {
             HandState {
                 direction,
                 distance,
-                swivel: hk.swivel + 5.0 * normal(rng),
+                swivel: hk.swivel + 5.0 * spread * normal(rng),
                 orientation,
             }
         });
@@ -582,20 +618,26 @@ impl Trial {
 
     fn new(task: Task, body: Body, rng: &mut ChaCha8Rng) -> Trial {
         let plan = plan(task, &body);
-        let mut keys = vec![Self::resolve(&body, &plan.start, 0.0, rng)];
+        let mut keys = vec![Self::resolve(&body, &plan.start, 0.0, 1.0, rng)];
         let mut actions = Vec::new();
         let mut t0 = 0.0;
         for a in &plan.actions {
             let duration = a.duration * (0.15 * normal(rng)).exp();
             let mut last = 0.0;
             for (i, (frac, key)) in a.keys.iter().enumerate() {
-                let frac = if i + 1 == a.keys.len() {
-                    1.0
+                let via = i + 1 < a.keys.len();
+                let (spread, jitter) = if a.free && via {
+                    (3.0, 0.06)
                 } else {
-                    (frac + 0.03 * normal(rng)).clamp(last + 0.05, 0.95)
+                    (1.0, 0.03)
+                };
+                let frac = if via {
+                    (frac + jitter * normal(rng)).clamp(last + 0.05, 0.95)
+                } else {
+                    1.0
                 };
                 last = frac;
-                keys.push(Self::resolve(&body, key, t0 + frac * duration, rng));
+                keys.push(Self::resolve(&body, key, t0 + frac * duration, spread, rng));
             }
             actions.push((a.action, t0, t0 + duration));
             t0 += duration;
