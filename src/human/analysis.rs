@@ -356,11 +356,11 @@ mod tests {
             |a: f64, b: f64, c: f64| Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c));
         let mut samples = Vec::new();
         for (trial, zz) in [(0, 1.0), (1, 4.0)] {
-            for j in 0..2 {
+            for (j, &t) in t.iter().enumerate() {
                 samples.push(Sample {
                     trial,
                     action: Action::Pi,
-                    t: t[j],
+                    t,
                     m: diag(2.0, 3.0 + j as f64, zz),
                 });
             }
