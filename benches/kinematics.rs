@@ -62,5 +62,10 @@ fn control_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, control_step);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = control_step
+}
 criterion_main!(benches);

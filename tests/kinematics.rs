@@ -9,7 +9,7 @@ use mantra::kinematics::{
     dual_manipulability_jacobian, dual_velocity_manipulability, force_manipulability,
     force_manipulability_jacobian, forward_kinematics, integrate, jacobian_derivative,
     joint_group_columns, link_pose, manipulability_jacobian, point_jacobian, point_position,
-    read_configuration, velocity_manipulability,
+    read_configuration, velocity_manipulability, world_point_jacobian,
 };
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 use rand::{RngExt, SeedableRng};
@@ -79,10 +79,11 @@ where
 
 const H: f64 = 1e-6;
 
-fn assert_close<M: std::fmt::Display>(what: &str, diff: f64, scale: f64, tol: f64, detail: M) {
+/// Asserts `diff <= tol * max(scale, 1)`.
+fn assert_close(what: &str, diff: f64, scale: f64, tol: f64) {
     assert!(
         diff <= tol * scale.max(1.0),
-        "{what}: difference {diff:e} above {tol:e} (scale {scale:e}) {detail}"
+        "{what}: difference {diff:e} above {tol:e} (scale {scale:e})"
     );
 }
 
@@ -134,14 +135,19 @@ fn point_jacobians_match_finite_differences() {
                 fd.fixed_rows_mut::<3>(0).copy_from(&lin);
                 fd.fixed_rows_mut::<3>(3).copy_from(&ang);
                 let diff = (fd - j.column(k)).norm();
-                assert_close(
-                    &format!("{link} column {k} ({base:?})"),
-                    diff,
-                    1.0,
-                    1e-7,
-                    "",
-                );
+                assert_close(&format!("{link} column {k} ({base:?})"), diff, 1.0, 1e-7);
             }
+            // The same point given in world coordinates has the same Jacobian.
+            let data = fk(&model, &q);
+            let mut jw = Matrix6xX::zeros(model.nv());
+            world_point_jacobian(
+                &model,
+                &data,
+                id,
+                &point_position(&data, id, &point),
+                &mut jw,
+            );
+            assert!((jw - &j).norm() < 1e-12);
         }
     }
 }
@@ -159,7 +165,7 @@ fn com_jacobian_matches_finite_differences() {
             for k in 0..model.nv() {
                 let fd = central_difference(&model, &q, k, H, |q| center_of_mass(&fk(&model, q)));
                 let diff = (fd - jc.column(k)).norm();
-                assert_close(&format!("CoM column {k} ({base:?})"), diff, 1.0, 1e-7, "");
+                assert_close(&format!("CoM column {k} ({base:?})"), diff, 1.0, 1e-7);
             }
         }
     }
@@ -198,13 +204,7 @@ fn joint_derivative_jacobian_matches_finite_differences() {
                 let fd =
                     central_difference(&model, &q, k, H, |q| jacobian_at(&model, q, link, &point));
                 let diff = (fd - &dj).norm();
-                assert_close(
-                    &format!("dJ/dq_{k} of {link} ({base:?})"),
-                    diff,
-                    1.0,
-                    1e-6,
-                    "",
-                );
+                assert_close(&format!("dJ/dq_{k} of {link} ({base:?})"), diff, 1.0, 1e-6);
             }
         }
     }
@@ -289,7 +289,6 @@ fn manipulability_jacobians_match_finite_differences() {
                     (fd - jm.column(k)).norm(),
                     scale,
                     1e-7,
-                    "",
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
                     mandel(&dual_ellipsoid(&model, q, &columns))
@@ -299,7 +298,6 @@ fn manipulability_jacobians_match_finite_differences() {
                     (fd - jmd.column(k)).norm(),
                     scale,
                     1e-7,
-                    "",
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
                     mandel(
@@ -312,7 +310,6 @@ fn manipulability_jacobians_match_finite_differences() {
                     (fd - jf.column(k)).norm(),
                     jf.norm(),
                     1e-6,
-                    "",
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
                     mandel(&force_manipulability(&dual_ellipsoid(&model, q, &columns)).unwrap())
@@ -322,7 +319,6 @@ fn manipulability_jacobians_match_finite_differences() {
                     (fd - jfd.column(k)).norm(),
                     jfd.norm(),
                     1e-6,
-                    "",
                 );
             }
             // Translating the base changes no ellipsoid; columns of other branches are zero.
