@@ -633,6 +633,20 @@ fn bad_urdfs_are_refused_with_the_file_and_element() {
         "{msg}"
     );
 
+    let duplicate = r#"<robot name="d"><link name="a"/><link name="a"/></robot>"#;
+    assert_eq!(
+        model_error(duplicate),
+        "bad.urdf: link `a` is defined twice"
+    );
+
+    let zero_axis = r#"<robot name="z"><link name="a"/><link name="b"/>
+        <joint name="spin" type="continuous"><parent link="a"/><child link="b"/>
+        <axis xyz="0 0 0"/></joint></robot>"#;
+    assert_eq!(
+        model_error(zero_axis),
+        "bad.urdf: joint `spin` has the axis [0 0 0], which has no direction"
+    );
+
     let missing_file = Model::from_urdf_file(Path::new("/nonexistent/robot.urdf"), BaseKind::Fixed)
         .unwrap_err()
         .to_string();
