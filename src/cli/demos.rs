@@ -1,4 +1,4 @@
-//! `mantra demos`: produce demonstration files (synthetic participant).
+//! `mantra demos`: produce demonstration files (synthetic participant, MVNX recordings).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,6 +7,7 @@ use anyhow::Context;
 
 use crate::human::demonstrations::Kind;
 use crate::human::motion::ArmSelection;
+use crate::human::mvnx::{demonstrations_from_mvnx, read_labels};
 use crate::human::synthetic::{Output, Participant, demonstrate_with};
 use crate::human::task::Task;
 
@@ -23,6 +24,35 @@ pub struct Args {
 pub enum Command {
     /// Demonstrations of a synthetic participant (key poses, minimum-jerk motion, arm model).
     Synth(SynthArgs),
+    /// Demonstrations from Xsens MVNX recordings (one trial each) and action labels.
+    FromMvnx(FromMvnxArgs),
+}
+
+/// Arguments of `mantra demos from-mvnx`.
+#[derive(Debug, clap::Args)]
+pub struct FromMvnxArgs {
+    /// The recordings (MVNX), one trial each, in order.
+    #[arg(required = true)]
+    pub recordings: Vec<PathBuf>,
+    /// Action labels (CSV `start_frame,end_frame,action`): one file for every recording,
+    /// in the same order (or a single file used for all).
+    #[arg(long, required = true, num_args = 1..)]
+    pub labels: Vec<PathBuf>,
+    /// Task: SL, SM, SH, C5, C10.
+    #[arg(long)]
+    pub task: Task,
+    /// Arm(s): right, left or both (default: right for screwing, both for carrying).
+    #[arg(long)]
+    pub arm: Option<ArmArg>,
+    /// Ellipsoid kind (default: velocity for screwing, force for carrying).
+    #[arg(long)]
+    pub kind: Option<KindArg>,
+    /// Ellipsoids kept per action (equally spaced frames).
+    #[arg(long, default_value_t = 20)]
+    pub samples_per_action: usize,
+    /// Output demonstration file (CSV).
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
 }
 
 /// Arguments of `mantra demos synth`.
@@ -88,7 +118,54 @@ impl From<ArmArg> for ArmSelection {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.command {
         Command::Synth(a) => synth(a),
+        Command::FromMvnx(a) => from_mvnx(a),
     }
+}
+
+fn from_mvnx(a: FromMvnxArgs) -> anyhow::Result<ExitCode> {
+    if a.labels.len() != 1 && a.labels.len() != a.recordings.len() {
+        anyhow::bail!(
+            "{} recordings but {} label files: give one label file per recording, or one for all",
+            a.recordings.len(),
+            a.labels.len()
+        );
+    }
+    let mut output = Output::for_task(a.task);
+    if let Some(k) = a.kind {
+        output.kind = match k {
+            KindArg::Velocity => Kind::Velocity,
+            KindArg::Force => Kind::Force,
+        };
+    }
+    if let Some(arm) = a.arm {
+        output.arms = arm.into();
+    }
+    let mut recordings = Vec::new();
+    for (i, rec) in a.recordings.iter().enumerate() {
+        let label_path = &a.labels[if a.labels.len() == 1 { 0 } else { i }];
+        let labels = read_labels(label_path, a.task)?;
+        recordings.push((rec.clone(), label_path.clone(), labels));
+    }
+    let demos = demonstrations_from_mvnx(
+        &recordings,
+        a.task,
+        output.kind,
+        output.arms,
+        a.samples_per_action,
+    )?;
+    demos
+        .write(&a.output)
+        .with_context(|| format!("cannot write {}", a.output.display()))?;
+    println!(
+        "{}: {} samples ({} recordings), {} {} arm, {} frame",
+        a.output.display(),
+        demos.samples.len(),
+        a.recordings.len(),
+        demos.kind,
+        demos.arms,
+        demos.frame
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {

@@ -9,6 +9,7 @@ pub mod figure;
 pub mod jacobian;
 pub mod manipulability;
 pub mod motion;
+pub mod mvnx;
 pub mod synthetic;
 pub mod task;
 

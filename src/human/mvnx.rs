@@ -1,0 +1,714 @@
+//! Xsens MVNX motion capture input (issue 6) and action-label files.
+//!
+//! An MVNX file is XML: `<subject frameRate=..>`, its `<segments>` list (`<segment
+//! label=".." id=".."/>`, in the order their data appear in every frame), then
+//! `<frames>` of `<frame index=".." type="normal">` (frames of other types - identity,
+//! tpose - are calibration frames and are skipped) carrying `<orientation>` (w x y z per
+//! segment) and `<position>` (x y z per segment) in the recording's frame, z up. The upper
+//! arm's origin is the shoulder joint, the forearm's the elbow, the hand's the wrist; the
+//! T8 segment gives the heading of the shoulder and neck frames.
+//!
+//! The file is streamed (quick-xml, buffered): only the frames that the labels'
+//! subsampling needs are decoded.
+//!
+//! A label file is CSV with the header `start_frame,end_frame,action` (frames inclusive,
+//! MVNX frame indices, action codes of the task), one row per action occurrence, in order.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
+use quick_xml::Reader;
+use quick_xml::events::Event;
+
+use super::arm_triangle::ArmPoints;
+use super::demonstrations::{Demonstrations, Frame, Kind};
+use super::manipulability::ManipulabilityError;
+use super::motion::{
+    ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
+};
+use super::synthetic::Trial;
+use super::task::{Action, Task};
+
+/// Segment labels read from an MVNX file.
+pub const SEGMENTS: [&str; 7] = [
+    "T8",
+    "RightUpperArm",
+    "RightForeArm",
+    "RightHand",
+    "LeftUpperArm",
+    "LeftForeArm",
+    "LeftHand",
+];
+
+/// What can be wrong with a recording or a label file; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum MvnxError {
+    /// The file could not be opened or read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Malformed XML.
+    #[error("{path}: XML error after frame {last_frame:?}: {message}")]
+    Xml {
+        /// The file.
+        path: PathBuf,
+        /// The last complete frame.
+        last_frame: Option<usize>,
+        /// The parser's message.
+        message: String,
+    },
+    /// The file ends before `</mvnx>`.
+    #[error(
+        "{path}: truncated: the file ends inside frame {frame:?} (last complete frame {last_frame:?})"
+    )]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// The frame being read when the file ended (None: outside the frames).
+        frame: Option<usize>,
+        /// The last complete frame.
+        last_frame: Option<usize>,
+    },
+    /// A segment the analysis needs is not in the segment list.
+    #[error("{path}: segment {segment} missing from the segment list")]
+    MissingSegment {
+        /// The file.
+        path: PathBuf,
+        /// The segment.
+        segment: &'static str,
+    },
+    /// Frame data that cannot be used.
+    #[error("{path}: frame {frame}: {message}")]
+    BadFrame {
+        /// The file.
+        path: PathBuf,
+        /// The frame.
+        frame: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A label refers to frames the recording does not have.
+    #[error(
+        "{path}: label {action} ({start}..={end}) goes beyond the last frame {last_frame} of {recording}"
+    )]
+    LabelBeyondEnd {
+        /// The label file.
+        path: PathBuf,
+        /// The recording.
+        recording: String,
+        /// The action.
+        action: Action,
+        /// Its first frame.
+        start: usize,
+        /// Its last frame.
+        end: usize,
+        /// The recording's last frame.
+        last_frame: usize,
+    },
+    /// A bad label row.
+    #[error("{path}: line {line}: {message}")]
+    BadLabel {
+        /// The label file.
+        path: PathBuf,
+        /// The line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The ellipsoid of a frame failed.
+    #[error("{path}: frame {frame}: {source}")]
+    Ellipsoid {
+        /// The recording.
+        path: PathBuf,
+        /// The frame.
+        frame: usize,
+        /// Why.
+        source: ManipulabilityError,
+    },
+}
+
+/// Reads an action-label file and checks it against the task: known codes of the task,
+/// `start_frame <= end_frame`, labels in increasing frame order.
+pub fn read_labels(path: &Path, task: Task) -> Result<Vec<Label>, MvnxError> {
+    let text = std::fs::read_to_string(path).map_err(|source| MvnxError::Io {
+        path: path.into(),
+        source,
+    })?;
+    let bad = |line: usize, message: String| MvnxError::BadLabel {
+        path: path.into(),
+        line,
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let headers = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let col = |name: &str| {
+        headers.iter().position(|h| h == name).ok_or_else(|| {
+            bad(
+                1,
+                format!("missing column `{name}` (expected start_frame, end_frame, action)"),
+            )
+        })
+    };
+    let (cs, ce, ca) = (col("start_frame")?, col("end_frame")?, col("action")?);
+    let mut labels: Vec<Label> = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            bad(
+                e.position().map(|p| p.line() as usize).unwrap_or(0),
+                e.to_string(),
+            )
+        })?;
+        let line = record.position().map(|p| p.line() as usize).unwrap_or(0);
+        let frame = |c: usize, name: &str| {
+            let v = record.get(c).unwrap_or("");
+            v.parse::<usize>()
+                .map_err(|_| bad(line, format!("{name} = {v:?} is not a frame index")))
+        };
+        let start_frame = frame(cs, "start_frame")?;
+        let end_frame = frame(ce, "end_frame")?;
+        let action: Action = record
+            .get(ca)
+            .unwrap_or("")
+            .parse()
+            .map_err(|e: super::task::CodeError| bad(line, e.to_string()))?;
+        if task.action_index(action).is_none() {
+            return Err(bad(
+                line,
+                format!("action {action} is not part of task {task}"),
+            ));
+        }
+        if end_frame < start_frame {
+            return Err(bad(
+                line,
+                format!("end_frame {end_frame} before start_frame {start_frame}"),
+            ));
+        }
+        if let Some(prev) = labels.last()
+            && start_frame <= prev.end_frame
+        {
+            return Err(bad(
+                line,
+                format!(
+                    "starts at frame {start_frame}, inside the previous label (ends at {})",
+                    prev.end_frame
+                ),
+            ));
+        }
+        labels.push(Label {
+            start_frame,
+            end_frame,
+            action,
+        });
+    }
+    if labels.is_empty() {
+        return Err(bad(1, "no labels".into()));
+    }
+    Ok(labels)
+}
+
+/// The frames of a recording that were asked for, and its last frame index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// Decoded frames, by index.
+    pub frames: BTreeMap<usize, BodyFrame>,
+    /// Index of the last normal frame.
+    pub last_frame: Option<usize>,
+}
+
+fn attr(e: &quick_xml::events::BytesStart<'_>, name: &str) -> Option<String> {
+    e.try_get_attribute(name)
+        .ok()
+        .flatten()
+        .map(|a| a.value.into_owned())
+}
+
+/// Streams an MVNX file and decodes the frames in `wanted` (segments of [`SEGMENTS`]).
+pub fn read_recording<R: BufRead>(
+    source: R,
+    path: &Path,
+    wanted: &BTreeSet<usize>,
+    arms: ArmSelection,
+) -> Result<Recording, MvnxError> {
+    let mut reader = Reader::from_reader(source);
+    reader.config_mut().trim_text(true);
+    let mut buf = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    let mut in_segments = false;
+    let mut slots: Option<[usize; 7]> = None;
+    let mut frame: Option<(usize, bool)> = None; // (index, decode it)
+    let mut field: Option<&'static str> = None;
+    let mut orientation: Vec<f64> = Vec::new();
+    let mut position: Vec<f64> = Vec::new();
+    let mut last_frame = None;
+    let mut frames = BTreeMap::new();
+    let mut closed = false;
+    let required: Vec<usize> = match arms {
+        ArmSelection::Right => vec![0, 1, 2, 3],
+        ArmSelection::Left => vec![0, 4, 5, 6],
+        ArmSelection::Both => (0..7).collect(),
+    };
+    loop {
+        let event = reader
+            .read_event_into(&mut buf)
+            .map_err(|e| MvnxError::Xml {
+                path: path.into(),
+                last_frame,
+                message: e.to_string(),
+            })?;
+        match event {
+            Event::Start(e) | Event::Empty(e) if e.name().as_ref() == "segment" && in_segments => {
+                labels.push(attr(&e, "label").unwrap_or_default());
+            }
+            Event::Start(e) => match e.name().as_ref() {
+                "segments" => in_segments = true,
+                "frame" => {
+                    let normal = attr(&e, "type").is_none_or(|t| t == "normal");
+                    if normal {
+                        let raw = attr(&e, "index").unwrap_or_default();
+                        let index = raw.parse::<usize>().map_err(|_| MvnxError::BadFrame {
+                            path: path.into(),
+                            frame: last_frame.map_or(0, |f| f + 1),
+                            message: format!("index {raw:?} is not a frame index"),
+                        })?;
+                        frame = Some((index, wanted.contains(&index)));
+                        orientation.clear();
+                        position.clear();
+                    }
+                }
+                "orientation" => field = Some("orientation"),
+                "position" => field = Some("position"),
+                _ => {}
+            },
+            Event::Text(t) => {
+                if let (Some(name), Some((index, true))) = (field, frame) {
+                    let target = if name == "orientation" {
+                        &mut orientation
+                    } else {
+                        &mut position
+                    };
+                    for tok in t.split_ascii_whitespace() {
+                        target.push(
+                            tok.parse::<f64>()
+                                .ok()
+                                .filter(|v| v.is_finite())
+                                .ok_or_else(|| MvnxError::BadFrame {
+                                    path: path.into(),
+                                    frame: index,
+                                    message: format!("{name}: {tok:?} is not a finite number"),
+                                })?,
+                        );
+                    }
+                }
+            }
+            Event::End(e) => match e.name().as_ref() {
+                "segments" => {
+                    in_segments = false;
+                    let mut s = [0usize; 7];
+                    for (k, name) in SEGMENTS.iter().enumerate() {
+                        match labels.iter().position(|l| l == name) {
+                            Some(i) => s[k] = i,
+                            None if required.contains(&k) => {
+                                return Err(MvnxError::MissingSegment {
+                                    path: path.into(),
+                                    segment: name,
+                                });
+                            }
+                            None => s[k] = usize::MAX,
+                        }
+                    }
+                    slots = Some(s);
+                }
+                "orientation" | "position" => field = None,
+                "frame" => {
+                    if let Some((index, decode)) = frame.take() {
+                        if decode {
+                            let s = slots.ok_or_else(|| MvnxError::BadFrame {
+                                path: path.into(),
+                                frame: index,
+                                message: "frames before the segment list".into(),
+                            })?;
+                            frames.insert(
+                                index,
+                                body_frame(path, index, &s, &required, &orientation, &position)?,
+                            );
+                        }
+                        last_frame = Some(index);
+                    }
+                }
+                "mvnx" => closed = true,
+                _ => {}
+            },
+            Event::Eof => break,
+            _ => {}
+        }
+        buf.clear();
+    }
+    if !closed {
+        return Err(MvnxError::Truncated {
+            path: path.into(),
+            frame: frame.map(|f| f.0),
+            last_frame,
+        });
+    }
+    if slots.is_none() {
+        return Err(MvnxError::MissingSegment {
+            path: path.into(),
+            segment: SEGMENTS[0],
+        });
+    }
+    Ok(Recording { frames, last_frame })
+}
+
+fn body_frame(
+    path: &Path,
+    index: usize,
+    slots: &[usize; 7],
+    required: &[usize],
+    o: &[f64],
+    p: &[f64],
+) -> Result<BodyFrame, MvnxError> {
+    let bad = |message: String| MvnxError::BadFrame {
+        path: path.into(),
+        frame: index,
+        message,
+    };
+    let get = |k: usize| -> Result<(Rotation3<f64>, Vector3<f64>), MvnxError> {
+        let i = slots[k];
+        if 4 * i + 4 > o.len() || 3 * i + 3 > p.len() {
+            return Err(bad(format!(
+                "segment {} has no data ({} orientation and {} position values)",
+                SEGMENTS[k],
+                o.len(),
+                p.len()
+            )));
+        }
+        let q = Quaternion::new(o[4 * i], o[4 * i + 1], o[4 * i + 2], o[4 * i + 3]);
+        if q.norm() < 1e-9 {
+            return Err(bad(format!("segment {}: zero quaternion", SEGMENTS[k])));
+        }
+        Ok((
+            UnitQuaternion::from_quaternion(q).to_rotation_matrix(),
+            Vector3::new(p[3 * i], p[3 * i + 1], p[3 * i + 2]),
+        ))
+    };
+    let mut seg = [(Rotation3::identity(), Vector3::zeros()); 7];
+    for &k in required {
+        seg[k] = get(k)?;
+    }
+    let arm = |u: usize| ArmPoints {
+        shoulder: seg[u].1,
+        elbow: seg[u + 1].1,
+        wrist: seg[u + 2].1,
+        hand_rotation: seg[u + 2].0,
+    };
+    let (right, left) = if required.contains(&1) && required.contains(&4) {
+        (arm(1), arm(4))
+    } else if required.contains(&1) {
+        (arm(1), arm(1))
+    } else {
+        (arm(4), arm(4))
+    };
+    Ok(BodyFrame {
+        trunk_rotation: seg[0].0,
+        right,
+        left,
+    })
+}
+
+/// Demonstrations from recordings (one trial each, in order) and their labels: every
+/// labelled action subsampled to `samples_per_action` frames, ellipsoids of `kind` for
+/// `arms` (single arm: shoulder frame, both: neck frame).
+pub fn demonstrations_from_mvnx(
+    recordings: &[(PathBuf, PathBuf, Vec<Label>)],
+    task: Task,
+    kind: Kind,
+    arms: ArmSelection,
+    samples_per_action: usize,
+) -> Result<Demonstrations, MvnxError> {
+    let mut samples = Vec::new();
+    for (trial, (path, label_path, labels)) in recordings.iter().enumerate() {
+        let needed = needed_frames(labels, samples_per_action.max(1));
+        let wanted: BTreeSet<usize> = needed.iter().map(|&(_, f)| f).collect();
+        let file = std::fs::File::open(path).map_err(|source| MvnxError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let rec = read_recording(
+            std::io::BufReader::with_capacity(1 << 16, file),
+            path,
+            &wanted,
+            arms,
+        )?;
+        let last = rec.last_frame.unwrap_or(0);
+        for l in labels {
+            if rec.last_frame.is_none_or(|lf| l.end_frame > lf) {
+                return Err(MvnxError::LabelBeyondEnd {
+                    path: label_path.clone(),
+                    recording: path.display().to_string(),
+                    action: l.action,
+                    start: l.start_frame,
+                    end: l.end_frame,
+                    last_frame: last,
+                });
+            }
+        }
+        let mut ellipsoids = Vec::with_capacity(needed.len());
+        for &(_, f) in &needed {
+            let body = rec.frames.get(&f).ok_or_else(|| MvnxError::BadFrame {
+                path: path.clone(),
+                frame: f,
+                message: "frame missing from the recording (indices not contiguous)".into(),
+            })?;
+            ellipsoids.push(frame_ellipsoid(kind, arms, body).map_err(|source| {
+                MvnxError::Ellipsoid {
+                    path: path.clone(),
+                    frame: f,
+                    source,
+                }
+            })?);
+        }
+        samples.extend(trial_samples(trial, &needed, ellipsoids));
+    }
+    let frame = if arms == ArmSelection::Both {
+        Frame::Neck
+    } else {
+        Frame::Shoulder
+    };
+    let mut d = Demonstrations::new(kind, arms.arms(), frame, task, samples);
+    d.provenance.push(("source".into(), "mvnx".into()));
+    for (trial, (path, label_path, _)) in recordings.iter().enumerate() {
+        d.provenance.push((
+            format!("trial {trial}"),
+            format!("{} (labels {})", path.display(), label_path.display()),
+        ));
+    }
+    d.provenance
+        .push(("samples_per_action".into(), samples_per_action.to_string()));
+    Ok(d)
+}
+
+/// An MVNX document of a synthetic trial at `rate` Hz (segments Pelvis, T8, the arms;
+/// positions and orientations of every frame), for tests and benchmarks.
+pub fn synthetic_mvnx(trial: &Trial, rate: f64) -> String {
+    let names = [
+        "Pelvis",
+        "T8",
+        "RightUpperArm",
+        "RightForeArm",
+        "RightHand",
+        "LeftUpperArm",
+        "LeftForeArm",
+        "LeftHand",
+    ];
+    let mut out = String::with_capacity(trial.frame_count(rate) * 700);
+    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<mvnx version=\"4\">\n");
+    out.push_str(&format!(
+        "<subject label=\"synthetic\" frameRate=\"{rate}\" segmentCount=\"{}\">\n<segments>\n",
+        names.len()
+    ));
+    for (i, n) in names.iter().enumerate() {
+        out.push_str(&format!("<segment label=\"{n}\" id=\"{}\"/>\n", i + 1));
+    }
+    out.push_str(
+        "</segments>\n<frames>\n<frame time=\"0\" index=\"-1\" type=\"identity\">\n</frame>\n",
+    );
+    for f in 0..trial.frame_count(rate) {
+        let b = trial.frame(f, rate);
+        let poses: [(Rotation3<f64>, Vector3<f64>); 8] = [
+            (
+                b.trunk_rotation,
+                (b.right.shoulder + b.left.shoulder) / 2.0 - Vector3::new(0.0, 0.0, 0.5),
+            ),
+            (b.trunk_rotation, (b.right.shoulder + b.left.shoulder) / 2.0),
+            (Rotation3::identity(), b.right.shoulder),
+            (Rotation3::identity(), b.right.elbow),
+            (b.right.hand_rotation, b.right.wrist),
+            (Rotation3::identity(), b.left.shoulder),
+            (Rotation3::identity(), b.left.elbow),
+            (b.left.hand_rotation, b.left.wrist),
+        ];
+        out.push_str(&format!(
+            "<frame time=\"{}\" index=\"{f}\" type=\"normal\">\n<orientation>",
+            (f as f64 / rate * 1000.0).round()
+        ));
+        for (r, _) in &poses {
+            let q = UnitQuaternion::from_rotation_matrix(r);
+            out.push_str(&format!("{} {} {} {} ", q.w, q.i, q.j, q.k));
+        }
+        out.push_str("</orientation>\n<position>");
+        for (_, p) in &poses {
+            out.push_str(&format!("{} {} {} ", p.x, p.y, p.z));
+        }
+        out.push_str("</position>\n</frame>\n");
+    }
+    out.push_str("</frames>\n</subject>\n</mvnx>\n");
+    out
+}
+
+/// A label file of a synthetic trial at `rate` Hz.
+pub fn synthetic_labels(trial: &Trial, rate: f64) -> String {
+    let mut out = String::from("start_frame,end_frame,action\n");
+    for l in trial.labels(rate) {
+        out.push_str(&format!("{},{},{}\n", l.start_frame, l.end_frame, l.action));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::human::synthetic::{FRAME_RATE, Participant, demonstrate, trials};
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn mvnx_of_the_synthetic_participant_gives_its_demonstrations() {
+        for task in [Task::SM, Task::C5] {
+            let p = Participant {
+                task,
+                stature: 1.68,
+                trials: 2,
+                seed: 9,
+            };
+            let expected = demonstrate(&p, 6).unwrap();
+            let dir = tempfile::tempdir().unwrap();
+            let mut recs = Vec::new();
+            for (i, tr) in trials(&p).unwrap().iter().enumerate() {
+                let m = write(
+                    dir.path(),
+                    &format!("t{i}.mvnx"),
+                    &synthetic_mvnx(tr, FRAME_RATE),
+                );
+                let l = write(
+                    dir.path(),
+                    &format!("t{i}.csv"),
+                    &synthetic_labels(tr, FRAME_RATE),
+                );
+                let labels = read_labels(&l, task).unwrap();
+                recs.push((m, l, labels));
+            }
+            let arms = if task == Task::C5 {
+                ArmSelection::Both
+            } else {
+                ArmSelection::Right
+            };
+            let got = demonstrations_from_mvnx(&recs, task, expected.kind, arms, 6).unwrap();
+            assert_eq!(got.samples.len(), expected.samples.len());
+            assert_eq!(
+                (got.kind, got.arms, got.frame),
+                (expected.kind, expected.arms, expected.frame)
+            );
+            for (g, e) in got.samples.iter().zip(&expected.samples) {
+                assert_eq!((g.trial, g.action, g.t), (e.trial, e.action, e.t));
+                let scale = e.m.norm();
+                assert!(
+                    (g.m - e.m).norm() < 1e-9 * scale,
+                    "{task} {:?} {:?}",
+                    g.m,
+                    e.m
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn damaged_recordings_give_errors_naming_file_and_frame() {
+        let p = Participant {
+            task: Task::SM,
+            stature: 1.75,
+            trials: 1,
+            seed: 3,
+        };
+        let tr = &trials(&p).unwrap()[0];
+        let dir = tempfile::tempdir().unwrap();
+        let text = synthetic_mvnx(tr, FRAME_RATE);
+        let labels_path = write(dir.path(), "l.csv", &synthetic_labels(tr, FRAME_RATE));
+        let labels = read_labels(&labels_path, Task::SM).unwrap();
+        let run = |name: &str, body: &str| {
+            let m = write(dir.path(), name, body);
+            demonstrations_from_mvnx(
+                &[(m, labels_path.clone(), labels.clone())],
+                Task::SM,
+                Kind::Velocity,
+                ArmSelection::Right,
+                5,
+            )
+            .unwrap_err()
+            .to_string()
+        };
+        // Truncated inside frame 100.
+        let cut = text.find("index=\"100\"").unwrap() + 40;
+        let msg = run("cut.mvnx", &text[..cut]);
+        assert!(msg.contains("cut.mvnx: truncated: the file ends inside frame Some(100) (last complete frame Some(99))"), "{msg}");
+        // A missing segment.
+        let msg = run(
+            "noseg.mvnx",
+            &text.replace("label=\"RightForeArm\"", "label=\"RightForearm2\""),
+        );
+        assert!(
+            msg.ends_with("noseg.mvnx: segment RightForeArm missing from the segment list"),
+            "{msg}"
+        );
+        // A label beyond the last frame: drop the last 30 frames.
+        let last = tr.frame_count(FRAME_RATE) - 1;
+        let keep = text.find(&format!("index=\"{}\"", last - 29)).unwrap();
+        let start = text[..keep].rfind("<frame ").unwrap();
+        let short = format!("{}</frames>\n</subject>\n</mvnx>\n", &text[..start]);
+        let msg = run("short.mvnx", &short);
+        assert!(
+            msg.contains(&format!(
+                "l.csv: label Rl ({}..={last}) goes beyond the last frame {}",
+                labels[6].start_frame,
+                last - 30
+            )),
+            "{msg}"
+        );
+        assert!(msg.contains("short.mvnx"), "{msg}");
+        // A non-numeric coordinate in a needed frame.
+        let msg = run(
+            "nan.mvnx",
+            &text.replacen("<position>", "<position>abc ", 1),
+        );
+        assert!(
+            msg.contains("nan.mvnx: frame 0: position: \"abc\" is not a finite number"),
+            "{msg}"
+        );
+        // Bad labels.
+        let bad = write(
+            dir.path(),
+            "bad.csv",
+            "start_frame,end_frame,action\n0,10,Re\n5,20,Pi\n",
+        );
+        assert_eq!(
+            read_labels(&bad, Task::SM).unwrap_err().to_string(),
+            format!(
+                "{}: line 3: starts at frame 5, inside the previous label (ends at 10)",
+                bad.display()
+            )
+        );
+        let bad = write(
+            dir.path(),
+            "bad2.csv",
+            "start_frame,end_frame,action\n0,10,Sc\n",
+        );
+        assert!(
+            read_labels(&bad, Task::C5)
+                .unwrap_err()
+                .to_string()
+                .ends_with("line 2: action Sc is not part of task C5")
+        );
+    }
+}
