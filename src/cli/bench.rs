@@ -1,15 +1,139 @@
 //! `mantra bench`.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+
+use crate::sim::{Actuation, SimConfig, World};
 
 /// Arguments of `mantra bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// What to measure.
+    /// What to measure: `sim` (the physics step of the standing robot in each actuation mode
+    /// and the real-time factor at the default settings).
     pub what: String,
+    /// The robot description.
+    #[arg(long, default_value = "robots/centauro/centauro.urdf")]
+    pub urdf: PathBuf,
+    /// The postures file.
+    #[arg(long, default_value = "robots/centauro/postures.yaml")]
+    pub postures: PathBuf,
+    /// The starting posture.
+    #[arg(long, default_value = "home")]
+    pub posture: String,
+    /// Simulated seconds per measurement.
+    #[arg(long, default_value_t = 2.0)]
+    pub seconds: f64,
+    /// Also measure the levers: fixed links not merged, no frozen joints, 1 and 2 solver
+    /// iterations, a 4 ms physics step.
+    #[arg(long)]
+    pub levers: bool,
 }
 
-/// Runs `mantra bench`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    Err(super::not_yet_available("bench"))
+/// One measured setting.
+struct Row {
+    label: String,
+    bodies: usize,
+    dofs: usize,
+    step_ms: f64,
+    real_time_factor: f64,
+}
+
+fn measure(args: &Args, label: &str, config: SimConfig) -> anyhow::Result<Row> {
+    let mut world = World::from_posture(&args.urdf, &args.postures, &args.posture, config)
+        .with_context(|| format!("building the world for `{label}`"))?;
+    let periods = (args.seconds / world.config().control_period)
+        .round()
+        .max(1.0) as usize;
+    let start = Instant::now();
+    for _ in 0..periods {
+        world
+            .step()
+            .with_context(|| format!("standing still in `{label}`"))?;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    Ok(Row {
+        label: label.to_string(),
+        bodies: world.robot_body_count(),
+        dofs: world.robot_dof_count(),
+        step_ms: elapsed / world.physics_steps() as f64 * 1e3,
+        real_time_factor: world.time() / elapsed,
+    })
+}
+
+/// Runs `mantra bench`: prints one line per setting with the number of robot bodies and
+/// degrees of freedom, the wall time of one physics step and the real-time factor
+/// (simulated time / wall time) of the standing robot under a zero command.
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.what != "sim" {
+        bail!("unknown benchmark `{}` (available: sim)", args.what);
+    }
+    if !(args.seconds.is_finite() && args.seconds > 0.0) {
+        bail!("--seconds must be > 0, got {}", args.seconds);
+    }
+    let base = SimConfig::default();
+    let mut settings = vec![
+        ("kinematic (default)".to_string(), base.clone()),
+        (
+            "motors".to_string(),
+            SimConfig {
+                actuation: Actuation::Motors,
+                ..base.clone()
+            },
+        ),
+    ];
+    if args.levers {
+        for actuation in [Actuation::Kinematic, Actuation::Motors] {
+            let name = format!("{actuation:?}").to_lowercase();
+            let with = |config: SimConfig| SimConfig {
+                actuation,
+                ..config
+            };
+            settings.push((
+                format!("{name}, fixed links not merged"),
+                with(SimConfig {
+                    merge_fixed_links: false,
+                    ..base.clone()
+                }),
+            ));
+            settings.push((
+                format!("{name}, only the wheels frozen"),
+                with(SimConfig {
+                    frozen_joints: Vec::new(),
+                    ..base.clone()
+                }),
+            ));
+            for iterations in [1, 2] {
+                settings.push((
+                    format!("{name}, {iterations} solver iteration(s)"),
+                    with(SimConfig {
+                        solver_iterations: iterations,
+                        ..base.clone()
+                    }),
+                ));
+            }
+            settings.push((
+                format!("{name}, 4 ms physics step"),
+                with(SimConfig {
+                    physics_step: 0.004,
+                    control_period: 0.012,
+                    ..base.clone()
+                }),
+            ));
+        }
+    }
+    println!(
+        "{:<40} {:>7} {:>5} {:>12} {:>10}",
+        "setting", "bodies", "dofs", "step (ms)", "x realtime"
+    );
+    for (label, config) in settings {
+        let row = measure(&args, &label, config)?;
+        println!(
+            "{:<40} {:>7} {:>5} {:>12.3} {:>10.2}",
+            row.label, row.bodies, row.dofs, row.step_ms, row.real_time_factor
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
