@@ -107,7 +107,11 @@ impl RobotMultibody {
         let mut kin_index = Vec::with_capacity(urdf.joints.len());
         for joint in &mut urdf.joints {
             let name = &description.robot.joints[joint.urdf_joint_index].name;
-            let k = index.get(name.as_str()).copied();
+            // Frozen joints are fixed joints of the prepared robot: no coordinate, no motor.
+            let k = index
+                .get(name.as_str())
+                .copied()
+                .filter(|&k| !description.joints[k].frozen);
             if let Some(k) = k {
                 let info = &description.joints[k];
                 let axis = match info.kind {
