@@ -1,19 +1,67 @@
 //! `mantra run`.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+use anyhow::Context;
+
+use crate::experiment::{self, RunOptions};
+use crate::scenario::Scenario;
+use crate::trace::summary::RunStatus;
 
 /// Arguments of `mantra run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// The scenario file (YAML).
     pub scenario: PathBuf,
-    /// Output directory (default: the scenario's `output.directory`).
+    /// Output directory (default: the scenario's `output.directory`, else `runs/NAME`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Add the joint positions to the trace (`q_<joint>` columns).
+    #[arg(long)]
+    pub joints: bool,
 }
 
-/// Runs `mantra run`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    Err(super::not_yet_available("run"))
+/// Runs `mantra run`: learns (or reuses the cached model), simulates, writes the outputs;
+/// a run that fails inside the simulation exits non-zero after writing what it has.
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(&args.scenario)?;
+    let out = args.out.unwrap_or_else(|| scenario.output_directory());
+    let options = RunOptions {
+        out: out.clone(),
+        joints: args.joints,
+        progress: std::io::stderr().is_terminal(),
+        cache_dir: None,
+    };
+    let report = experiment::run(&scenario, &options)
+        .with_context(|| format!("running {}", args.scenario.display()))?;
+    let s = &report.summary;
+    println!(
+        "{}: {} steps in {:.2} s wall ({:.2}x real time), outputs in {}",
+        s.scenario,
+        s.steps,
+        s.wall_time_s,
+        s.realtime_factor,
+        out.display()
+    );
+    for (name, stats) in s.errors() {
+        if let Some(e) = stats {
+            println!(
+                "  {name:<10} initial {:.4}  at switch {:.4}  final {:.4}  mean {:.4}  max {:.4}",
+                e.initial, e.at_switch, e.final_value, e.mean, e.max
+            );
+        }
+    }
+    match s.status {
+        RunStatus::Completed => Ok(ExitCode::SUCCESS),
+        RunStatus::Failed => {
+            eprintln!(
+                "error: the run failed at control step {}: {}",
+                s.failed_step.map_or("?".to_string(), |k| k.to_string()),
+                s.error.as_deref().unwrap_or("unknown error")
+            );
+            Ok(ExitCode::FAILURE)
+        }
+    }
 }

@@ -14,7 +14,7 @@ mod tasks;
 
 pub use hierarchy::{Command, Controller, Hierarchy, Priority};
 pub use limits::{VelocityBounds, joint_velocity_bounds, scale_into_bounds, solve_within_bounds};
-pub use pinv::{damped_pinv, smallest_singular_value};
+pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{Task, literal_composition, recursive_task_priority};
 pub use reference::minimum_jerk;
 pub use tasks::{BalanceReference, balance_task, manipulability_task, position_task};

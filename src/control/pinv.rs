@@ -44,6 +44,28 @@ pub fn damped_pinv(a: &DMatrix<f64>, threshold: f64) -> DMatrix<f64> {
     a.transpose() * scaled * eig.eigenvectors.transpose()
 }
 
+/// The orthogonal projector `A^# A` onto the row space of `A` (`^#` the undamped,
+/// rank-revealing pseudo-inverse, same null level as [`damped_pinv`]). Null-space
+/// projectors `I - A^# A` are built from it: a damped inverse would make them leak, and a
+/// lower task would then disturb a higher one whenever damping is on.
+pub fn row_space_projector(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return DMatrix::zeros(n, n);
+    }
+    let gram = a * a.transpose();
+    let eig = SymmetricEigen::new(gram);
+    let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(0.0);
+    let mut projector = DMatrix::zeros(n, n);
+    for (j, s2) in eig.eigenvalues.iter().enumerate() {
+        if *s2 > null_level && *s2 > 0.0 {
+            let v = a.transpose() * eig.eigenvectors.column(j) / s2.sqrt();
+            projector += &v * v.transpose();
+        }
+    }
+    projector
+}
+
 /// The smallest singular value of `A` (0 for an empty matrix).
 pub fn smallest_singular_value(a: &DMatrix<f64>) -> f64 {
     let (m, n) = a.shape();
@@ -95,5 +117,22 @@ mod tests {
         }
         let a = DMatrix::from_row_slice(2, 2, &[3.0, 0.0, 0.0, 0.02]);
         assert!((smallest_singular_value(&a) - 0.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_row_space_projector_is_exact_even_where_damping_is_on() {
+        // Rank 2 in 3 rows (row 3 = row 1 + row 2), one small singular value.
+        let a = DMatrix::from_row_slice(
+            3,
+            4,
+            &[1.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 1.0, 0.01, 0.0, 0.0],
+        );
+        let p = row_space_projector(&a);
+        assert!((&p * &p - &p).abs().max() < 1e-12);
+        assert!((&p - p.transpose()).abs().max() < 1e-12);
+        assert!((&a * &p - &a).abs().max() < 1e-12);
+        let null = DMatrix::identity(4, 4) - &p;
+        assert!((&a * &null).abs().max() < 1e-12);
+        assert!((p.trace() - 2.0).abs() < 1e-12);
     }
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::pinv::damped_pinv;
+use super::pinv::{damped_pinv, row_space_projector};
 
 /// A velocity task `A nu = xdot`: a Jacobian `A` (m x (6 + n)) and a desired task velocity.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,9 +29,11 @@ impl Task {
 
 /// Recursive task priority, highest priority first:
 /// `nu_k = nu_{k-1} + (A_k N_{k-1})^+ (xdot_k - A_k nu_{k-1})`,
-/// `N_k = N_{k-1} - (A_k N_{k-1})^+ (A_k N_{k-1})`, starting from `nu_0 = 0` and
+/// `N_k = N_{k-1} - (A_k N_{k-1})^# (A_k N_{k-1})`, starting from `nu_0 = 0` and
 /// `N_0 = P0` (`P0` the identity, or a diagonal selection of the free coordinates when some
-/// joints are held by the limits, see [`super::limits`]). `^+` is [`damped_pinv`].
+/// joints are held by the limits, see [`super::limits`]). `^+` is [`damped_pinv`]; the
+/// null-space update uses the exact projector `^#` ([`row_space_projector`]) so that a
+/// lower task never disturbs a higher one, even where damping is on.
 pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64) -> DVector<f64> {
     let dim = p0.nrows();
     let mut nu = DVector::zeros(dim);
@@ -40,14 +42,15 @@ pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64
         let projected = &task.jacobian * &null;
         let inv = damped_pinv(&projected, threshold);
         nu += &inv * task.residual(&nu);
-        null -= &inv * projected;
+        null -= row_space_projector(&projected);
     }
     nu
 }
 
 /// The paper's literal composition (eqs. 10-12) of a balance task and two secondary tasks:
 /// `qdot_N = A_1^+ xdot_1 + (I - A_1^+ A_1) A_2^+ xdot_2` (eq. 11 or 12, computed without
-/// the balance task), then `nu = J_b^+ xdot_b + (I - J_b^+ J_b) qdot_N` (eq. 10).
+/// the balance task), then `nu = J_b^+ xdot_b + (I - J_b^+ J_b) qdot_N` (eq. 10); the
+/// projectors `I - A^+ A` are the exact ones ([`row_space_projector`]).
 /// Coordinates outside the selection `p0` are zeroed in the result (`nu <- P0 nu`).
 pub fn literal_composition(
     balance: &Task,
@@ -64,9 +67,9 @@ pub fn literal_composition(
     let a1_inv = damped_pinv(&a1, threshold);
     let a2_inv = damped_pinv(&a2, threshold);
     let ab_inv = damped_pinv(&ab, threshold);
-    let qdot_n =
-        &a1_inv * &first.velocity + (&identity - &a1_inv * &a1) * (&a2_inv * &second.velocity);
-    let nu = &ab_inv * &balance.velocity + (&identity - &ab_inv * &ab) * qdot_n;
+    let qdot_n = &a1_inv * &first.velocity
+        + (&identity - row_space_projector(&a1)) * (&a2_inv * &second.velocity);
+    let nu = &ab_inv * &balance.velocity + (&identity - row_space_projector(&ab)) * qdot_n;
     p0 * nu
 }
 

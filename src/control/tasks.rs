@@ -15,11 +15,22 @@ pub struct BalanceReference {
     pub k_feet: f64,
     /// Centre-of-mass gain K_com, 1/s.
     pub k_com: f64,
+    /// Also hold each wheel's rotation about the horizontal axes (angular rows x, y of the
+    /// foot Jacobian, desired 0): a wheel on the ground cannot turn about a horizontal axis
+    /// through its centre without rolling, so commanding it would move the centre in
+    /// reality but not in the model.
+    pub no_rolling: bool,
+    /// Also hold the base orientation (angular base velocity 0, three rows), so that the
+    /// secondary tasks move the arms and torso rather than tilting the whole body.
+    pub hold_base_orientation: bool,
 }
 
 /// The balance task: `J_b` stacks the linear Jacobians (the first 3 rows of each 6 x (6 + n)
 /// point Jacobian) of the foot contact points and the x, y rows of the centre-of-mass
-/// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`.
+/// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`. With
+/// `no_rolling` every foot adds its angular rows x, y with desired velocity 0 (after the
+/// foot rows), and with `hold_base_orientation` three rows `omega_base = 0` (before the CoM
+/// rows).
 pub fn balance_task(
     reference: &BalanceReference,
     foot_jacobians: &[DMatrix<f64>],
@@ -28,7 +39,14 @@ pub fn balance_task(
     com: &Vector3<f64>,
 ) -> Task {
     let dim = com_jacobian.ncols();
-    let rows = 3 * foot_jacobians.len() + 2;
+    let nf = foot_jacobians.len();
+    let rolling_rows = if reference.no_rolling { 2 * nf } else { 0 };
+    let base_rows = if reference.hold_base_orientation {
+        3
+    } else {
+        0
+    };
+    let rows = 3 * nf + rolling_rows + base_rows + 2;
     let mut jacobian = DMatrix::zeros(rows, dim);
     let mut velocity = DVector::zeros(rows);
     for (f, jf) in foot_jacobians.iter().enumerate() {
@@ -37,8 +55,18 @@ pub fn balance_task(
         velocity
             .rows_mut(3 * f, 3)
             .copy_from(&(e * reference.k_feet));
+        if reference.no_rolling {
+            jacobian
+                .rows_mut(3 * nf + 2 * f, 2)
+                .copy_from(&jf.rows(3, 2));
+        }
     }
-    let r = 3 * foot_jacobians.len();
+    if reference.hold_base_orientation {
+        for i in 0..3 {
+            jacobian[(3 * nf + rolling_rows + i, 3 + i)] = 1.0;
+        }
+    }
+    let r = 3 * nf + rolling_rows + base_rows;
     jacobian.rows_mut(r, 2).copy_from(&com_jacobian.rows(0, 2));
     velocity[r] = reference.k_com * (reference.com.x - com.x);
     velocity[r + 1] = reference.k_com * (reference.com.y - com.y);
@@ -96,6 +124,8 @@ mod tests {
             com: Vector3::new(0.0, 0.0, 5.0),
             k_feet: 2.0,
             k_com: 3.0,
+            no_rolling: false,
+            hold_base_orientation: false,
         };
         let t = balance_task(
             &reference,
@@ -112,6 +142,16 @@ mod tests {
         assert_eq!(t.velocity[6], 0.0);
         assert!((t.velocity[12] + 0.3).abs() < 1e-12);
         assert!((t.velocity[13] + 0.6).abs() < 1e-12);
+        let rolling = BalanceReference {
+            no_rolling: true,
+            ..reference
+        };
+        let t = balance_task(&rolling, &feet, &pos, &com_j, &Vector3::new(0.1, 0.2, 0.9));
+        assert_eq!(t.jacobian.shape(), (22, dim));
+        // Foot 1's angular x row is its source row 3; desired 0.
+        assert_eq!(t.jacobian[(14, 2)], 132.0);
+        assert_eq!(t.velocity[14], 0.0);
+        assert!((t.velocity[21] + 0.6).abs() < 1e-12);
     }
 
     #[test]

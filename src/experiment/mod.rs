@@ -1,3 +1,14 @@
-//! One experiment run (profile, world, control loop, outputs) and sweeps of runs.
+//! One experiment run (the desired profile, the simulated world, the control loop - the
+//! controller only reads the simulator's state and sends joint velocities - and the
+//! outputs) and sweeps of runs.
 
+mod desired;
+mod error;
+mod robot;
+mod run;
 pub mod sweep;
+
+pub use desired::{DesiredProfile, desired_profile};
+pub use error::ExperimentError;
+pub use robot::{Evaluation, FEET, RobotKinematics};
+pub use run::{RunOptions, RunReport, run};

@@ -346,6 +346,10 @@ pub struct ControlConfig {
     pub reach_time: Option<f64>,
     /// Joint groups whose Jacobian columns build the ellipsoid (default per task).
     pub ellipsoid_joints: Option<Vec<String>>,
+    /// Balance also holds each wheel's rotation about the horizontal axes (no rolling).
+    pub no_rolling: bool,
+    /// Balance also holds the base orientation.
+    pub hold_base_orientation: bool,
 }
 
 impl Default for ControlConfig {
@@ -362,6 +366,8 @@ impl Default for ControlConfig {
             target: None,
             reach_time: None,
             ellipsoid_joints: None,
+            no_rolling: true,
+            hold_base_orientation: true,
         }
     }
 }

@@ -1,0 +1,179 @@
+//! Transfer experiments on the shipped scenarios with the real robot and physics (issue 7,
+//! item 5): the SM hierarchies, C5 carrying, and bad scenario files.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use mantra::experiment::{self, RunOptions, RunReport};
+use mantra::scenario::{self, Scenario};
+use mantra::trace::summary::RunStatus;
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
+}
+
+/// Runs a shipped scenario with some keys changed, into a temporary folder.
+fn run(file: &str, keys: &[(&str, serde_json::Value)]) -> (RunReport, tempfile::TempDir) {
+    let path = scenarios().join(file);
+    let mut value = scenario::load_value(&path).unwrap();
+    for (k, v) in keys {
+        scenario::set_key(&mut value, k, v.clone()).unwrap();
+    }
+    let s = Scenario::from_value(value, &path).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let options = RunOptions {
+        out: dir.path().join("run"),
+        joints: false,
+        progress: false,
+        cache_dir: Some(dir.path().join("cache")),
+    };
+    let report = experiment::run(&s, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
+    assert_eq!(
+        report.summary.status,
+        RunStatus::Completed,
+        "{file}: {:?}",
+        report.summary.error
+    );
+    (report, dir)
+}
+
+fn column<'a>(r: &'a RunReport, name: &str) -> &'a [f64] {
+    r.trace.numbers(name).unwrap()
+}
+
+#[test]
+fn sm_switching_tracks_manipulability_then_reaches_the_target_in_balance() {
+    let (r, dir) = run("sm_prescrewing.yaml", &[]);
+    let s = &r.summary;
+    let manip = s.manip_dist.as_ref().unwrap();
+    let pos = s.pos_err.as_ref().unwrap();
+    assert!(
+        manip.at_switch <= 0.5 * manip.initial,
+        "manip_dist {} at the switch, {} initially",
+        manip.at_switch,
+        manip.initial
+    );
+    assert!(pos.final_value < 0.02, "final pos_err {}", pos.final_value);
+    assert!(
+        s.com_err.as_ref().unwrap().max < 0.02,
+        "com_err {:?}",
+        s.com_err
+    );
+    assert!(
+        s.feet_drift.as_ref().unwrap().max < 0.02,
+        "feet_drift {:?}",
+        s.feet_drift
+    );
+    // Every output is there.
+    for f in [
+        "trace.csv",
+        "summary.json",
+        "scenario.yaml",
+        "model.yaml",
+        "profile.csv",
+    ] {
+        assert!(dir.path().join("run").join(f).is_file(), "{f} missing");
+    }
+    // Priority switches at 1 s.
+    let pr = r.trace.priorities().unwrap();
+    let t = r.trace.times();
+    for (ti, p) in t.iter().zip(pr) {
+        let want = if *ti < 1.0 {
+            "manipulability"
+        } else {
+            "position"
+        };
+        assert_eq!(p.as_str(), want, "t = {ti}");
+    }
+
+    // Position first reaches the target too, but ends farther from the desired ellipsoid.
+    let (p, _) = run("sm_position_first.yaml", &[]);
+    let pf = &p.summary;
+    assert!(pf.pos_err.as_ref().unwrap().final_value < 0.02);
+    assert!(
+        pf.manip_dist.as_ref().unwrap().final_value > manip.final_value,
+        "position first {} vs switching {}",
+        pf.manip_dist.as_ref().unwrap().final_value,
+        manip.final_value
+    );
+    let base_z = column(&p, "base_z");
+    assert!(base_z.iter().all(|z| (z - base_z[0]).abs() < 0.05));
+}
+
+#[test]
+fn c5_holds_the_load_and_adapts_the_posture() {
+    let (r, _) = run("c5_carrying.yaml", &[]);
+    let s = &r.summary;
+    // The hands (and with them the load, fixed to both) move less than 1 cm.
+    assert!(
+        s.pos_err.as_ref().unwrap().max < 0.01,
+        "pos_err {:?}",
+        s.pos_err
+    );
+    let manip = s.manip_dist.as_ref().unwrap();
+    assert!(
+        manip.final_value < manip.initial,
+        "manip_dist {} -> {}",
+        manip.initial,
+        manip.final_value
+    );
+    assert!(
+        s.feet_drift.as_ref().unwrap().max < 0.02,
+        "feet_drift {:?}",
+        s.feet_drift
+    );
+}
+
+#[test]
+fn bad_scenario_files_each_give_their_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(scenarios().join("sm_prescrewing.yaml")).unwrap();
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/centauro/centauro.urdf");
+    let good = good.replace("../robots/centauro/centauro.urdf", urdf.to_str().unwrap());
+    let cases = [
+        (
+            good.replace("  duration: 3.0", "  duration: 3.0\n  speed: 2"),
+            "unknown field `speed`",
+        ),
+        (
+            good.replace("  duration: 3.0", "  duration: three"),
+            "key `control.duration`",
+        ),
+        (
+            good.replace("  switch_time: 1.0", "  switch_time: -1.0"),
+            "key `control.switch_time`",
+        ),
+        (
+            good.replace("  switch_time: 1.0", "  switch_time: 4.0"),
+            "[0, duration = 3]",
+        ),
+        (
+            good.replace("  states: 5", "  states: 0"),
+            "key `learning.states`",
+        ),
+        (
+            good.replace("[arm2_8]", "[arm2_80]"),
+            "link `arm2_80` is not in the URDF",
+        ),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("bad{i}.yaml"));
+        std::fs::write(&path, text).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
+            .arg("run")
+            .arg(&path)
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "case {i} accepted");
+        assert!(stderr.contains(want), "case {i}: want {want} in {stderr}");
+        assert!(
+            stderr.contains(&format!("bad{i}.yaml:")),
+            "case {i}: {stderr}"
+        );
+    }
+    // Nothing ran.
+    assert!(!dir.path().join("out").exists());
+}
