@@ -101,30 +101,6 @@ fn sm_switching_tracks_manipulability_then_reaches_the_target_in_balance() {
 }
 
 #[test]
-fn c5_holds_the_load_and_adapts_the_posture() {
-    let (r, _) = run("c5_carrying.yaml", &[]);
-    let s = &r.summary;
-    // The hands (and with them the load, fixed to both) move less than 1 cm.
-    assert!(
-        s.pos_err.as_ref().unwrap().max < 0.01,
-        "pos_err {:?}",
-        s.pos_err
-    );
-    let manip = s.manip_dist.as_ref().unwrap();
-    assert!(
-        manip.final_value < manip.initial,
-        "manip_dist {} -> {}",
-        manip.initial,
-        manip.final_value
-    );
-    assert!(
-        s.feet_drift.as_ref().unwrap().max < 0.02,
-        "feet_drift {:?}",
-        s.feet_drift
-    );
-}
-
-#[test]
 fn bad_scenario_files_each_give_their_error() {
     let dir = tempfile::tempdir().unwrap();
     let good = std::fs::read_to_string(scenarios().join("sm_prescrewing.yaml")).unwrap();

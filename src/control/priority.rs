@@ -3,7 +3,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::pinv::{damped_pinv, row_space_projector};
+use super::pinv::{
+    damped_pinv, damped_pinv_scaled, row_space_projector, row_space_projector_scaled,
+};
 
 /// A velocity task `A nu = xdot`: a Jacobian `A` (m x (6 + n)) and a desired task velocity.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,9 +42,11 @@ pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64
     let mut null = p0.clone();
     for task in tasks {
         let projected = &task.jacobian * &null;
-        let inv = damped_pinv(&projected, threshold);
+        // Null level relative to the task's own scale before projection.
+        let scale2 = task.jacobian.norm_squared();
+        let inv = damped_pinv_scaled(&projected, threshold, scale2);
         nu += &inv * task.residual(&nu);
-        null -= row_space_projector(&projected);
+        null -= row_space_projector_scaled(&projected, scale2);
     }
     nu
 }

@@ -20,8 +20,9 @@ pub struct BalanceReference {
     /// through its centre without rolling, so commanding it would move the centre in
     /// reality but not in the model.
     pub no_rolling: bool,
-    /// Also hold the base orientation (angular base velocity 0, three rows), so that the
-    /// secondary tasks move the arms and torso rather than tilting the whole body.
+    /// Also hold the base orientation and height (angular base velocity 0 and vertical
+    /// base velocity 0, four rows), so that the secondary tasks move the arms and torso
+    /// rather than tilting, lifting or squatting the whole body.
     pub hold_base_orientation: bool,
 }
 
@@ -29,8 +30,8 @@ pub struct BalanceReference {
 /// point Jacobian) of the foot contact points and the x, y rows of the centre-of-mass
 /// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`. With
 /// `no_rolling` every foot adds its angular rows x, y with desired velocity 0 (after the
-/// foot rows), and with `hold_base_orientation` three rows `omega_base = 0` (before the CoM
-/// rows).
+/// foot rows), and with `hold_base_orientation` four rows `omega_base = 0`, `v_base,z = 0`
+/// (before the CoM rows).
 pub fn balance_task(
     reference: &BalanceReference,
     foot_jacobians: &[DMatrix<f64>],
@@ -42,7 +43,7 @@ pub fn balance_task(
     let nf = foot_jacobians.len();
     let rolling_rows = if reference.no_rolling { 2 * nf } else { 0 };
     let base_rows = if reference.hold_base_orientation {
-        3
+        4
     } else {
         0
     };
@@ -62,9 +63,11 @@ pub fn balance_task(
         }
     }
     if reference.hold_base_orientation {
+        let b = 3 * nf + rolling_rows;
         for i in 0..3 {
-            jacobian[(3 * nf + rolling_rows + i, 3 + i)] = 1.0;
+            jacobian[(b + i, 3 + i)] = 1.0;
         }
+        jacobian[(b + 3, 2)] = 1.0;
     }
     let r = 3 * nf + rolling_rows + base_rows;
     jacobian.rows_mut(r, 2).copy_from(&com_jacobian.rows(0, 2));
