@@ -1,0 +1,60 @@
+//! Sweep speed-up: the same sweep of 8 short SM runs with 1 and with 2 worker threads.
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mantra::experiment::sweep::{Sweep, SweepOptions, run_sweep};
+use mantra::experiment::{self, RunOptions};
+use mantra::scenario::Scenario;
+
+fn sweep_speedup(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sm_prescrewing.yaml");
+    let path = dir.path().join("sweep.yaml");
+    std::fs::write(
+        &path,
+        format!(
+            "base: {}\nset: {{control.duration: 1.0}}\ngrid:\n  control.switch_time: [0.2, 0.4, 0.6, 0.8]\n\
+             variants:\n  - {{control.hierarchy: switching}}\n  - {{control.hierarchy: position_first}}\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let sweep = Sweep::load(&path).unwrap();
+    assert_eq!(sweep.runs.len(), 8);
+    let mut group = c.benchmark_group("sweep_8_runs");
+    group.sample_size(10);
+    for jobs in [1usize, 2] {
+        group.bench_function(format!("{jobs}_threads"), |b| {
+            b.iter(|| {
+                let out = dir.path().join(format!("out{jobs}"));
+                let options = SweepOptions {
+                    out: out.clone(),
+                    jobs,
+                    resume: false,
+                    shard: None,
+                    progress: false,
+                };
+                let cache = out.join(".cache");
+                run_sweep(&sweep, &options, |spec, run_dir| {
+                    let s = Scenario::from_value(spec.scenario.clone(), &sweep.base)
+                        .map_err(|e| e.to_string())?;
+                    let o = RunOptions {
+                        out: run_dir.to_path_buf(),
+                        joints: false,
+                        progress: false,
+                        cache_dir: Some(cache.clone()),
+                    };
+                    experiment::run(&s, &o)
+                        .map(|r| r.summary)
+                        .map_err(|e| e.to_string())
+                })
+                .unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, sweep_speedup);
+criterion_main!(benches);
