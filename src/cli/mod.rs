@@ -76,8 +76,3 @@ pub fn main() -> ExitCode {
         }
     }
 }
-
-/// The error of a command that a later piece of work fills in.
-fn not_yet_available(command: &str) -> anyhow::Error {
-    anyhow::anyhow!("`mantra {command}` is not yet available in this version of mantra")
-}
