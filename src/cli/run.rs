@@ -15,7 +15,7 @@ use crate::trace::summary::RunStatus;
 pub struct Args {
     /// The scenario file (YAML).
     pub scenario: PathBuf,
-    /// Output directory (default: the scenario's `output.directory`, else `runs/NAME`).
+    /// Output directory (default: the scenario's `output.directory`, else `results/NAME`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Add the joint positions to the trace (`q_<joint>` columns).

@@ -143,12 +143,12 @@ impl Scenario {
             .unwrap_or_else(|| self.task.default_actions())
     }
 
-    /// The output directory: `output.directory`, or `runs/NAME` under the current folder.
+    /// The output directory: `output.directory`, or `results/NAME` under the current folder.
     pub fn output_directory(&self) -> PathBuf {
         self.output
             .directory
             .clone()
-            .unwrap_or_else(|| PathBuf::from("runs").join(&self.name))
+            .unwrap_or_else(|| PathBuf::from("results").join(&self.name))
     }
 
     /// The resolved scenario as YAML (every default explicit, absolute paths).

@@ -476,6 +476,6 @@ impl Default for PhysicsConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputConfig {
-    /// Output directory, relative to the scenario file (default `../runs/NAME`).
+    /// Output directory, relative to the scenario file (default `results/NAME` under the current folder).
     pub directory: Option<PathBuf>,
 }
