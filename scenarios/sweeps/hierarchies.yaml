@@ -1,6 +1,6 @@
 # The three hierarchies of the SM transfer side by side (paper sec. V), at three
 # manipulability gains each.
-# Run: mantra sweep scenarios/sweeps/hierarchies.yaml   (then mantra compare runs/sweeps/hierarchies)
+# Run: mantra sweep scenarios/sweeps/hierarchies.yaml   (then mantra compare results/sweeps/hierarchies)
 base: ../sm_prescrewing.yaml
 grid:
   control.gains.manipulability: [1.5, 3.0, 6.0]

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(required = true)]
     pub runs: Vec<PathBuf>,
     /// Where to write `comparison.csv`, `comparison.md` and `comparison.svg`.
-    #[arg(long, default_value = "comparison")]
+    #[arg(long, default_value = "results/comparison")]
     pub out: PathBuf,
 }
 

@@ -25,7 +25,7 @@ pub struct Args {
     /// Worker threads (default: all cores).
     #[arg(short = 'j', long)]
     pub jobs: Option<usize>,
-    /// Output folder (default: `runs/sweeps/<sweep file name>`).
+    /// Output folder (default: `results/sweeps/<sweep file name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Skip runs whose outputs are complete (a `summary.json` in their folder).
@@ -80,7 +80,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "sweep".into());
-        PathBuf::from("runs/sweeps").join(stem)
+        PathBuf::from("results/sweeps").join(stem)
     });
     let jobs = args
         .jobs
