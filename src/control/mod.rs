@@ -20,4 +20,6 @@ pub use pinv::{
 };
 pub use priority::{Task, literal_composition, recursive_task_priority};
 pub use reference::minimum_jerk;
-pub use tasks::{BalanceReference, balance_task, manipulability_task, position_task};
+pub use tasks::{
+    BalanceReference, balance_task, manipulability_task, position_task, with_orientation_hold,
+};

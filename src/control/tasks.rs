@@ -1,6 +1,6 @@
 //! The tasks of the whole-body controller (method.md section 6), from plain kinematic data.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
 use super::priority::Task;
 
@@ -98,6 +98,33 @@ pub fn position_task(
     Task::new(jacobian, velocity)
 }
 
+/// The position task extended with an orientation hold of every hand: the angular
+/// Jacobians appended below the linear ones, `omega = K_x log(R_ref R^T)` (the rotation
+/// vector of the orientation error, world axes). Used when both hands grip one rigid load:
+/// the grasp fixes the hands' relative pose, so turning a wrist under a held position
+/// would fight the load's fixed joints.
+pub fn with_orientation_hold(
+    position: Task,
+    angular_jacobians: &[DMatrix<f64>],
+    rotations: &[UnitQuaternion<f64>],
+    references: &[UnitQuaternion<f64>],
+    k_x: f64,
+) -> Task {
+    let rows = position.jacobian.nrows();
+    let extra = 3 * angular_jacobians.len();
+    let dim = position.jacobian.ncols();
+    let mut jacobian = DMatrix::zeros(rows + extra, dim);
+    let mut velocity = DVector::zeros(rows + extra);
+    jacobian.rows_mut(0, rows).copy_from(&position.jacobian);
+    velocity.rows_mut(0, rows).copy_from(&position.velocity);
+    for (h, j) in angular_jacobians.iter().enumerate() {
+        jacobian.rows_mut(rows + 3 * h, 3).copy_from(j);
+        let error = (references[h] * rotations[h].inverse()).scaled_axis();
+        velocity.rows_mut(rows + 3 * h, 3).copy_from(&(error * k_x));
+    }
+    Task::new(jacobian, velocity)
+}
+
 /// The manipulability tracking task: `J_m nu = K_M e_M` with `J_m` the manipulability
 /// Jacobian (6 x (6 + n), Mandel rows) and `e_M = vec(Log_M(M_hat))` the Mandel vector of
 /// the logarithmic map of the desired ellipsoid at the current one.
@@ -155,6 +182,28 @@ mod tests {
         assert_eq!(t.jacobian[(14, 2)], 132.0);
         assert_eq!(t.velocity[14], 0.0);
         assert!((t.velocity[21] + 0.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn orientation_hold_appends_angular_rows_with_the_rotation_error() {
+        let position = Task::new(
+            DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
+            DVector::from_vec(vec![0.1, 0.2, 0.3]),
+        );
+        let angular = [DMatrix::from_row_slice(
+            3,
+            2,
+            &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
+        )];
+        let current = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2)];
+        let reference = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5)];
+        let task = with_orientation_hold(position, &angular, &current, &reference, 2.0);
+        assert_eq!(task.jacobian.nrows(), 6);
+        assert_eq!(task.jacobian[(5, 0)], 1.0);
+        assert_eq!(task.velocity[0], 0.1);
+        // A 0.3 rad error about z, times the gain.
+        assert!((task.velocity[5] - 0.6).abs() < 1e-12);
+        assert!(task.velocity[3].abs() < 1e-12 && task.velocity[4].abs() < 1e-12);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The controller's view of the robot at one control step: the kinematic quantities the
 //! tasks need, computed with [`crate::kinematics`] from the state the simulator reports.
 
-use nalgebra::{DMatrix, Matrix3, Matrix3xX, Matrix6xX, Vector3};
+use nalgebra::{DMatrix, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
 
 use super::error::ExperimentError;
 use crate::kinematics::{
@@ -39,6 +39,10 @@ pub struct Evaluation {
     pub hands: Vec<Vector3<f64>>,
     /// Linear Jacobians of the hands.
     pub hand_jacobians: Vec<DMatrix<f64>>,
+    /// Hand orientations, world.
+    pub hand_rotations: Vec<UnitQuaternion<f64>>,
+    /// Angular Jacobians of the hands (rows 4-6 of their point Jacobians).
+    pub hand_angular_jacobians: Vec<DMatrix<f64>>,
     /// Whole-body centre of mass.
     pub com: Vector3<f64>,
     /// Its Jacobian (3 x (6 + n)).
@@ -56,6 +60,10 @@ fn group(name: &str) -> Option<JointGroup> {
 
 fn linear_rows(j: &Matrix6xX<f64>) -> DMatrix<f64> {
     DMatrix::from_fn(3, j.ncols(), |r, c| j[(r, c)])
+}
+
+fn angular_rows(j: &Matrix6xX<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(3, j.ncols(), |r, c| j[(3 + r, c)])
 }
 
 fn dense6(j: &Matrix6xX<f64>) -> DMatrix<f64> {
@@ -133,9 +141,12 @@ impl RobotKinematics {
             feet.push(link_pose(&self.data, *id).translation.vector);
         }
         let mut hands = Vec::with_capacity(self.hands.len());
+        let mut hand_rotations = Vec::with_capacity(self.hands.len());
         for (h, id) in self.hands.iter().enumerate() {
             point_jacobian(&self.model, &self.data, *id, &origin, &mut self.hand_j[h]);
-            hands.push(link_pose(&self.data, *id).translation.vector);
+            let pose = link_pose(&self.data, *id);
+            hands.push(pose.translation.vector);
+            hand_rotations.push(pose.rotation);
         }
         let com = center_of_mass(&self.data);
         com_jacobian(&self.model, &self.data, &mut self.com_j);
@@ -179,6 +190,8 @@ impl RobotKinematics {
             foot_jacobians: self.foot_j.iter().map(dense6).collect(),
             hands,
             hand_jacobians: self.hand_j.iter().map(linear_rows).collect(),
+            hand_rotations,
+            hand_angular_jacobians: self.hand_j.iter().map(angular_rows).collect(),
             com,
             com_jacobian: DMatrix::from_fn(3, self.com_j.ncols(), |r, c| self.com_j[(r, c)]),
             manipulability,

@@ -215,6 +215,9 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         hold_base_orientation: s.control.hold_base_orientation,
     };
     let references = References::new(s, &eval0.hands);
+    // A load gripped by both hands fixes their relative pose: hold the hands' orientations
+    // along with their positions.
+    let hold_orientations = s.world.load.is_some().then(|| eval0.hand_rotations.clone());
     let controller = Controller {
         hierarchy: Hierarchy::new(s.hierarchy(), s.control.switch_time),
         composition: s.control.composition,
@@ -328,13 +331,22 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             &eval.com_jacobian,
             &eval.com,
         );
-        let position_task = control::position_task(
+        let mut position_task = control::position_task(
             &eval.hand_jacobians,
             &eval.hands,
             &refs,
             &ref_vel,
             s.control.gains.position,
         );
+        if let Some(orientations) = &hold_orientations {
+            position_task = control::with_orientation_hold(
+                position_task,
+                &eval.hand_angular_jacobians,
+                &eval.hand_rotations,
+                orientations,
+                s.control.gains.position,
+            );
+        }
         let manip_task = control::manipulability_task(
             &eval.manipulability_jacobian,
             &e_m,
