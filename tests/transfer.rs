@@ -153,3 +153,28 @@ fn bad_scenario_files_each_give_their_error() {
     // Nothing ran.
     assert!(!dir.path().join("out").exists());
 }
+
+#[test]
+fn c5_carries_the_load_with_the_hands_held_and_stays_balanced() {
+    // The run completes (no fall, no NaN, no joint limit: `run` asserts it).
+    let (r, _) = run("c5_carrying.yaml", &[]);
+    let s = &r.summary;
+    // The hands, and with them the load welded to both, move less than 1 cm.
+    assert!(
+        s.pos_err.as_ref().unwrap().max < 0.01,
+        "pos_err {:?}",
+        s.pos_err
+    );
+    assert!(
+        s.feet_drift.as_ref().unwrap().max < 0.02,
+        "feet_drift {:?}",
+        s.feet_drift
+    );
+    assert!(
+        s.com_err.as_ref().unwrap().max < 0.02,
+        "com_err {:?}",
+        s.com_err
+    );
+    let base_z = column(&r, "base_z");
+    assert!(base_z.iter().all(|z| (z - base_z[0]).abs() < 0.02));
+}
