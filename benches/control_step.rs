@@ -43,6 +43,7 @@ fn bench(c: &mut Criterion) {
         k_com: 10.0,
         no_rolling: true,
         hold_base_orientation: true,
+        hold_base_height: true,
     };
     let target = vec![eval.hands[0] + nalgebra::Vector3::new(0.1, 0.0, 0.1)];
     let controller = Controller {

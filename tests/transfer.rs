@@ -177,4 +177,94 @@ fn c5_carries_the_load_with_the_hands_held_and_stays_balanced() {
     );
     let base_z = column(&r, "base_z");
     assert!(base_z.iter().all(|z| (z - base_z[0]).abs() < 0.02));
+    // The load is never dropped: its centre stays within 1 cm of where it started.
+    for c in ["load_x", "load_y", "load_z"] {
+        let x = column(&r, c);
+        let moved = x.iter().map(|v| (v - x[0]).abs()).fold(0.0, f64::max);
+        assert!(moved < 0.01, "{c} moved {moved} m");
+    }
+
+    // The posture adapts toward the desired ellipsoids. While the desired profile is
+    // nearly constant (the start of Pi) the distance falls by more than 10 %; afterwards
+    // the profile turns toward Ca's vertical force ellipsoid faster than the small
+    // redundancy left by the held hands can follow, so the tracking is partial (paper sec.
+    // V): at every step the distance stays below that of the same run without the
+    // manipulability task, and its mean is lower by more than 5 %.
+    let dist = column(&r, "manip_dist");
+    let t = r.trace.times();
+    let early = t.iter().position(|&x| x >= 0.25).unwrap();
+    assert!(
+        dist[early] < 0.9 * dist[0],
+        "manip_dist {} at 0.25 s, {} initially",
+        dist[early],
+        dist[0]
+    );
+    let (untracked, _) = run(
+        "c5_carrying.yaml",
+        &[("control.gains.manipulability", serde_json::json!(0.0))],
+    );
+    let without = column(&untracked, "manip_dist");
+    assert_eq!(without.len(), dist.len());
+    for (k, (a, b)) in dist.iter().zip(without).enumerate().skip(1) {
+        assert!(a < b, "step {k}: manip_dist {a} tracked, {b} untracked");
+    }
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    assert!(
+        mean(dist) < 0.95 * mean(without),
+        "mean manip_dist {} tracked, {} untracked",
+        mean(dist),
+        mean(without)
+    );
+}
+
+#[test]
+fn run_set_overrides_keys_and_rejects_bad_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = scenarios().join("sm_position_first.yaml");
+    let mantra = |sets: &[&str], out: &Path| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_mantra"));
+        cmd.arg("run").arg(&scenario).arg("--out").arg(out);
+        for s in sets {
+            cmd.arg("--set").arg(s);
+        }
+        cmd.output().unwrap()
+    };
+    // A short run: 0.05 s at 10 ms gives 6 trace rows, and the resolved scenario says so.
+    let out = dir.path().join("short");
+    let o = mantra(
+        &[
+            "control.duration=0.05",
+            "control.switch_time=0.02",
+            "control.gains.manipulability=0.5",
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 6);
+    let physics = summary["physics_time_s"].as_f64().unwrap();
+    let control = summary["control_time_s"].as_f64().unwrap();
+    let wall = summary["wall_time_s"].as_f64().unwrap();
+    assert!(physics > 0.0 && control > 0.0 && (physics + control - wall).abs() < 1e-9);
+    let resolved = std::fs::read_to_string(out.join("scenario.yaml")).unwrap();
+    assert!(resolved.contains("duration: 0.05"), "{resolved}");
+    assert!(resolved.contains("manipulability: 0.5"), "{resolved}");
+
+    let cases: [(&[&str], &str); 4] = [
+        (&["control.speed=2"], "unknown field `speed`"),
+        (
+            &["control.duration"],
+            "--set `control.duration`: expected KEY=VALUE",
+        ),
+        (&["control.duration=-1"], "key `control.duration`"),
+        (&["control.switch_time=[1"], "the value is not YAML"),
+    ];
+    for (i, (sets, want)) in cases.iter().enumerate() {
+        let o = mantra(sets, &dir.path().join("bad"));
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "case {i} accepted");
+        assert!(stderr.contains(want), "case {i}: want {want} in {stderr}");
+    }
+    assert!(!dir.path().join("bad").exists());
 }

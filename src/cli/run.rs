@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::experiment::{self, RunOptions};
-use crate::scenario::Scenario;
+use crate::scenario::{self, Scenario};
 use crate::trace::summary::RunStatus;
 
 /// Arguments of `mantra run`.
@@ -21,12 +21,35 @@ pub struct Args {
     /// Add the joint positions to the trace (`q_<joint>` columns).
     #[arg(long)]
     pub joints: bool,
+    /// Override a scenario key before the run, as a dotted path and a YAML value, for
+    /// example `--set control.gains.manipulability=5` or `--set control.target=[0.8,-0.3,1.1]`
+    /// (repeatable; the edited scenario is validated like the file).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// The scenario of the file with the `--set` overrides applied, validated.
+fn load_scenario(path: &std::path::Path, overrides: &[String]) -> anyhow::Result<Scenario> {
+    if overrides.is_empty() {
+        return Ok(Scenario::load(path)?);
+    }
+    let mut value = scenario::load_value(path)?;
+    for item in overrides {
+        let (key, text) = item
+            .split_once('=')
+            .with_context(|| format!("--set `{item}`: expected KEY=VALUE"))?;
+        let new: serde_json::Value = serde_saphyr::from_str(text)
+            .with_context(|| format!("--set `{item}`: the value is not YAML"))?;
+        scenario::set_key(&mut value, key.trim(), new)
+            .with_context(|| format!("--set `{item}`"))?;
+    }
+    Ok(Scenario::from_value(value, path)?)
 }
 
 /// Runs `mantra run`: learns (or reuses the cached model), simulates, writes the outputs;
 /// a run that fails inside the simulation exits non-zero after writing what it has.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(&args.scenario)?;
+    let scenario = load_scenario(&args.scenario, &args.set)?;
     let out = args.out.unwrap_or_else(|| scenario.output_directory());
     let options = RunOptions {
         out: out.clone(),
@@ -45,6 +68,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         s.realtime_factor,
         out.display()
     );
+    if let (Some(physics), Some(control)) = (s.physics_time_s, s.control_time_s) {
+        let share = |x: f64| 100.0 * x / s.wall_time_s.max(1e-9);
+        println!(
+            "  time: physics {physics:.2} s ({:.0} %), control {control:.2} s ({:.0} %)",
+            share(physics),
+            share(control)
+        );
+    }
     for (name, stats) in s.errors() {
         if let Some(e) = stats {
             println!(

@@ -20,18 +20,20 @@ pub struct BalanceReference {
     /// through its centre without rolling, so commanding it would move the centre in
     /// reality but not in the model.
     pub no_rolling: bool,
-    /// Also hold the base orientation and height (angular base velocity 0 and vertical
-    /// base velocity 0, four rows), so that the secondary tasks move the arms and torso
-    /// rather than tilting, lifting or squatting the whole body.
+    /// Also hold the base orientation (angular base velocity 0, three rows), so that the
+    /// secondary tasks move the arms and torso rather than tilting the whole body.
     pub hold_base_orientation: bool,
+    /// Also hold the base height (vertical base velocity 0, one row), so that the
+    /// secondary tasks do not lift or squat the whole body.
+    pub hold_base_height: bool,
 }
 
 /// The balance task: `J_b` stacks the linear Jacobians (the first 3 rows of each 6 x (6 + n)
 /// point Jacobian) of the foot contact points and the x, y rows of the centre-of-mass
 /// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`. With
 /// `no_rolling` every foot adds its angular rows x, y with desired velocity 0 (after the
-/// foot rows), and with `hold_base_orientation` four rows `omega_base = 0`, `v_base,z = 0`
-/// (before the CoM rows).
+/// foot rows), with `hold_base_orientation` three rows `omega_base = 0` and with
+/// `hold_base_height` one row `v_base,z = 0` (in that order, before the CoM rows).
 pub fn balance_task(
     reference: &BalanceReference,
     foot_jacobians: &[DMatrix<f64>],
@@ -42,11 +44,12 @@ pub fn balance_task(
     let dim = com_jacobian.ncols();
     let nf = foot_jacobians.len();
     let rolling_rows = if reference.no_rolling { 2 * nf } else { 0 };
-    let base_rows = if reference.hold_base_orientation {
-        4
+    let orientation_rows = if reference.hold_base_orientation {
+        3
     } else {
         0
     };
+    let base_rows = orientation_rows + usize::from(reference.hold_base_height);
     let rows = 3 * nf + rolling_rows + base_rows + 2;
     let mut jacobian = DMatrix::zeros(rows, dim);
     let mut velocity = DVector::zeros(rows);
@@ -62,12 +65,14 @@ pub fn balance_task(
                 .copy_from(&jf.rows(3, 2));
         }
     }
+    let b = 3 * nf + rolling_rows;
     if reference.hold_base_orientation {
-        let b = 3 * nf + rolling_rows;
         for i in 0..3 {
             jacobian[(b + i, 3 + i)] = 1.0;
         }
-        jacobian[(b + 3, 2)] = 1.0;
+    }
+    if reference.hold_base_height {
+        jacobian[(b + orientation_rows, 2)] = 1.0;
     }
     let r = 3 * nf + rolling_rows + base_rows;
     jacobian.rows_mut(r, 2).copy_from(&com_jacobian.rows(0, 2));
@@ -156,6 +161,7 @@ mod tests {
             k_com: 3.0,
             no_rolling: false,
             hold_base_orientation: false,
+            hold_base_height: false,
         };
         let t = balance_task(
             &reference,
@@ -182,6 +188,35 @@ mod tests {
         assert_eq!(t.jacobian[(14, 2)], 132.0);
         assert_eq!(t.velocity[14], 0.0);
         assert!((t.velocity[21] + 0.6).abs() < 1e-12);
+        // Base rows between the rolling rows (12-19) and the CoM rows (last two):
+        // omega_x, y, z at columns 3-5, then v_z at column 2, all with desired velocity 0.
+        let held = BalanceReference {
+            hold_base_orientation: true,
+            hold_base_height: true,
+            ..rolling.clone()
+        };
+        let t = balance_task(&held, &feet, &pos, &com_j, &Vector3::new(0.1, 0.2, 0.9));
+        assert_eq!(t.jacobian.shape(), (26, dim));
+        for (row, col) in [(20, 3), (21, 4), (22, 5), (23, 2)] {
+            assert_eq!(t.jacobian.row(row).sum(), 1.0);
+            assert_eq!(t.jacobian[(row, col)], 1.0);
+            assert_eq!(t.velocity[row], 0.0);
+        }
+        let orientation_only = BalanceReference {
+            hold_base_height: false,
+            ..held
+        };
+        let t = balance_task(
+            &orientation_only,
+            &feet,
+            &pos,
+            &com_j,
+            &Vector3::new(0.1, 0.2, 0.9),
+        );
+        assert_eq!(t.jacobian.shape(), (25, dim));
+        assert_eq!(t.jacobian[(22, 5)], 1.0);
+        // Row 23 is now the first CoM row.
+        assert_eq!(t.jacobian[(23, 2)], -2.0);
     }
 
     #[test]

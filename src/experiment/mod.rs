@@ -11,4 +11,4 @@ pub mod sweep;
 pub use desired::{DesiredProfile, desired_profile};
 pub use error::ExperimentError;
 pub use robot::{Evaluation, FEET, RobotKinematics};
-pub use run::{RunOptions, RunReport, run};
+pub use run::{LOAD_COLUMNS, RunOptions, RunReport, run};

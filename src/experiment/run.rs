@@ -21,6 +21,9 @@ use crate::trace::summary::{Failure, RunInfo, Summary};
 use crate::trace::table::{self, StepRecord, Trace};
 use crate::trace::write_atomic;
 
+/// Trace columns of the load's centre (world, m), present when the world has a load.
+pub const LOAD_COLUMNS: [&str; 3] = ["load_x", "load_y", "load_z"];
+
 /// Margin kept from every joint limit by the command, rad or m.
 const LIMIT_MARGIN: f64 = 0.02;
 
@@ -48,10 +51,6 @@ pub struct RunReport {
     pub trace: Trace,
     /// Whether the model came from the cache.
     pub cached_model: bool,
-    /// Wall time spent in the physics step, s.
-    pub physics_time_s: f64,
-    /// Wall time spent in kinematics and control, s.
-    pub control_time_s: f64,
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), ExperimentError> {
@@ -213,6 +212,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         k_com: s.control.gains.com,
         no_rolling: s.control.no_rolling,
         hold_base_orientation: s.control.hold_base_orientation,
+        hold_base_height: s.control.hold_base_height,
     };
     let references = References::new(s, &eval0.hands);
     // A load gripped by both hands fixes their relative pose: hold the hands' orientations
@@ -224,11 +224,15 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         damping_threshold: s.control.damping_threshold,
     };
 
-    let extra: Vec<String> = if options.joints {
-        joint_names.iter().map(|n| format!("q_{n}")).collect()
-    } else {
-        Vec::new()
-    };
+    // Extra trace columns: the load's centre when there is a load, then the joints.
+    let with_load = state0.load_pose.is_some();
+    let mut extra: Vec<String> = Vec::new();
+    if with_load {
+        extra.extend(LOAD_COLUMNS.iter().map(|c| c.to_string()));
+    }
+    if options.joints {
+        extra.extend(joint_names.iter().map(|n| format!("q_{n}")));
+    }
     let mut trace = Trace::standard(&extra).map_err(|e| ExperimentError::Output {
         path: out.join("trace.csv"),
         message: e.to_string(),
@@ -290,11 +294,22 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
                 break;
             }
         };
-        let q_extra: Vec<f64> = if options.joints {
-            state.q.iter().copied().collect()
-        } else {
-            Vec::new()
-        };
+        let mut q_extra: Vec<f64> = Vec::with_capacity(extra.len());
+        if with_load {
+            match state.load_pose {
+                Some(pose) => q_extra.extend(pose.translation.vector.iter()),
+                None => {
+                    failure = Some(Failure {
+                        error: format!("the load is missing from the state at control step {k}"),
+                        step: Some(k),
+                    });
+                    break;
+                }
+            }
+        }
+        if options.joints {
+            q_extra.extend(state.q.iter());
+        }
         let pushed = trace.push_step(&StepRecord {
             t,
             priority: match priority {
@@ -408,14 +423,13 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     .map_err(|e| ExperimentError::Output {
         path: out.join("summary.json"),
         message: e.to_string(),
-    })?;
+    })?
+    .with_time_split(physics_time);
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {
         summary,
         trace,
         cached_model: desired.cached,
-        physics_time_s: physics_time,
-        control_time_s: wall - physics_time,
     })
 }
 

@@ -350,6 +350,8 @@ pub struct ControlConfig {
     pub no_rolling: bool,
     /// Balance also holds the base orientation.
     pub hold_base_orientation: bool,
+    /// Balance also holds the base height.
+    pub hold_base_height: bool,
 }
 
 impl Default for ControlConfig {
@@ -368,6 +370,7 @@ impl Default for ControlConfig {
             ellipsoid_joints: None,
             no_rolling: true,
             hold_base_orientation: true,
+            hold_base_height: true,
         }
     }
 }

@@ -138,6 +138,13 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Simulated time over wall time.
     pub realtime_factor: f64,
+    /// Part of the wall time spent in the physics step (s), when the run measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics_time_s: Option<f64>,
+    /// Part of the wall time spent in kinematics, control and tracing (s): the wall time
+    /// minus the physics time, when the run measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control_time_s: Option<f64>,
     /// Completed or failed.
     pub status: RunStatus,
     /// The error of a failed run.
@@ -162,7 +169,8 @@ pub struct Summary {
 
 impl Summary {
     /// The summary of a run from its trace (complete, or up to the failure), the wall time
-    /// and the simulated time (realtime factor = simulated / wall).
+    /// and the simulated time (realtime factor = simulated / wall). The physics/control
+    /// split is left unknown; [`Summary::with_time_split`] adds it.
     pub fn from_trace(
         info: RunInfo,
         trace: &Trace,
@@ -192,6 +200,8 @@ impl Summary {
             steps: trace.len(),
             wall_time_s,
             realtime_factor: simulated_time_s / wall_time_s.max(1e-9),
+            physics_time_s: None,
+            control_time_s: None,
             status,
             error,
             failed_step,
@@ -200,6 +210,15 @@ impl Summary {
             com_err,
             feet_drift,
         })
+    }
+
+    /// The summary with the wall time split into physics (`physics_time_s`, clamped to the
+    /// wall time) and the rest (`control_time_s = wall_time_s - physics_time_s`).
+    pub fn with_time_split(mut self, physics_time_s: f64) -> Summary {
+        let physics = physics_time_s.clamp(0.0, self.wall_time_s);
+        self.physics_time_s = Some(physics);
+        self.control_time_s = Some(self.wall_time_s - physics);
+        self
     }
 
     /// The statistics of each error column, in [`ERROR_COLUMNS`] order.
