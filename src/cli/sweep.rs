@@ -3,11 +3,13 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use anyhow::Context;
 
+use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, find_program};
 use crate::experiment::sweep::{
-    RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep,
+    RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep, write_manifest,
 };
 use crate::experiment::{self, RunOptions};
 use crate::scenario::Scenario;
@@ -34,6 +36,29 @@ pub struct Args {
     /// Run only the I-th of N deterministic slices (0 <= I < N), e.g. `--shard 0/4`.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Run the sweep on a Slurm cluster: write an array job (one task per shard) and a
+    /// collect job into OUT/slurm/ and submit both with sbatch (tasks always resume).
+    #[arg(long, conflicts_with_all = ["shard", "jobs"])]
+    pub slurm: bool,
+    /// Slurm partition of the jobs (default: the cluster's default partition).
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// Time limit of each array task and of the collect job: HH:MM:SS or D-HH:MM:SS.
+    #[arg(long, requires = "slurm")]
+    pub time: Option<String>,
+    /// CPUs of each array task, also its worker threads (default 1).
+    #[arg(long, requires = "slurm")]
+    pub cpus_per_task: Option<usize>,
+    /// Number of shards = array tasks (default: one per run, at most 1000).
+    #[arg(long, requires = "slurm")]
+    pub shards: Option<usize>,
+    /// Write the job scripts and print the sbatch commands, without submitting.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
+    /// Wait until the jobs have ended, then print the collected summary table (exit code
+    /// 1 unless every task and every run completed).
+    #[arg(long, requires = "slurm", conflicts_with = "dry_run")]
+    pub wait: bool,
 }
 
 /// Sub-commands of `mantra sweep`.
@@ -60,28 +85,150 @@ fn run_one(base: &Path, cache: &Path, spec: &RunSpec, dir: &Path) -> Result<Summ
         .map_err(|e| e.to_string())
 }
 
-/// Runs `mantra sweep` (exit code 1 when a run failed) or `mantra sweep collect`.
-pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    if let Some(SweepCommand::Collect { dir }) = args.command {
-        let rows = collect(&dir)?;
+/// `mantra sweep --slurm`: the scripts, then (unless `--dry-run`) the submission and
+/// (with `--wait`) the collected table.
+fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode> {
+    let path_var = std::env::var_os("PATH");
+    let time = args.time.as_deref().map(SlurmTime::parse).transpose()?;
+    if !args.dry_run {
+        find_program("sbatch", path_var.as_deref())?;
+    }
+    let absolute = |p: &Path| -> anyhow::Result<PathBuf> {
+        std::path::absolute(p).with_context(|| format!("{}: no absolute path", p.display()))
+    };
+    let job = SlurmJob {
+        mantra: std::env::current_exe().context("the path of the running mantra")?,
+        sweep: absolute(&sweep.path)?,
+        out: absolute(out)?,
+        name: sweep
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "sweep".into()),
+        runs: sweep.runs.len(),
+        shards: args.shards.unwrap_or(sweep.runs.len().min(MAX_SHARDS)),
+        partition: args.partition.clone(),
+        time,
+        cpus_per_task: args.cpus_per_task.unwrap_or(1),
+    };
+    job.validate()?;
+    write_manifest(sweep, &job.out)?;
+    let [array, collect_script, submit_script] = job.write_scripts()?;
+    println!(
+        "wrote {} (array job: {} tasks for {} runs), {} and {}",
+        array.display(),
+        job.shards,
+        job.runs,
+        collect_script.display(),
+        submit_script.display()
+    );
+    if args.dry_run {
         println!(
-            "collected {rows} runs into {}",
+            "dry run, nothing submitted; submit with {} or",
+            submit_script.display()
+        );
+        println!("  sbatch {}", job.array_submit_args().join(" "));
+        println!(
+            "  sbatch {}",
+            job.collect_submit_args("<array job id>").join(" ")
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let submitted = slurm::submit(&job, path_var.as_deref())?;
+    println!(
+        "submitted array job {} ({} tasks) and collect job {} (afterany:{}); logs in {}",
+        submitted.array,
+        job.shards,
+        submitted.collect,
+        submitted.array,
+        job.slurm_dir().display()
+    );
+    if !args.wait {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let states = slurm::wait(
+        &submitted,
+        path_var.as_deref(),
+        Duration::from_secs(1),
+        |line| eprintln!("{line}"),
+    )?;
+    for s in &states {
+        let what = if s.id.contains('_') {
+            "array task"
+        } else {
+            "job"
+        };
+        println!("{what} {}: {} (exit {})", s.id, s.state, s.exit_code);
+    }
+    let collect_ok = states
+        .iter()
+        .find(|s| s.id == submitted.collect)
+        .is_none_or(|s| s.state == "COMPLETED");
+    let log = job
+        .slurm_dir()
+        .join(format!("collect-{}.log", submitted.collect));
+    if !collect_ok && let Ok(text) = std::fs::read_to_string(&log) {
+        eprint!("{}:\n{text}", log.display());
+    }
+    let summary_path = job.out.join(SUMMARY_CSV);
+    let text = std::fs::read_to_string(&summary_path).with_context(|| {
+        format!(
+            "the collect job {} wrote no {} (see {})",
+            submitted.collect,
+            summary_path.display(),
+            log.display()
+        )
+    })?;
+    let table = slurm::summary_table(&text)
+        .with_context(|| format!("reading {}", summary_path.display()))?;
+    print!("{}", table.text);
+    println!(
+        "{} runs ({} failed) in {}",
+        table.runs,
+        table.failed,
+        summary_path.display()
+    );
+    Ok(
+        if table.failed == 0 && states.iter().all(|s| s.state == "COMPLETED") {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        },
+    )
+}
+
+/// Runs `mantra sweep` (exit code 1 when a run failed), `mantra sweep --slurm` or
+/// `mantra sweep collect` (exit code 1 when shard summaries were missing; `summary.csv`
+/// still holds every run the sweep folder tells of).
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if let Some(SweepCommand::Collect { dir }) = &args.command {
+        let collected = collect(dir)?;
+        println!(
+            "collected {} runs into {}",
+            collected.rows,
             dir.join(SUMMARY_CSV).display()
         );
+        if !collected.is_complete() {
+            anyhow::bail!("{}: {}", dir.display(), collected.missing_message());
+        }
         return Ok(ExitCode::SUCCESS);
     }
     let path = args
         .sweep
+        .clone()
         .context("a sweep file is needed: mantra sweep SWEEP.yaml")?;
     let sweep = Sweep::load(&path)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let out = args.out.unwrap_or_else(|| {
+    let out = args.out.clone().unwrap_or_else(|| {
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "sweep".into());
         PathBuf::from("results/sweeps").join(stem)
     });
+    if args.slurm {
+        return run_slurm(&args, &sweep, &out);
+    }
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

@@ -1,11 +1,12 @@
 //! One experiment run (the desired profile, the simulated world, the control loop - the
 //! controller only reads the simulator's state and sends joint velocities - and the
-//! outputs) and sweeps of runs.
+//! outputs) and sweeps of runs, on this machine or on a Slurm cluster.
 
 mod desired;
 mod error;
 mod robot;
 mod run;
+pub mod slurm;
 pub mod sweep;
 
 pub use desired::{DesiredProfile, desired_profile};

@@ -40,6 +40,9 @@ pub const SUMMARY_CSV: &str = "summary.csv";
 pub const PARAMS_FILE: &str = "params.json";
 /// The error of a run that failed before producing a summary, in its folder.
 pub const ERROR_FILE: &str = "error.txt";
+/// The list of a sweep's runs (index, name, parameters), in the sweep folder: collect
+/// reads it to name and report the runs of shards that wrote no summary.
+pub const RUNS_FILE: &str = "runs.json";
 
 /// An error of a sweep file, of its expansion, of shards or of collecting.
 #[derive(Debug, thiserror::Error)]
@@ -181,6 +184,54 @@ impl Shard {
     pub fn summary_file(&self) -> String {
         format!("summary.shard-{}-of-{}.csv", self.index, self.count)
     }
+}
+
+/// One run in `runs.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+struct ManifestRun {
+    index: usize,
+    name: String,
+    params: serde_json::Map<String, serde_json::Value>,
+}
+
+/// `runs.json`: the sweep file and its runs, enough to report any run without the sweep.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+struct Manifest {
+    sweep: PathBuf,
+    param_names: Vec<String>,
+    runs: Vec<ManifestRun>,
+}
+
+impl Manifest {
+    fn of(sweep: &Sweep) -> Manifest {
+        Manifest {
+            sweep: sweep.path.clone(),
+            param_names: sweep.param_names.clone(),
+            runs: sweep
+                .runs
+                .iter()
+                .map(|r| ManifestRun {
+                    index: r.index,
+                    name: r.name.clone(),
+                    params: r.params.iter().cloned().collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Writes `dir/runs.json` (the sweep's runs) unless the same list is there already, so
+/// that shards started after it (the array tasks of `--slurm`) never write it.
+pub fn write_manifest(sweep: &Sweep, dir: &Path) -> Result<(), SweepError> {
+    let path = dir.join(RUNS_FILE);
+    let text = serde_json::to_string_pretty(&Manifest::of(sweep)).expect("JSON values serialize");
+    if std::fs::read_to_string(&path).is_ok_and(|old| old == text) {
+        return Ok(());
+    }
+    write_atomic(&path, text.as_bytes()).map_err(|e| SweepError::Io {
+        path,
+        message: e.to_string(),
+    })
 }
 
 fn value_text(v: &serde_json::Value) -> String {
@@ -395,8 +446,10 @@ pub struct SweepOptions {
 /// Runs the sweep's runs (those of the shard) in parallel with `run_one(spec, dir)`, which
 /// writes the run's outputs into `dir` and returns its summary, or an error when the run
 /// could not produce one; the sweep writes `dir/summary.json` last (and `dir/error.txt`
-/// for an error), so `--resume` skips exactly the runs with a `summary.json`. Failures are recorded, never stop the other runs. Writes
-/// `summary.csv` (or the shard's summary file) and returns the outcomes in sweep order.
+/// for an error), so `--resume` skips exactly the runs with a `summary.json`. Failures are
+/// recorded, never stop the other runs. Writes `runs.json` (see [`write_manifest`]) first,
+/// `summary.csv` (or the shard's summary file) last, and returns the outcomes in sweep
+/// order.
 pub fn run_sweep<F>(
     sweep: &Sweep,
     options: &SweepOptions,
@@ -405,6 +458,7 @@ pub fn run_sweep<F>(
 where
     F: Fn(&RunSpec, &Path) -> Result<Summary, String> + Sync,
 {
+    write_manifest(sweep, &options.out)?;
     let selected: Vec<&RunSpec> = sweep
         .runs
         .iter()
@@ -582,15 +636,118 @@ pub fn summary_csv(param_names: &[String], outcomes: &[RunOutcome]) -> String {
     String::from_utf8(writer.into_inner().expect("in memory")).expect("UTF-8")
 }
 
-/// Merges the shard summaries of `dir` (`summary.shard-I-of-N.csv`, all N of them, one
-/// N) into `summary.csv`, rows in sweep order; returns the number of rows.
-pub fn collect(dir: &Path) -> Result<usize, SweepError> {
+/// What [`collect`] merged.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Collected {
+    /// Rows written to `summary.csv`.
+    pub rows: usize,
+    /// Shard summaries that were missing (`summary.shard-I-of-N.csv`), in shard order.
+    pub missing_shards: Vec<String>,
+    /// Runs of the missing shards without a `summary.json`: marked failed in `summary.csv`.
+    pub unfinished_runs: Vec<String>,
+    /// Runs of the missing shards whose `summary.json` was read from their folders.
+    pub recovered_runs: Vec<String>,
+}
+
+impl Collected {
+    /// Whether every shard summary was there.
+    pub fn is_complete(&self) -> bool {
+        self.missing_shards.is_empty()
+    }
+
+    /// What is missing, naming the shard files and the runs (empty when complete).
+    pub fn missing_message(&self) -> String {
+        if self.is_complete() {
+            return String::new();
+        }
+        let mut message = format!(
+            "missing shard summaries: {}",
+            self.missing_shards.join(", ")
+        );
+        if !self.unfinished_runs.is_empty() {
+            message.push_str(&format!(
+                "; runs without a summary (marked failed in summary.csv): {}",
+                self.unfinished_runs.join(", ")
+            ));
+        }
+        if !self.recovered_runs.is_empty() {
+            message.push_str(&format!(
+                "; finished runs of those shards, read from their folders: {}",
+                self.recovered_runs.join(", ")
+            ));
+        }
+        message
+    }
+}
+
+/// The outcome of run `run` of a shard that wrote no summary, from its folder: its
+/// `summary.json`, else its `error.txt`, else "did not finish".
+fn outcome_from_folder(dir: &Path, run: &ManifestRun, shard: &str) -> RunOutcome {
+    let folder = dir.join(&run.name);
+    let spec = RunSpec {
+        index: run.index,
+        name: run.name.clone(),
+        params: run
+            .params
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect(),
+        scenario: serde_json::Value::Null,
+    };
+    if let Ok(summary) = Summary::read(&folder.join("summary.json")) {
+        return RunOutcome {
+            spec,
+            summary: Some(summary),
+            error: None,
+            resumed: true,
+        };
+    }
+    let error = std::fs::read_to_string(folder.join(ERROR_FILE))
+        .unwrap_or_else(|_| format!("did not finish: its shard wrote no {shard}"));
+    RunOutcome {
+        spec,
+        summary: None,
+        error: Some(error),
+        resumed: false,
+    }
+}
+
+fn read_records(
+    path: &Path,
+) -> Result<(csv::StringRecord, Vec<(usize, csv::StringRecord)>), SweepError> {
+    let io = |message: String| SweepError::Io {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(|e| io(e.to_string()))?;
+    let header = reader.headers().map_err(|e| io(e.to_string()))?.clone();
+    let mut rows = Vec::new();
+    for (line, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| io(format!("row {}: {e}", line + 1)))?;
+        let index = record
+            .get(0)
+            .and_then(|s| s.parse::<usize>().ok())
+            .ok_or_else(|| io(format!("row {}: no run index", line + 1)))?;
+        rows.push((index, record));
+    }
+    Ok((header, rows))
+}
+
+/// Merges the shard summaries of `dir` (`summary.shard-I-of-N.csv`, one N) into
+/// `summary.csv`, rows in sweep order.
+///
+/// When shard summaries are missing (an array task was cancelled, timed out or died) and
+/// `dir/runs.json` names the runs, the runs of the missing shards are read from their
+/// folders (`summary.json`, else `error.txt`, else "did not finish"): `summary.csv` still
+/// holds every run, and the result names what was missing
+/// ([`Collected::missing_message`]). Without `runs.json` missing shards are an error.
+pub fn collect(dir: &Path) -> Result<Collected, SweepError> {
     let err = |message: String| SweepError::Collect {
         dir: dir.to_path_buf(),
         message,
     };
     let entries = std::fs::read_dir(dir).map_err(|e| err(format!("cannot read: {e}")))?;
-    let mut shards: BTreeMap<usize, (usize, PathBuf)> = BTreeMap::new();
+    let mut shards: BTreeMap<usize, PathBuf> = BTreeMap::new();
     let mut counts = std::collections::BTreeSet::new();
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
@@ -605,7 +762,7 @@ pub fn collect(dir: &Path) -> Result<usize, SweepError> {
         };
         if let (Ok(i), Ok(n)) = (i.parse::<usize>(), n.parse::<usize>()) {
             counts.insert(n);
-            shards.insert(i, (n, entry.path()));
+            shards.insert(i, entry.path());
         }
     }
     let n = match counts.len() {
@@ -617,59 +774,69 @@ pub fn collect(dir: &Path) -> Result<usize, SweepError> {
             )));
         }
     };
-    let missing: Vec<String> = (0..n)
+    let missing: Vec<Shard> = (0..n)
         .filter(|i| !shards.contains_key(i))
-        .map(|i| format!("summary.shard-{i}-of-{n}.csv"))
+        .map(|index| Shard { index, count: n })
         .collect();
-    if !missing.is_empty() {
-        return Err(err(format!(
-            "missing shard summaries: {}",
-            missing.join(", ")
-        )));
+    let manifest: Option<Manifest> = std::fs::read_to_string(dir.join(RUNS_FILE))
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    let mut collected = Collected {
+        rows: 0,
+        missing_shards: missing.iter().map(Shard::summary_file).collect(),
+        unfinished_runs: Vec::new(),
+        recovered_runs: Vec::new(),
+    };
+    if !missing.is_empty() && manifest.is_none() {
+        return Err(err(collected.missing_message()));
     }
     let mut header: Option<csv::StringRecord> = None;
-    let mut rows: Vec<(usize, csv::StringRecord)> = Vec::new();
-    for (_, path) in shards.values() {
-        let mut reader = csv::Reader::from_path(path).map_err(|e| SweepError::Io {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
-        let h = reader
-            .headers()
-            .map_err(|e| SweepError::Io {
-                path: path.clone(),
-                message: e.to_string(),
-            })?
-            .clone();
-        match &header {
-            None => header = Some(h),
-            Some(first) if *first != h => {
-                return Err(err(format!(
-                    "{} has other columns than the first shard",
-                    path.display()
-                )));
-            }
-            Some(_) => {}
+    let mut check_header = |h: csv::StringRecord, source: &Path| match &header {
+        None => {
+            header = Some(h);
+            Ok(())
         }
-        for (line, record) in reader.records().enumerate() {
-            let record = record.map_err(|e| SweepError::Io {
-                path: path.clone(),
-                message: format!("row {}: {e}", line + 1),
-            })?;
-            let index = record
-                .get(0)
-                .and_then(|s| s.parse::<usize>().ok())
-                .ok_or_else(|| SweepError::Io {
-                    path: path.clone(),
-                    message: format!("row {}: no run index", line + 1),
-                })?;
+        Some(first) if *first != h => Err(err(format!(
+            "{} has other columns than the first shard",
+            source.display()
+        ))),
+        Some(_) => Ok(()),
+    };
+    let mut rows: Vec<(usize, csv::StringRecord)> = Vec::new();
+    for path in shards.values() {
+        let (h, mut r) = read_records(path)?;
+        check_header(h, path)?;
+        rows.append(&mut r);
+    }
+    if let Some(manifest) = manifest.as_ref().filter(|_| !missing.is_empty()) {
+        let outcomes: Vec<RunOutcome> = manifest
+            .runs
+            .iter()
+            .filter_map(|run| {
+                let shard = missing.iter().find(|s| s.contains(run.index))?;
+                Some(outcome_from_folder(dir, run, &shard.summary_file()))
+            })
+            .collect();
+        for o in &outcomes {
+            match o.summary {
+                Some(_) => collected.recovered_runs.push(o.spec.name.clone()),
+                None => collected.unfinished_runs.push(o.spec.name.clone()),
+            }
+        }
+        let text = summary_csv(&manifest.param_names, &outcomes);
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let h = reader.headers().expect("in memory").clone();
+        check_header(h, &dir.join(RUNS_FILE))?;
+        for record in reader.records() {
+            let record = record.expect("in memory");
+            let index = record[0].parse::<usize>().expect("written above");
             rows.push((index, record));
         }
     }
     rows.sort_by_key(|(i, _)| *i);
     let mut writer = csv::Writer::from_writer(Vec::new());
     writer
-        .write_record(header.as_ref().expect("at least one shard"))
+        .write_record(header.as_ref().expect("a shard or the runs"))
         .expect("in memory");
     for (_, r) in &rows {
         writer.write_record(r).expect("in memory");
@@ -679,7 +846,8 @@ pub fn collect(dir: &Path) -> Result<usize, SweepError> {
         path,
         message: e.to_string(),
     })?;
-    Ok(rows.len())
+    collected.rows = rows.len();
+    Ok(collected)
 }
 
 #[cfg(test)]
@@ -882,11 +1050,25 @@ mod tests {
             fake_run,
         )
         .unwrap();
-        let e = collect(&sharded).unwrap_err().to_string();
-        assert!(
-            e.ends_with("missing shard summaries: summary.shard-1-of-2.csv"),
-            "{e}"
+        // Shard 1 missing: its runs are named and marked failed, the others reported.
+        let partial = collect(&sharded).unwrap();
+        assert_eq!(partial.rows, 6);
+        assert_eq!(
+            partial.missing_message(),
+            "missing shard summaries: summary.shard-1-of-2.csv; runs without a summary \
+             (marked failed in summary.csv): 001_switch_time-0.5_seed-2, \
+             003_switch_time-1.0_seed-2, 005_switch_time-1.5_seed-2"
         );
+        let text = std::fs::read_to_string(sharded.join(SUMMARY_CSV)).unwrap();
+        let rows: Vec<&str> = text.lines().collect();
+        assert_eq!(rows[0], lines[0]);
+        for k in [0, 2, 4] {
+            assert_eq!(rows[k + 1], lines[k + 1]);
+        }
+        assert!(rows[2].starts_with(
+            "1,001_switch_time-0.5_seed-2,failed,did not finish: its shard wrote no \
+             summary.shard-1-of-2.csv,0.5,2,,,"
+        ));
         let s1 = run_sweep(
             &sweep,
             &options(&sharded, Some(Shard::parse("1/2").unwrap()), false),
@@ -896,10 +1078,38 @@ mod tests {
         let i0: Vec<usize> = s0.iter().map(|o| o.spec.index).collect();
         let i1: Vec<usize> = s1.iter().map(|o| o.spec.index).collect();
         assert_eq!((i0, i1), (vec![0, 2, 4], vec![1, 3, 5]));
-        assert_eq!(collect(&sharded).unwrap(), 6);
+        let complete = collect(&sharded).unwrap();
+        assert_eq!((complete.rows, complete.is_complete()), (6, true));
+        assert_eq!(complete.missing_message(), "");
         assert_eq!(
             std::fs::read_to_string(sharded.join(SUMMARY_CSV)).unwrap(),
             csv
+        );
+        // Shard 1's task died while running run 3: run 1 is read from its folder, run 5
+        // keeps its error, run 3 did not finish.
+        std::fs::remove_file(sharded.join("summary.shard-1-of-2.csv")).unwrap();
+        std::fs::remove_file(sharded.join("003_switch_time-1.0_seed-2/summary.json")).unwrap();
+        let died = collect(&sharded).unwrap();
+        assert_eq!(died.recovered_runs, ["001_switch_time-0.5_seed-2"]);
+        assert_eq!(
+            died.unfinished_runs,
+            ["003_switch_time-1.0_seed-2", "005_switch_time-1.5_seed-2"]
+        );
+        assert!(died.missing_message().ends_with(
+            "; finished runs of those shards, read from their folders: 001_switch_time-0.5_seed-2"
+        ));
+        let text = std::fs::read_to_string(sharded.join(SUMMARY_CSV)).unwrap();
+        let rows: Vec<&str> = text.lines().collect();
+        for k in [0, 1, 2, 4, 5] {
+            assert_eq!(rows[k + 1], lines[k + 1], "run {k}");
+        }
+        assert!(rows[4].starts_with("3,003_switch_time-1.0_seed-2,failed,did not finish"));
+        // Without runs.json the runs of a missing shard are unknown: an error.
+        std::fs::remove_file(sharded.join(RUNS_FILE)).unwrap();
+        let e = collect(&sharded).unwrap_err().to_string();
+        assert!(
+            e.ends_with("missing shard summaries: summary.shard-1-of-2.csv"),
+            "{e}"
         );
         let e = collect(&dir.path().join("full")).unwrap_err().to_string();
         assert!(
