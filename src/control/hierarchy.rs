@@ -6,8 +6,10 @@ use super::limits::{VelocityBounds, solve_within_bounds};
 use super::priority::{Task, literal_composition, recursive_task_priority};
 use crate::scenario::{Composition, HierarchyKind};
 
-/// Which secondary task has priority.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The secondary task that has priority at a control step (method.md section 6); traces
+/// record it in their `priority` column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Priority {
     /// Manipulability above position (eq. 11).
     Manipulability,
@@ -21,6 +23,15 @@ impl Priority {
         match self {
             Priority::Manipulability => "manipulability",
             Priority::Position => "position",
+        }
+    }
+
+    /// Parses the name written in traces.
+    pub fn parse(text: &str) -> Option<Priority> {
+        match text {
+            "manipulability" => Some(Priority::Manipulability),
+            "position" => Some(Priority::Position),
+            _ => None,
         }
     }
 }

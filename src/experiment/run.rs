@@ -10,7 +10,7 @@ use super::desired::desired_profile;
 use super::error::ExperimentError;
 use super::robot::{Evaluation, RobotKinematics};
 use crate::control::{
-    self, BalanceReference, Controller, Hierarchy, Priority, VelocityBounds, joint_velocity_bounds,
+    self, BalanceReference, Controller, Hierarchy, VelocityBounds, joint_velocity_bounds,
     minimum_jerk,
 };
 use crate::kinematics::{BaseKind, Model, Postures};
@@ -18,7 +18,7 @@ use crate::scenario::{Actuation, HierarchyKind, Scenario, Target};
 use crate::sim::{self, SimConfig, World};
 use crate::spd;
 use crate::trace::summary::{Failure, RunInfo, Summary};
-use crate::trace::table::{self, StepRecord, Trace};
+use crate::trace::table::{StepRecord, Trace};
 use crate::trace::write_atomic;
 
 /// Trace columns of the load's centre (world, m), present when the world has a load.
@@ -312,10 +312,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         }
         let pushed = trace.push_step(&StepRecord {
             t,
-            priority: match priority {
-                Priority::Manipulability => table::Priority::Manipulability,
-                Priority::Position => table::Priority::Position,
-            },
+            priority,
             manip_dist: dist,
             pos_err: record.pos_err,
             com_err: record.com_err,

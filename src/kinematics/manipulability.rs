@@ -5,33 +5,12 @@
 //! Manipulability Jacobians keep every one of the `model.nv()` columns: column k is the
 //! Mandel vector `[m11, m22, m33, s m12, s m23, s m13]` (s = sqrt 2) of `dM/dq_k`.
 
-use nalgebra::{Matrix3, Matrix6xX, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6xX, SymmetricEigen, Vector3};
 
 use super::error::KinematicsError;
 use super::kinematics_derivatives::column_derivative;
 use super::model::{LinkId, Model};
-
-/// Mandel vector of a symmetric 3 x 3 matrix: `[m11, m22, m33, s m12, s m23, s m13]`
-/// (the order of [`crate::spd::mandel`], fixed-size here so that the control step does not
-/// allocate).
-fn mandel(m: &Matrix3<f64>) -> Vector6<f64> {
-    let s = std::f64::consts::SQRT_2;
-    Vector6::new(
-        m[(0, 0)],
-        m[(1, 1)],
-        m[(2, 2)],
-        s * m[(0, 1)],
-        s * m[(1, 2)],
-        s * m[(0, 2)],
-    )
-}
-
-/// The symmetric 3 x 3 matrix of a Mandel vector (inverse of `mandel`).
-fn unmandel(v: &Vector6<f64>) -> Matrix3<f64> {
-    let r = std::f64::consts::FRAC_1_SQRT_2;
-    let (a, b, c) = (v[3] * r, v[4] * r, v[5] * r);
-    Matrix3::new(v[0], a, c, a, v[1], b, c, b, v[2])
-}
+use crate::spd::{mandel3 as mandel, unmandel3 as unmandel};
 
 fn position_column(jacobian: &Matrix6xX<f64>, c: usize) -> Vector3<f64> {
     jacobian.fixed_view::<3, 1>(0, c).into()
@@ -167,19 +146,6 @@ pub fn force_manipulability_jacobian(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn mandel_round_trip_and_frobenius_norm() {
-        let m = Matrix3::new(2.0, 0.3, -0.4, 0.3, 1.5, 0.7, -0.4, 0.7, 3.0);
-        let v = mandel(&m);
-        assert_eq!(v[3], std::f64::consts::SQRT_2 * 0.3);
-        assert_eq!(v[4], std::f64::consts::SQRT_2 * 0.7);
-        assert_eq!(v[5], std::f64::consts::SQRT_2 * -0.4);
-        assert!((v.norm() - m.norm()).abs() < 1e-14);
-        assert!((unmandel(&v) - m).norm() < 1e-14);
-        let general = crate::spd::mandel(&m).unwrap();
-        assert_eq!(general.as_slice(), v.as_slice());
-    }
 
     #[test]
     fn force_ellipsoid_is_the_inverse_and_singular_ones_are_refused() {

@@ -9,39 +9,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Matrix3;
-use serde::{Deserialize, Serialize};
 
 use super::error::TraceError;
 use super::write_atomic;
 
-/// The secondary task that has priority at a control step (method.md section 6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Priority {
-    /// The manipulability task is above the position task (paper eq. 11).
-    Manipulability,
-    /// The position task is above the manipulability task (paper eq. 12).
-    Position,
-}
-
-impl Priority {
-    /// The name used in trace files: `manipulability` or `position`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Priority::Manipulability => "manipulability",
-            Priority::Position => "position",
-        }
-    }
-
-    /// Parses the name used in trace files.
-    pub fn parse(text: &str) -> Option<Priority> {
-        match text {
-            "manipulability" => Some(Priority::Manipulability),
-            "position" => Some(Priority::Position),
-            _ => None,
-        }
-    }
-}
+pub use crate::control::Priority;
 
 /// The name of the time column, always the first one.
 pub const TIME_COLUMN: &str = "t";
