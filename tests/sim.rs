@@ -34,7 +34,8 @@ fn run(world: &mut World, seconds: f64) {
 }
 
 /// Standing still for 10 s under a zero command: base drift < 5 mm, tilt < 0.5 deg, four
-/// wheels in contact carrying the robot's weight.
+/// wheels in contact carrying the robot's weight. Then, settled, a commanded joint velocity
+/// is realized: exactly by kinematic joints, within 5 % by the motors.
 fn stand(actuation: Actuation) {
     let mut world = home(config(actuation)).unwrap();
     let start = world.read_state();
@@ -56,6 +57,36 @@ fn stand(actuation: Actuation) {
         "{actuation:?}: feet carry {support} N of {weight} N"
     );
     assert!((end.time - 10.0).abs() < 1e-9);
+
+    let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
+    // Joints outside the closed chain of the legs on the ground (a single leg joint would
+    // fight the other legs' motors through the ground).
+    let moved = [("torso_yaw", 0.2), ("j_arm1_2", -0.3), ("j_arm2_6", 0.5)];
+    let mut command = vec![0.0; names.len()];
+    for (joint, v) in moved {
+        command[names.iter().position(|n| *n == joint).unwrap()] = v;
+    }
+    world.send_command(&command).unwrap();
+    run(&mut world, 0.3);
+    let before = world.read_state();
+    run(&mut world, 0.2);
+    let after = world.read_state();
+    // Kinematic: exact up to f32 rounding of the positions; motors: within 5 %.
+    let tolerance = |v: f64| match actuation {
+        Actuation::Kinematic => 1e-4,
+        Actuation::Motors => 0.05 * v.abs(),
+    };
+    for (joint, v) in moved {
+        let k = names.iter().position(|n| *n == joint).unwrap();
+        let read = after.qdot[k];
+        let travelled = (after.q[k] - before.q[k]) / 0.2;
+        for (what, value) in [("read-back velocity", read), ("mean velocity", travelled)] {
+            assert!(
+                (value - v).abs() < tolerance(v),
+                "{actuation:?}: {joint} {what} {value} for {v}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -64,7 +95,6 @@ fn stands_still_with_kinematic_joints() {
 }
 
 #[test]
-#[ignore = "known defect: in motors mode the base creeps about 8 cm in 10 s (feet slide), see the sim notes"]
 fn stands_still_with_joint_motors() {
     stand(Actuation::Motors);
 }

@@ -26,8 +26,9 @@ pub struct Args {
     /// Simulated seconds per measurement.
     #[arg(long, default_value_t = 2.0)]
     pub seconds: f64,
-    /// Also measure the levers: fixed links not merged, no frozen joints, 1 and 2 solver
-    /// iterations, a 4 ms physics step.
+    /// Also measure the levers, each changed alone from the defaults: fixed links not merged,
+    /// only the wheels frozen, 2 and 4 solver iterations (substeps), 1 and 8 PGS iterations,
+    /// no stabilization pass, friction only in the stabilization pass, a 4 ms physics step.
     #[arg(long)]
     pub levers: bool,
 }
@@ -105,15 +106,38 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                     ..base.clone()
                 }),
             ));
-            for iterations in [1, 2] {
+            for iterations in [2, 4] {
                 settings.push((
-                    format!("{name}, {iterations} solver iteration(s)"),
+                    format!("{name}, {iterations} solver iterations"),
                     with(SimConfig {
                         solver_iterations: iterations,
                         ..base.clone()
                     }),
                 ));
             }
+            for sweeps in [1, 8] {
+                settings.push((
+                    format!("{name}, {sweeps} PGS iteration(s)"),
+                    with(SimConfig {
+                        pgs_iterations: sweeps,
+                        ..base.clone()
+                    }),
+                ));
+            }
+            settings.push((
+                format!("{name}, no stabilization pass"),
+                with(SimConfig {
+                    stabilization_iterations: 0,
+                    ..base.clone()
+                }),
+            ));
+            settings.push((
+                format!("{name}, friction not in bias pass"),
+                with(SimConfig {
+                    friction_in_bias_pass: false,
+                    ..base.clone()
+                }),
+            ));
             settings.push((
                 format!("{name}, 4 ms physics step"),
                 with(SimConfig {

@@ -24,10 +24,18 @@ pub enum Actuation {
 
 /// Gains of the joint motors used by [`Actuation::Motors`].
 ///
-/// Rapier's acceleration-based motor model is used: the motor asks for the joint
-/// acceleration `stiffness (q_ref - q) + damping (qdot_ref - qdot)` (scaled by the joint's
-/// effective inertia, so the same gains suit light wrist and heavy hip joints), within the
-/// effort limit.
+/// Rapier's acceleration-based motor model is used: the motor is an implicit (soft-constraint)
+/// spring-damper that asks for the joint acceleration `stiffness (q_ref - q) + damping
+/// (qdot_ref - qdot)`, scaled by the joint's effective inertia (the inverse of the diagonal of
+/// the multibody's inverse mass matrix), so the same gains suit light wrist and heavy hip
+/// joints; the motor torque is clamped to the URDF effort limit.
+///
+/// The defaults, `stiffness = w^2` and `damping = 2 w` with `w = 316 rad/s` (critical
+/// damping), keep the standing robot within 0.5 mm of its start (largest joint sag 1.3 mrad,
+/// at the knees): at `w = 100 rad/s` (the former 1e4 / 200) the legs sag 13 mrad and the base
+/// drops 2.8 mm. The implicit motor stays stable at `w h = 0.63` (h = 2 ms, one substep).
+/// No gravity feed-forward is added: at these gains the sag it would remove is already below
+/// the standing tolerances, and the feet's share of the load is not known in advance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotorGains {
@@ -40,8 +48,8 @@ pub struct MotorGains {
 impl Default for MotorGains {
     fn default() -> Self {
         Self {
-            stiffness: 1.0e4,
-            damping: 2.0e2,
+            stiffness: 1.0e5,
+            damping: 632.0,
         }
     }
 }
@@ -153,9 +161,28 @@ pub struct SimConfig {
     /// Control period T, s: one [`super::World::step`] advances T; it must be a whole
     /// multiple of the physics step.
     pub control_period: f64,
-    /// Rapier solver iterations per physics step (each one a substep that recomputes the
-    /// multibody mass matrix: the main cost of a step).
+    /// Rapier solver iterations per physics step (`num_solver_iterations`): each one is a
+    /// substep of `h / n` that recomputes and factorizes the dense multibody mass matrix, about
+    /// 80 % of the cost of a step, so the step time grows almost linearly with it. Default 1:
+    /// the standing, carrying and transfer tests keep their accuracy with one substep and
+    /// [`SimConfig::pgs_iterations`] sweeps inside it.
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel sweeps over the constraints (contacts, motors, the load's joints)
+    /// inside every substep (`num_internal_pgs_iterations`, at least 1). They reuse the
+    /// substep's factorized mass matrix, so they are cheap; with one substep, 4 sweeps make
+    /// the motors and contacts converge (read-back joint velocities of the standing robot below
+    /// 0.005 rad/s instead of up to 0.2 rad/s with 1 sweep).
+    pub pgs_iterations: usize,
+    /// Constraint sweeps without position correction after every substep
+    /// (`num_internal_stabilization_iterations`; 0 leaves the biased velocities).
+    pub stabilization_iterations: usize,
+    /// Solve friction in the position-correcting (biased) pass too, not only in the
+    /// stabilization pass (`friction_in_bias_pass`; Rapier's default is off). Off, the
+    /// positions are integrated with velocities solved without friction, so wherever the legs
+    /// push sideways on the ground (motors holding the legs against each other) the feet slide
+    /// a little at every step: in motor mode the base crept 6-17 mm (and up to 10 cm with
+    /// stiffer gains) in 10 s. On, it stays within 0.5 mm.
+    pub friction_in_bias_pass: bool,
     /// How the joints follow the command.
     pub actuation: Actuation,
     /// Motor gains for [`Actuation::Motors`].
@@ -185,7 +212,10 @@ impl Default for SimConfig {
             ground_friction: 1.0,
             physics_step: 0.002,
             control_period: 0.01,
-            solver_iterations: 4,
+            solver_iterations: 1,
+            pgs_iterations: 4,
+            stabilization_iterations: 1,
+            friction_in_bias_pass: true,
             actuation: Actuation::Kinematic,
             motor_gains: MotorGains::default(),
             frozen_joints: [
@@ -270,6 +300,12 @@ impl SimConfig {
         if self.solver_iterations == 0 {
             return Err(SimError::InvalidConfig {
                 key: "solver_iterations".to_string(),
+                message: "must be at least 1".to_string(),
+            });
+        }
+        if self.pgs_iterations == 0 {
+            return Err(SimError::InvalidConfig {
+                key: "pgs_iterations".to_string(),
                 message: "must be at least 1".to_string(),
             });
         }

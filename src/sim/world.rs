@@ -237,7 +237,11 @@ impl World {
             config.gravity[2] as Real,
         );
         physics.integration_parameters.dt = config.physics_step as Real;
-        physics.integration_parameters.num_solver_iterations = config.solver_iterations;
+        let parameters = &mut physics.integration_parameters;
+        parameters.num_solver_iterations = config.solver_iterations;
+        parameters.num_internal_pgs_iterations = config.pgs_iterations;
+        parameters.num_internal_stabilization_iterations = config.stabilization_iterations;
+        parameters.friction_in_bias_pass = config.friction_in_bias_pass;
         let robot = RobotMultibody::insert(
             &description,
             &base,
