@@ -2,8 +2,9 @@
 //! (munged, slurmctld and slurmd with a throw-away configuration, loopback and their own
 //! ports, every state folder under a temporary folder), started and stopped by this test.
 //! The collected `summary.csv` equals a local `mantra sweep` of the same file run for
-//! run; a failed array task leaves its run marked failed and the rest reported; submitting
-//! again resumes.
+//! run; an array task whose run fails leaves that run marked failed and the rest reported;
+//! a cancelled task that never ran leaves a shard without summary, which collect names
+//! while still reporting every run; submitting again resumes.
 //!
 //! It needs Debian's `slurm-wlm` and `munge` (`.ci/run` installs them). When they are
 //! missing the test fails if `CI` or `MANTRA_REQUIRE_SLURM` is set (with the installer's
@@ -16,7 +17,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The programs the test starts or mantra calls.
-const PROGRAMS: [&str; 7] = [
+const PROGRAMS: [&str; 8] = [
     "munged",
     "slurmctld",
     "slurmd",
@@ -24,6 +25,7 @@ const PROGRAMS: [&str; 7] = [
     "squeue",
     "scontrol",
     "sinfo",
+    "scancel",
 ];
 
 /// `program` on the PATH or in the sbin folders (daemons live there).
@@ -106,6 +108,7 @@ impl Daemon {
 struct Cluster {
     dir: tempfile::TempDir,
     conf: PathBuf,
+    programs: Vec<PathBuf>,
     daemons: Vec<Daemon>,
 }
 
@@ -268,6 +271,7 @@ impl Cluster {
         let mut cluster = Cluster {
             dir,
             conf: conf.clone(),
+            programs: programs.to_vec(),
             daemons: Vec::new(),
         };
         let started = Instant::now();
@@ -324,6 +328,36 @@ impl Cluster {
             started.elapsed().as_secs_f64()
         );
         cluster
+    }
+
+    /// Runs a Slurm client command (`scontrol`, `scancel`, `squeue`), returning its
+    /// standard output; fails when it fails.
+    fn client(&self, name: &str, args: &[&str]) -> String {
+        let program = &self.programs[PROGRAMS.iter().position(|p| *p == name).unwrap()];
+        let out = Command::new(program)
+            .args(args)
+            .env("SLURM_CONF", &self.conf)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name} {}: {}",
+            args.join(" "),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// Waits until the jobs `ids` (comma-separated) have left the queue.
+    fn wait_for(&self, ids: &str) {
+        let deadline = Instant::now() + Duration::from_secs(90);
+        while !self.client("squeue", &["-h", "-j", ids]).trim().is_empty() {
+            assert!(
+                Instant::now() < deadline,
+                "jobs {ids} still queued after 90 s"
+            );
+            std::thread::sleep(Duration::from_millis(250));
+        }
     }
 
     /// Runs mantra with this cluster's configuration, failing after `limit`.
@@ -507,11 +541,46 @@ fn a_sweep_on_a_real_slurm_cluster_collects_what_a_local_sweep_does() {
     assert!(log(format!("array-{array}_0.log")).contains("2 runs (2 resumed, 0 failed)"));
     assert!(log(format!("array-{array}_1.log")).contains("2 runs (1 resumed, 1 failed)"));
 
-    // Out of the way again: submitting resumes, only run 1 runs.
+    // A task that never ran (cancelled while the partition was down): its shard wrote no
+    // summary, yet collect reports every run: run 3 (completed before) from its folder,
+    // run 1 (no folder) as failed; the collect job fails naming them.
     std::fs::remove_file(&run1).unwrap();
+    cluster.client("scontrol", &["update", "PartitionName=test", "State=DOWN"]);
+    let (code, stdout, err) = cluster.mantra(&slurm_args[..slurm_args.len() - 1], limit);
+    assert_eq!(code, 0, "{stdout}{err}");
+    let (array, collect) = job_ids(&stdout);
+    cluster.client("scancel", &[&format!("{array}_1")]);
+    cluster.client("scontrol", &["update", "PartitionName=test", "State=UP"]);
+    cluster.wait_for(&format!("{array},{collect}"));
+    let job = cluster.client("scontrol", &["-o", "show", "job", &collect]);
+    assert!(job.contains("JobState=FAILED"), "{job}");
+    let text = log(format!("collect-{collect}.log"));
+    assert!(
+        text.contains(&format!(
+            "missing shard summaries: summary.shard-1-of-2.csv; runs without a summary \
+             (marked failed in summary.csv): {}; finished runs of those shards, read from \
+             their folders: {}",
+            expected[1][1], expected[3][1]
+        )),
+        "{text}"
+    );
+    let rows = deterministic_rows(&out.join("summary.csv"));
+    for k in [0, 2, 3] {
+        assert_eq!(rows[k], expected[k], "run {k}");
+    }
+    assert_eq!(
+        rows[1][2..4],
+        [
+            "failed",
+            "did not finish: its shard wrote no summary.shard-1-of-2.csv"
+        ]
+    );
+
+    // Submitting again resumes: only run 1 runs.
     let (code, stdout, err) = cluster.mantra(&slurm_args, limit);
     assert_eq!(code, 0, "{stdout}{err}");
     let (array, _) = job_ids(&stdout);
+    assert!(log(format!("array-{array}_0.log")).contains("2 runs (2 resumed, 0 failed)"));
     assert!(log(format!("array-{array}_1.log")).contains("2 runs (1 resumed, 0 failed)"));
     assert_eq!(deterministic_rows(&out.join("summary.csv")), expected);
     drop(cluster);

@@ -346,26 +346,30 @@ impl SlurmJob {
             "#!/bin/bash\n\
              # mantra sweep on a Slurm cluster: the array job, one task per shard.\n\
              #\n\
-             #   sweep:  {sweep} ({runs} runs)\n\
-             #   output: {out} (on a filesystem that every node sees)\n\
-             #   shards: {n}; run k (0-based, in sweep order) belongs to shard k mod {n}\n\
+             #   sweep:       {sweep} ({runs} runs)\n\
+             #   output OUT:  {out}\n\
+             #                (on a filesystem that every node sees)\n\
+             #   shards:      {n}; run k (0-based, in sweep order) belongs to shard k mod {n}\n\
+             #   collect job: {collect},\n\
+             #                submitted with --dependency=afterany:<this array's job id>\n\
              #\n\
-             # Array task I runs shard I/{n}: every run of the shard that has no summary.json\n\
-             # yet (--resume: completed runs are skipped, so submitting again resumes), each\n\
-             # into its own folder {out}/<run>/, then writes {out}/summary.shard-I-of-{n}.csv.\n\
-             # A failed run is recorded there and in its folder (error.txt), the others go on,\n\
-             # and the task ends with status 1. Shards never write the same file.\n\
+             # Array task I runs shard I/{n} with --resume: every run of the shard that has no\n\
+             # summary.json yet (completed runs are skipped, so submitting again resumes), each\n\
+             # into its own folder OUT/<run>/, then it writes OUT/summary.shard-I-of-{n}.csv.\n\
+             # A failed run is recorded there and in its folder (error.txt), the other runs go\n\
+             # on, and the task ends with status 1. Shards never write the same file. Once\n\
+             # every task has ended, whatever the outcome, the collect job merges the shard\n\
+             # summaries into OUT/summary.csv.\n\
              #\n\
-             # The collect job ({collect}) depends on this whole array (afterany) and merges\n\
-             # the shard summaries into {out}/summary.csv. Written by `mantra sweep --slurm`;\n\
-             # {submit} submits both jobs by hand.\n\
+             # Written by `mantra sweep --slurm`, which submits this script and the collect\n\
+             # job; OUT/slurm/{submit} does the same by hand. Logs: OUT/slurm/.\n\
              {resources}\
              set -euo pipefail\n\
              \n\
              # Shard I of {n} is task I of the whole array 0-{last}: refuse a partial array.\n\
              if [ \"${{SLURM_ARRAY_TASK_COUNT:-}}\" != {n} ]; then\n\
-             \x20   echo \"mantra: this script is for the whole array --array=0-{last} ({n} tasks), \
-             got SLURM_ARRAY_TASK_COUNT=${{SLURM_ARRAY_TASK_COUNT:-unset}}\" >&2\n\
+             \x20   echo \"mantra: expected the whole array 0-{last} ({n} tasks), got\" \
+             \"SLURM_ARRAY_TASK_COUNT=${{SLURM_ARRAY_TASK_COUNT:-unset}}\" >&2\n\
              \x20   exit 2\n\
              fi\n\
              \n\
@@ -375,7 +379,7 @@ impl SlurmJob {
             sweep = self.sweep.display(),
             runs = self.runs,
             collect = self.collect_script_path().display(),
-            submit = self.slurm_dir().join(SUBMIT_SCRIPT).display(),
+            submit = SUBMIT_SCRIPT,
             resources = self.resource_lines(true),
             last = n - 1,
             mantra = quote_path(&self.mantra),
@@ -394,9 +398,12 @@ impl SlurmJob {
             "#!/bin/bash\n\
              # mantra sweep on a Slurm cluster: the collect job.\n\
              #\n\
+             #   output OUT:  {out}\n\
+             #   array job:   {array}\n\
+             #\n\
              # Submitted with --dependency=afterany:<array job id>, it runs once every task of\n\
-             # the array ({array}) has ended, whatever their outcome, and merges\n\
-             # {out}/summary.shard-I-of-{n}.csv (I = 0..{last}) into {out}/summary.csv.\n\
+             # the array has ended, whatever the outcome, and merges the shard summaries\n\
+             # OUT/summary.shard-I-of-{n}.csv (I = 0..{last}) into OUT/summary.csv.\n\
              # The runs of a shard that wrote no summary (its task was cancelled, timed out or\n\
              # died) are read from their folders or marked failed; the job then ends with\n\
              # status 1 and its log names the missing shards and runs.\n\
@@ -653,7 +660,8 @@ pub fn parse_sacct_jobs(text: &str) -> Vec<JobState> {
 }
 
 /// Waits until both jobs have left the queue (polling `squeue` every `first_poll`,
-/// growing by half each time up to 30 s), calling `progress` with each new queue line,
+/// growing by half each time up to 30 s; 5 failures of `squeue` in a row are an error),
+/// calling `progress` with each new queue line,
 /// then returns their final states from `scontrol` (or `sacct`; empty when neither knows
 /// them any more).
 pub fn wait(
@@ -668,6 +676,7 @@ pub fn wait(
     let mut delay = first_poll;
     let mut last = String::new();
     let started = Instant::now();
+    let mut failures = 0;
     loop {
         let queue = match run_command(&squeue, &args) {
             Ok(text) => text,
@@ -675,8 +684,16 @@ pub fn wait(
             Err(SlurmError::Command { stderr, .. }) if stderr.contains("Invalid job id") => {
                 String::new()
             }
-            Err(e) => return Err(e),
+            // A busy or restarting controller: try again, up to 5 times in a row.
+            Err(e) if failures >= 5 => return Err(e),
+            Err(e) => {
+                failures += 1;
+                progress(&format!("squeue failed ({failures} of 5 tries): {e}"));
+                std::thread::sleep(delay);
+                continue;
+            }
         };
+        failures = 0;
         let queue = queue.trim().to_string();
         if queue.is_empty() {
             break;
