@@ -64,7 +64,8 @@ pub struct Args {
 /// Sub-commands of `mantra sweep`.
 #[derive(Debug, clap::Subcommand)]
 pub enum SweepCommand {
-    /// Merge `summary.shard-I-of-N.csv` of every shard into `summary.csv`.
+    /// Merge `summary.shard-I-of-N.csv` of every shard into `summary.csv` (the runs of a
+    /// missing shard from their folders or as failed; exit code 1 naming them).
     Collect {
         /// The sweep output folder.
         dir: PathBuf,
@@ -92,6 +93,9 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
     let time = args.time.as_deref().map(SlurmTime::parse).transpose()?;
     if !args.dry_run {
         find_program("sbatch", path_var.as_deref())?;
+    }
+    if args.wait {
+        find_program("squeue", path_var.as_deref())?;
     }
     let absolute = |p: &Path| -> anyhow::Result<PathBuf> {
         std::path::absolute(p).with_context(|| format!("{}: no absolute path", p.display()))
