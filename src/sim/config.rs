@@ -31,7 +31,7 @@ pub enum Actuation {
 /// joints; the motor torque is clamped to the URDF effort limit.
 ///
 /// The defaults, `stiffness = w^2` and `damping = 2 w` with `w = 316 rad/s` (critical
-/// damping), keep the standing robot within 0.5 mm of its start (largest joint sag 1.3 mrad,
+/// damping), keep the standing robot within 0.6 mm of its start (largest joint sag 1.3 mrad,
 /// at the knees): at `w = 100 rad/s` (the former 1e4 / 200) the legs sag 13 mrad and the base
 /// drops 2.8 mm. The implicit motor stays stable at `w h = 0.63` (h = 2 ms, one substep).
 /// No gravity feed-forward is added: at these gains the sag it would remove is already below
@@ -179,9 +179,11 @@ pub struct SimConfig {
     /// Solve friction in the position-correcting (biased) pass too, not only in the
     /// stabilization pass (`friction_in_bias_pass`; Rapier's default is off). Off, the
     /// positions are integrated with velocities solved without friction, so wherever the legs
-    /// push sideways on the ground (motors holding the legs against each other) the feet slide
-    /// a little at every step: in motor mode the base crept 6-17 mm (and up to 10 cm with
-    /// stiffer gains) in 10 s. On, it stays within 0.5 mm.
+    /// push sideways on the ground (joint motors holding the four legs against each other
+    /// through the ground) the feet slide a little at every step: standing 10 s in motor mode,
+    /// the base crept 22 mm with Rapier's solver defaults and 10 cm at the default settings.
+    /// On, it stays within 0.6 mm. Standing in kinematic mode drifts under 0.1 mm with it and
+    /// 0.3 mm without (4 solver iterations) in 10 s.
     pub friction_in_bias_pass: bool,
     /// How the joints follow the command.
     pub actuation: Actuation,
