@@ -26,6 +26,10 @@ pub struct Args {
     /// Simulated seconds per measurement.
     #[arg(long, default_value_t = 2.0)]
     pub seconds: f64,
+    /// Measurements per setting (consecutive stretches of `--seconds` of the same run); the
+    /// fastest is reported, so that other work on a shared machine inflates the figure less.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
     /// Also measure the levers, each changed alone from the defaults: fixed links not merged,
     /// only the wheels frozen, 2 and 4 solver iterations (substeps), 1 and 8 PGS iterations,
     /// no stabilization pass, friction only in the stabilization pass, a 4 ms physics step.
@@ -48,31 +52,40 @@ fn measure(args: &Args, label: &str, config: SimConfig) -> anyhow::Result<Row> {
     let periods = (args.seconds / world.config().control_period)
         .round()
         .max(1.0) as usize;
-    let start = Instant::now();
-    for _ in 0..periods {
-        world
-            .step()
-            .with_context(|| format!("standing still in `{label}`"))?;
+    let steps = (periods * world.config().substeps()) as f64;
+    let mut fastest = f64::INFINITY;
+    for _ in 0..args.repeat {
+        let start = Instant::now();
+        for _ in 0..periods {
+            world
+                .step()
+                .with_context(|| format!("standing still in `{label}`"))?;
+        }
+        fastest = fastest.min(start.elapsed().as_secs_f64());
     }
-    let elapsed = start.elapsed().as_secs_f64();
+    let step = fastest / steps;
     Ok(Row {
         label: label.to_string(),
         bodies: world.robot_body_count(),
         dofs: world.robot_dof_count(),
-        step_ms: elapsed / world.physics_steps() as f64 * 1e3,
-        real_time_factor: world.time() / elapsed,
+        step_ms: step * 1e3,
+        real_time_factor: world.config().physics_step / step,
     })
 }
 
 /// Runs `mantra bench`: prints one line per setting with the number of robot bodies and
 /// degrees of freedom, the wall time of one physics step and the real-time factor
-/// (simulated time / wall time) of the standing robot under a zero command.
+/// (physics step / its wall time) of the standing robot under a zero command, from the
+/// fastest of `--repeat` measurements.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.what != "sim" {
         bail!("unknown benchmark `{}` (available: sim)", args.what);
     }
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         bail!("--seconds must be > 0, got {}", args.seconds);
+    }
+    if args.repeat == 0 {
+        bail!("--repeat must be at least 1");
     }
     let base = SimConfig::default();
     let mut settings = vec![
