@@ -18,7 +18,9 @@
 //! The runs are the product grid x variants x repetitions, in a fixed order (grid keys in
 //! name order, the last key fastest; then variants in file order; then repetitions). Run
 //! `k` (0-based) is named `NNN_key-value_...` from its parameters and belongs to shard
-//! `k mod N`, so `--shard I/N` slices are deterministic and disjoint.
+//! `k mod N`, so `--shard I/N` slices are deterministic and disjoint. The sweep folder
+//! holds `runs.json` (every run's index, name and parameters), so that [`collect`] can
+//! name, and still report, the runs of a shard that wrote no summary.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
