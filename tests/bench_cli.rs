@@ -1,0 +1,58 @@
+//! `mantra bench sim`: the table it prints for the standing robot and its errors.
+
+use std::process::Command;
+
+fn bench(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("bench")
+        .args(args)
+        .output()
+        .expect("mantra runs");
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn bench_sim_prints_one_consistent_row_per_actuation_mode() {
+    let (ok, out, err) = bench(&["sim", "--seconds", "0.02", "--repeat", "2"]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    assert!(lines[0].starts_with("setting"), "{out}");
+    for (line, label) in lines[1..].iter().zip(["kinematic (default)", "motors"]) {
+        assert!(line.starts_with(label), "{line}");
+        let fields: Vec<f64> = line[label.len()..]
+            .split_whitespace()
+            .map(|f| f.parse().unwrap())
+            .collect();
+        // 36 bodies (fixed links merged), 6 + 35 DoF (neck, velodyne, F/T and wheels frozen).
+        assert_eq!(fields[..2], [36.0, 41.0], "{line}");
+        let (step_ms, rtf) = (fields[2], fields[3]);
+        assert!(step_ms > 0.0 && rtf > 0.0, "{line}");
+        // The real-time factor is the 2 ms physics step over its wall time (3 decimals printed).
+        assert!(
+            (rtf * step_ms - 2.0).abs() < 0.01 * 2.0 + 0.005 * step_ms,
+            "{line}"
+        );
+    }
+}
+
+#[test]
+fn bench_rejects_unknown_targets_and_bad_counts() {
+    for (args, want) in [
+        (&["gpu"][..], "unknown benchmark `gpu` (available: sim)"),
+        (&["sim", "--repeat", "0"][..], "--repeat must be at least 1"),
+        (
+            &["sim", "--seconds=-1"][..],
+            "--seconds must be > 0, got -1",
+        ),
+    ] {
+        let (ok, _, err) = bench(args);
+        assert!(!ok, "{args:?} accepted");
+        assert!(err.contains(want), "{args:?}: want {want} in {err}");
+    }
+}
