@@ -86,15 +86,24 @@ fn sm_switching_tracks_manipulability_then_reaches_the_target_in_balance() {
         assert_eq!(p.as_str(), want, "t = {ti}");
     }
 
-    // Position first reaches the target too, but ends farther from the desired ellipsoid.
+    // Position first reaches the target too, but ends farther from the desired ellipsoid
+    // (by little: at the target both hierarchies settle in nearly the same null-space
+    // optimum) and tracks it clearly worse over the run (mean distance 35 % higher).
     let (p, _) = run("sm_position_first.yaml", &[]);
     let pf = &p.summary;
+    let pf_manip = pf.manip_dist.as_ref().unwrap();
     assert!(pf.pos_err.as_ref().unwrap().final_value < 0.02);
     assert!(
-        pf.manip_dist.as_ref().unwrap().final_value > manip.final_value,
-        "position first {} vs switching {}",
-        pf.manip_dist.as_ref().unwrap().final_value,
+        pf_manip.final_value > manip.final_value,
+        "final: position first {} vs switching {}",
+        pf_manip.final_value,
         manip.final_value
+    );
+    assert!(
+        pf_manip.mean > 1.2 * manip.mean,
+        "mean: position first {} vs switching {}",
+        pf_manip.mean,
+        manip.mean
     );
     let base_z = column(&p, "base_z");
     assert!(base_z.iter().all(|z| (z - base_z[0]).abs() < 0.05));
