@@ -98,6 +98,12 @@ fn sim_config(s: &Scenario) -> SimConfig {
     if let Some(n) = s.physics.solver_iterations {
         c.solver_iterations = n;
     }
+    if let Some(n) = s.physics.pgs_iterations {
+        c.pgs_iterations = n;
+    }
+    if let Some(on) = s.physics.friction_in_bias_pass {
+        c.friction_in_bias_pass = on;
+    }
     if let Some(frozen) = &s.physics.frozen_joints {
         c.frozen_joints = frozen.clone();
     }

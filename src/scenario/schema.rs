@@ -459,6 +459,12 @@ pub struct PhysicsConfig {
     pub actuation: Actuation,
     /// Rapier solver iterations per physics step (the simulator's default when absent).
     pub solver_iterations: Option<usize>,
+    /// Projected Gauss-Seidel sweeps per solver iteration (the simulator's default when
+    /// absent).
+    pub pgs_iterations: Option<usize>,
+    /// Solve friction in the position-correcting pass too (the simulator's default when
+    /// absent).
+    pub friction_in_bias_pass: Option<bool>,
     /// Actuated joints held at their initial value (the simulator's default list when
     /// absent: neck, velodyne, wrist force-torque joints; wheels are always locked).
     pub frozen_joints: Option<Vec<String>>,
@@ -470,6 +476,8 @@ impl Default for PhysicsConfig {
             step: 0.002,
             actuation: Actuation::Kinematic,
             solver_iterations: None,
+            pgs_iterations: None,
+            friction_in_bias_pass: None,
             frozen_joints: None,
         }
     }

@@ -198,6 +198,12 @@ fn out_of_range_values_are_rejected_with_line_and_key() {
             "whole multiple",
         ),
         (
+            format!("{GOOD}physics:\n  pgs_iterations: 0\n"),
+            12,
+            "physics.pgs_iterations",
+            "at least 1",
+        ),
+        (
             format!("{GOOD}desired:\n  constant: [[1, 0, 0], [0, -2, 0], [0, 0, 3]]\n"),
             12,
             "desired.constant",

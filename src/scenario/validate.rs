@@ -283,6 +283,9 @@ pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), Scena
 
     // Physics.
     c.positive("physics.step", s.physics.step)?;
+    if s.physics.pgs_iterations == Some(0) {
+        return Err(c.err("physics.pgs_iterations", "must be at least 1"));
+    }
     if s.physics.solver_iterations == Some(0) {
         return Err(c.err("physics.solver_iterations", "must be at least 1"));
     }
