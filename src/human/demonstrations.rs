@@ -320,18 +320,15 @@ pub fn normalized_times(n: usize) -> Vec<f64> {
     (0..n).map(|i| i as f64 / last).collect()
 }
 
-/// Checks that a matrix read from a file is a usable ellipsoid: finite entries and
-/// positive definite (Cholesky succeeds with a positive smallest eigenvalue).
+/// Checks that a matrix read from a file is a usable ellipsoid ([`crate::spd::check_spd`]:
+/// finite, symmetric, positive definite); the detail names what is wrong.
 fn spd_check(m: &Matrix3<f64>) -> Result<(), String> {
-    if m.iter().any(|v| !v.is_finite()) {
-        return Err("non-finite entry".into());
-    }
-    let eig = m.symmetric_eigenvalues();
-    let min = eig.min();
-    if min <= 0.0 || m.cholesky().is_none() {
-        return Err(format!("smallest eigenvalue {min:e}"));
-    }
-    Ok(())
+    crate::spd::check_spd(m).map_err(|e| match e {
+        crate::spd::SpdError::NotPositiveDefinite { eigenvalue } => {
+            format!("smallest eigenvalue {eigenvalue:e}")
+        }
+        other => other.to_string(),
+    })
 }
 
 impl Demonstrations {
