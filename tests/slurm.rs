@@ -11,6 +11,8 @@
 //! output from the file named by `MANTRA_SLURM_INSTALL_LOG`), and otherwise prints why
 //! and passes.
 
+mod common;
+
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -397,21 +399,9 @@ impl Cluster {
     }
 }
 
-/// The rows of a `summary.csv` without the wall-clock columns.
+/// The rows of a `summary.csv` file without the wall-clock columns.
 fn deterministic_rows(path: &Path) -> Vec<Vec<String>> {
-    let mut reader = csv::Reader::from_path(path).unwrap();
-    let header = reader.headers().unwrap().clone();
-    reader
-        .records()
-        .map(|r| {
-            r.unwrap()
-                .iter()
-                .zip(header.iter())
-                .filter(|(_, h)| *h != "wall_time_s" && *h != "realtime_factor")
-                .map(|(v, _)| v.to_string())
-                .collect()
-        })
-        .collect()
+    common::deterministic_rows(&std::fs::read_to_string(path).unwrap())
 }
 
 /// The job ids in `submitted array job A (2 tasks) and collect job C (afterany:A); ...`.

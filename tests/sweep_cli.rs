@@ -1,20 +1,13 @@
 //! `mantra sweep`, `sweep collect`, then `compare` and `plot` on the sweep's real runs
 //! (the robot in Rapier, shortened runs), and the sweep's bad inputs.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
 fn mantra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    mantra_in_env(args, None)
 }
 
 fn s(p: &Path) -> &str {
@@ -94,23 +87,11 @@ fn a_small_real_sweep_runs_shards_collect_compare_and_plot() {
     let (code, stdout, err) = mantra(&["sweep", "collect", s(&sharded)]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.starts_with("collected 4 runs"), "{stdout}");
-    let strip = |text: &str| -> Vec<Vec<String>> {
-        let mut reader = csv::Reader::from_reader(text.as_bytes());
-        let header = reader.headers().unwrap().clone();
-        reader
-            .records()
-            .map(|r| {
-                r.unwrap()
-                    .iter()
-                    .zip(header.iter())
-                    .filter(|(_, h)| *h != "wall_time_s" && *h != "realtime_factor")
-                    .map(|(v, _)| v.to_string())
-                    .collect()
-            })
-            .collect()
-    };
     let collected = std::fs::read_to_string(sharded.join("summary.csv")).unwrap();
-    assert_eq!(strip(&collected), strip(&csv));
+    assert_eq!(
+        common::deterministic_rows(&collected),
+        common::deterministic_rows(&csv)
+    );
     // Compare accepts the sweep folder; plot draws one of its runs.
     let cmp = dir.path().join("cmp");
     let (code, stdout, err) = mantra(&["compare", s(&out), "--out", s(&cmp)]);
@@ -159,14 +140,20 @@ fn bad_sweep_inputs_give_their_errors() {
     );
 }
 
-/// `mantra` with `PATH` set to `path`, in `dir`.
+/// `mantra` with `PATH` set to `path`.
 fn mantra_with_path(args: &[&str], path: &str) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .args(args)
-        .env("PATH", path)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    mantra_in_env(args, Some(path))
+}
+
+/// `mantra` run from the crate folder (with `PATH` replaced when given): exit code, stdout,
+/// stderr.
+fn mantra_in_env(args: &[&str], path: Option<&str>) -> (i32, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mantra"));
+    cmd.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    if let Some(path) = path {
+        cmd.env("PATH", path);
+    }
+    let out = cmd.output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
