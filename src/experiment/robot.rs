@@ -27,6 +27,7 @@ pub struct RobotKinematics {
     com_j: Matrix3xX<f64>,
     manip_j: Matrix6xX<f64>,
     force_j: Matrix6xX<f64>,
+    hand_orientations: bool,
 }
 
 /// What one evaluation gives the controller (Jacobians as dense 6+n-column matrices).
@@ -41,7 +42,8 @@ pub struct Evaluation {
     pub hand_jacobians: Vec<DMatrix<f64>>,
     /// Hand orientations, world.
     pub hand_rotations: Vec<UnitQuaternion<f64>>,
-    /// Angular Jacobians of the hands (rows 4-6 of their point Jacobians).
+    /// Angular Jacobians of the hands (rows 4-6 of their point Jacobians); empty unless
+    /// [`RobotKinematics::set_hand_orientations`] asked for them.
     pub hand_angular_jacobians: Vec<DMatrix<f64>>,
     /// Whole-body centre of mass.
     pub com: Vector3<f64>,
@@ -111,11 +113,18 @@ impl RobotKinematics {
             com_j: Matrix3xX::zeros(nv),
             manip_j: Matrix6xX::zeros(nv),
             force_j: Matrix6xX::zeros(nv),
+            hand_orientations: true,
             feet,
             hands: hand_ids,
             columns,
             model,
         })
+    }
+
+    /// Whether [`RobotKinematics::evaluate`] fills the hands' angular Jacobians (on by
+    /// default; only an orientation hold uses them).
+    pub fn set_hand_orientations(&mut self, needed: bool) {
+        self.hand_orientations = needed;
     }
 
     /// The kinematic model.
@@ -191,7 +200,11 @@ impl RobotKinematics {
             hands,
             hand_jacobians: self.hand_j.iter().map(linear_rows).collect(),
             hand_rotations,
-            hand_angular_jacobians: self.hand_j.iter().map(angular_rows).collect(),
+            hand_angular_jacobians: if self.hand_orientations {
+                self.hand_j.iter().map(angular_rows).collect()
+            } else {
+                Vec::new()
+            },
             com,
             com_jacobian: DMatrix::from_fn(3, self.com_j.ncols(), |r, c| self.com_j[(r, c)]),
             manipulability,

@@ -207,6 +207,10 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         .map(|j| if j.velocity > 0.0 { j.velocity } else { 1.0 })
         .collect();
     let mut robot = RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?;
+    // A load gripped by both hands fixes their relative pose: the hands' orientations are
+    // held along with their positions, which needs their angular Jacobians.
+    let gripped = s.world.load.is_some();
+    robot.set_hand_orientations(gripped);
 
     // References from the initial state.
     let state0 = world.read_state();
@@ -221,9 +225,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         hold_base_height: s.control.hold_base_height,
     };
     let references = References::new(s, &eval0.hands);
-    // A load gripped by both hands fixes their relative pose: hold the hands' orientations
-    // along with their positions.
-    let hold_orientations = s.world.load.is_some().then(|| eval0.hand_rotations.clone());
+    let hold_orientations = gripped.then(|| eval0.hand_rotations.clone());
     let controller = Controller {
         hierarchy: Hierarchy::new(s.hierarchy(), s.control.switch_time),
         composition: s.control.composition,
@@ -300,10 +302,10 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
                 break;
             }
         };
-        let mut q_extra: Vec<f64> = Vec::with_capacity(extra.len());
+        let mut extra_values: Vec<f64> = Vec::with_capacity(extra.len());
         if with_load {
             match state.load_pose {
-                Some(pose) => q_extra.extend(pose.translation.vector.iter()),
+                Some(pose) => extra_values.extend(pose.translation.vector.iter()),
                 None => {
                     failure = Some(Failure {
                         error: format!("the load is missing from the state at control step {k}"),
@@ -314,7 +316,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             }
         }
         if options.joints {
-            q_extra.extend(state.q.iter());
+            extra_values.extend(state.q.iter());
         }
         let pushed = trace.push_step(&StepRecord {
             t,
@@ -326,7 +328,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             base_z: record.base_z,
             m: eval.manipulability,
             md,
-            extra: &q_extra,
+            extra: &extra_values,
         });
         if let Err(e) = pushed {
             failure = Some(Failure {
