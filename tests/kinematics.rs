@@ -11,6 +11,7 @@ use mantra::kinematics::{
     joint_group_columns, link_pose, manipulability_jacobian, point_jacobian, point_position,
     read_configuration, velocity_manipulability, world_point_jacobian,
 };
+use mantra::spd::mandel3;
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -225,18 +226,6 @@ fn dual_ellipsoid(model: &Model, q: &Configuration, columns: &[usize]) -> Matrix
     dual_velocity_manipulability(&l, &r, columns)
 }
 
-fn mandel(m: &Matrix3<f64>) -> Vector6<f64> {
-    let s = std::f64::consts::SQRT_2;
-    Vector6::new(
-        m[(0, 0)],
-        m[(1, 1)],
-        m[(2, 2)],
-        s * m[(0, 1)],
-        s * m[(1, 2)],
-        s * m[(0, 2)],
-    )
-}
-
 /// A configuration away from the arms' singularities and joint limits (home posture plus
 /// a random perturbation), for the force ellipsoids.
 fn home_perturbed(model: &Model, rng: &mut ChaCha8Rng) -> Configuration {
@@ -282,7 +271,7 @@ fn manipulability_jacobians_match_finite_differences() {
             for k in 0..model.nv() {
                 let tag = format!("column {k} ({base:?}, {} columns)", columns.len());
                 let fd = central_difference(&model, &q, k, H, |q| {
-                    mandel(&single_ellipsoid(&model, q, "arm2_8", &columns))
+                    mandel3(&single_ellipsoid(&model, q, "arm2_8", &columns))
                 });
                 assert_close(
                     &format!("single J_m {tag}"),
@@ -291,7 +280,7 @@ fn manipulability_jacobians_match_finite_differences() {
                     1e-7,
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
-                    mandel(&dual_ellipsoid(&model, q, &columns))
+                    mandel3(&dual_ellipsoid(&model, q, &columns))
                 });
                 assert_close(
                     &format!("dual J_m {tag}"),
@@ -300,7 +289,7 @@ fn manipulability_jacobians_match_finite_differences() {
                     1e-7,
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
-                    mandel(
+                    mandel3(
                         &force_manipulability(&single_ellipsoid(&model, q, "arm2_8", &columns))
                             .unwrap(),
                     )
@@ -312,7 +301,7 @@ fn manipulability_jacobians_match_finite_differences() {
                     1e-6,
                 );
                 let fd = central_difference(&model, &q, k, H, |q| {
-                    mandel(&force_manipulability(&dual_ellipsoid(&model, q, &columns)).unwrap())
+                    mandel3(&force_manipulability(&dual_ellipsoid(&model, q, &columns)).unwrap())
                 });
                 assert_close(
                     &format!("dual force J_m {tag}"),

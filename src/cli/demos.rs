@@ -114,6 +114,21 @@ impl From<ArmArg> for ArmSelection {
     }
 }
 
+/// The task's default ellipsoid output with the `--kind` and `--arm` choices applied.
+fn output_for(task: Task, kind: Option<KindArg>, arm: Option<ArmArg>) -> Output {
+    let mut output = Output::for_task(task);
+    if let Some(k) = kind {
+        output.kind = match k {
+            KindArg::Velocity => Kind::Velocity,
+            KindArg::Force => Kind::Force,
+        };
+    }
+    if let Some(arm) = arm {
+        output.arms = arm.into();
+    }
+    output
+}
+
 /// Runs `mantra demos`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.command {
@@ -130,16 +145,7 @@ fn from_mvnx(a: FromMvnxArgs) -> anyhow::Result<ExitCode> {
             a.labels.len()
         );
     }
-    let mut output = Output::for_task(a.task);
-    if let Some(k) = a.kind {
-        output.kind = match k {
-            KindArg::Velocity => Kind::Velocity,
-            KindArg::Force => Kind::Force,
-        };
-    }
-    if let Some(arm) = a.arm {
-        output.arms = arm.into();
-    }
+    let output = output_for(a.task, a.kind, a.arm);
     let mut recordings = Vec::new();
     for (i, rec) in a.recordings.iter().enumerate() {
         let label_path = &a.labels[if a.labels.len() == 1 { 0 } else { i }];
@@ -169,16 +175,7 @@ fn from_mvnx(a: FromMvnxArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
-    let mut output = Output::for_task(a.task);
-    if let Some(k) = a.kind {
-        output.kind = match k {
-            KindArg::Velocity => Kind::Velocity,
-            KindArg::Force => Kind::Force,
-        };
-    }
-    if let Some(arm) = a.arm {
-        output.arms = arm.into();
-    }
+    let output = output_for(a.task, a.kind, a.arm);
     let participant = Participant {
         task: a.task,
         stature: a.stature,
