@@ -5,11 +5,12 @@
 use std::path::{Path, PathBuf};
 
 use mantra::kinematics::{
-    BaseKind, Configuration, Data, JointGroup, Model, Postures, center_of_mass, com_jacobian,
-    dual_manipulability_jacobian, dual_velocity_manipulability, force_manipulability,
-    force_manipulability_jacobian, forward_kinematics, integrate, jacobian_derivative,
-    joint_group_columns, link_pose, manipulability_jacobian, point_jacobian, point_position,
-    read_configuration, velocity_manipulability, world_point_jacobian,
+    BaseKind, Configuration, Data, JointGroup, Model, Postures, base_velocity_for_momentum,
+    center_of_mass, centroidal_momentum_matrix, com_jacobian, dual_manipulability_jacobian,
+    dual_velocity_manipulability, force_manipulability, force_manipulability_jacobian,
+    forward_kinematics, integrate, jacobian_derivative, joint_group_columns, link_pose,
+    manipulability_jacobian, point_jacobian, point_position, read_configuration,
+    velocity_manipulability, world_point_jacobian,
 };
 use mantra::spd::mandel3;
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
@@ -170,6 +171,107 @@ fn com_jacobian_matches_finite_differences() {
             }
         }
     }
+}
+
+/// The centroidal momentum `[p; k_G]` of generalized velocity `nu`, summed link by link from
+/// the links' point Jacobians at their centres of mass (no body merging, no subtree sums).
+fn momentum_from_links(model: &Model, q: &Configuration, nu: &DVector<f64>) -> Vector6<f64> {
+    let data = fk(model, q);
+    let c = center_of_mass(&data);
+    let mut j = Matrix6xX::zeros(model.nv());
+    let (mut p, mut k) = (Vector3::zeros(), Vector3::zeros());
+    for link in model.links() {
+        let id = model.link_id(&link.name).unwrap();
+        point_jacobian(model, &data, id, &link.com, &mut j);
+        let twist = &j * nu;
+        let v = twist.fixed_rows::<3>(0).into_owned();
+        let w = twist.fixed_rows::<3>(3).into_owned();
+        let r = link_pose(&data, id).rotation.to_rotation_matrix();
+        let cl = point_position(&data, id, &link.com);
+        p += link.mass * v;
+        k += r * link.inertia * r.transpose() * w + (cl - c).cross(&(link.mass * v));
+    }
+    Vector6::new(p.x, p.y, p.z, k.x, k.y, k.z)
+}
+
+#[test]
+fn centroidal_momentum_matrix_is_the_sum_of_the_link_momenta() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    for base in [BaseKind::Floating, BaseKind::Fixed] {
+        let model = centauro(base);
+        for _ in 0..4 {
+            let q = random_configuration(&model, &mut rng);
+            let mut data = fk(&model, &q);
+            let mut a_g = Matrix6xX::zeros(0);
+            centroidal_momentum_matrix(&model, &mut data, &mut a_g);
+            assert_eq!(a_g.ncols(), model.nv());
+            let nu = DVector::from_fn(model.nv(), |_, _| rng.random::<f64>() * 2.0 - 1.0);
+            let expected = momentum_from_links(&model, &q, &nu);
+            let got = &a_g * &nu;
+            let diff = (got - expected).norm();
+            assert_close(&format!("A_G nu ({base:?})"), diff, expected.norm(), 1e-12);
+        }
+    }
+}
+
+#[test]
+fn centroidal_momentum_matrix_matches_finite_differences() {
+    // Column k of A_G is the momentum of the motion along coordinate k; each link's
+    // velocity and angular velocity are taken by central differences of its pose.
+    let model = centauro(BaseKind::Floating);
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let q = random_configuration(&model, &mut rng);
+    let mut data = fk(&model, &q);
+    let c = center_of_mass(&data);
+    let mut a_g = Matrix6xX::zeros(model.nv());
+    centroidal_momentum_matrix(&model, &mut data, &mut a_g);
+    let h = 1e-6;
+    for k in 0..model.nv() {
+        let v = unit_velocity(&model, k);
+        let plus = fk(&model, &integrate(&model, &q, &v, h));
+        let minus = fk(&model, &integrate(&model, &q, &v, -h));
+        let (mut p, mut l) = (Vector3::zeros(), Vector3::zeros());
+        for link in model.links() {
+            let id = model.link_id(&link.name).unwrap();
+            let vel = (point_position(&plus, id, &link.com)
+                - point_position(&minus, id, &link.com))
+                / (2.0 * h);
+            let turn = link_pose(&plus, id).rotation * link_pose(&minus, id).rotation.inverse();
+            let w = turn.scaled_axis() / (2.0 * h);
+            let r = link_pose(&data, id).rotation.to_rotation_matrix();
+            let cl = point_position(&data, id, &link.com);
+            p += link.mass * vel;
+            l += r * link.inertia * r.transpose() * w + (cl - c).cross(&(link.mass * vel));
+        }
+        let fd = Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z);
+        let diff = (fd - a_g.column(k)).norm();
+        assert_close(&format!("A_G column {k}"), diff, fd.norm(), 1e-6);
+    }
+}
+
+#[test]
+fn base_velocity_for_momentum_inverts_the_base_columns() {
+    let model = centauro(BaseKind::Floating);
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let q = random_configuration(&model, &mut rng);
+    let mut data = fk(&model, &q);
+    let mut a_g = Matrix6xX::zeros(model.nv());
+    centroidal_momentum_matrix(&model, &mut data, &mut a_g);
+    let nu = DVector::from_fn(model.nv(), |_, _| rng.random::<f64>() - 0.5);
+    let h = &a_g * &nu;
+    let qdot = nu.rows(6, model.n_joints()).into_owned();
+    let base = base_velocity_for_momentum(&a_g, &h, &qdot).expect("A_b is invertible");
+    assert!(
+        (base - nu.fixed_rows::<6>(0)).norm() < 1e-10,
+        "{base} vs {nu}"
+    );
+    // The angular rows of the base rotation columns are the centroidal inertia: a pure base
+    // rotation about the CoM carries no linear momentum.
+    let rotation = a_g.fixed_view::<3, 3>(3, 3).into_owned();
+    assert!((rotation - rotation.transpose()).norm() < 1e-10);
+    assert!(rotation.symmetric_eigenvalues().iter().all(|&l| l > 0.0));
+    let wrong = DVector::zeros(3);
+    assert!(base_velocity_for_momentum(&a_g, &h, &wrong).is_none());
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The reusable workspace of the kinematic algorithms (Pinocchio's `Data`).
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::model::Model;
 
@@ -23,6 +23,9 @@ pub struct Data {
     pub(crate) base_origin: Vector3<f64>,
     /// Whole-body centre of mass (world).
     pub(crate) com: Vector3<f64>,
+    /// Workspace of [`centroidal_momentum_matrix`](super::centroidal_momentum_matrix): the
+    /// rotational inertia of every body and its descendants about the world origin.
+    pub(crate) subtree_inertia: Vec<Matrix3<f64>>,
 }
 
 impl Data {
@@ -37,6 +40,7 @@ impl Data {
             subtree_moment: vec![Vector3::zeros(); n + 1],
             base_origin: Vector3::zeros(),
             com: Vector3::zeros(),
+            subtree_inertia: vec![Matrix3::zeros(); n + 1],
         }
     }
 }

@@ -3,7 +3,8 @@
 //!
 //! A control step calls [`forward_kinematics`] once, then reads poses ([`link_pose`]),
 //! point Jacobians ([`point_jacobian`]), the centre of mass and its Jacobian
-//! ([`center_of_mass`], [`com_jacobian`]), manipulability ellipsoids and their Jacobians
+//! ([`center_of_mass`], [`com_jacobian`]), the centroidal momentum matrix
+//! ([`centroidal_momentum_matrix`]), manipulability ellipsoids and their Jacobians
 //! ([`velocity_manipulability`], [`manipulability_jacobian`], ...). None of them allocates
 //! once the output matrices have their shape.
 //!
@@ -14,6 +15,7 @@
 //! linear rows first, world axes.
 
 mod center_of_mass;
+mod centroidal_momentum;
 mod configuration;
 mod data;
 mod error;
@@ -26,6 +28,7 @@ mod model;
 mod postures;
 
 pub use center_of_mass::{center_of_mass, com_jacobian};
+pub use centroidal_momentum::{base_velocity_for_momentum, centroidal_momentum_matrix};
 pub use configuration::{Configuration, integrate};
 pub use data::Data;
 pub use error::KinematicsError;

@@ -10,7 +10,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, UnitVector3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 
 use super::error::KinematicsError;
 
@@ -74,6 +74,9 @@ pub struct Link {
     pub mass: f64,
     /// Centre of mass of the link in its own frame.
     pub com: Vector3<f64>,
+    /// Rotational inertia of the link about its centre of mass, in the link frame
+    /// (`R I_urdf R^T`, R the rotation of the URDF `<inertial><origin rpy>`).
+    pub inertia: Matrix3<f64>,
     /// The parent link (index in the model's link order), `None` for the root.
     pub(crate) parent: Option<usize>,
     /// The body: 0 is the root body, `i + 1` the body of actuated joint `i`.
@@ -110,6 +113,10 @@ pub struct Model {
     pub(crate) body_moment: Vec<Vector3<f64>>,
     /// Mass of every body together with all its descendants.
     pub(crate) subtree_mass: Vec<f64>,
+    /// Rotational inertia of every body about its own centre of mass, in the body frame
+    /// (the URDF link inertias rotated into the body frame and combined by the parallel-axis
+    /// theorem).
+    pub(crate) body_inertia: Vec<Matrix3<f64>>,
     total_mass: f64,
 }
 
@@ -387,6 +394,22 @@ fn build(robot: urdf_rs::Robot, file: PathBuf, base: BaseKind) -> Result<Model, 
         body_moment[link.body] +=
             link.mass * (link.offset * nalgebra::Point3::from(link.com)).coords;
     }
+    // Inertia of every body about its origin (body axes), then shifted to its centre of mass:
+    // I_o = sum_l R_l I_l R_l^T + m_l (|c_l|^2 1 - c_l c_l^T), I_c = I_o - m (|c|^2 1 - c c^T).
+    let point_inertia =
+        |m: f64, c: &Vector3<f64>| m * (Matrix3::identity() * c.norm_squared() - c * c.transpose());
+    let mut body_inertia = vec![Matrix3::zeros(); n_bodies];
+    for link in &links {
+        let r = link.offset.rotation.to_rotation_matrix();
+        let c = (link.offset * nalgebra::Point3::from(link.com)).coords;
+        body_inertia[link.body] += r * link.inertia * r.transpose() + point_inertia(link.mass, &c);
+    }
+    for (b, inertia) in body_inertia.iter_mut().enumerate() {
+        if body_mass[b] > 0.0 {
+            let c = body_moment[b] / body_mass[b];
+            *inertia -= point_inertia(body_mass[b], &c);
+        }
+    }
     let mut subtree_mass = body_mass.clone();
     for i in (0..joints.len()).rev() {
         let parent = joints[i].parent_body;
@@ -415,6 +438,7 @@ fn build(robot: urdf_rs::Robot, file: PathBuf, base: BaseKind) -> Result<Model, 
         body_mass,
         body_moment,
         subtree_mass,
+        body_inertia,
         total_mass,
     })
 }
@@ -447,11 +471,27 @@ impl Builder<'_> {
                 element: format!("link `{}` inertial (mass or origin)", urdf.name),
             });
         }
+        let i = &inertial.inertia;
+        let tensor = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, //
+            i.ixy, i.iyy, i.iyz, //
+            i.ixz, i.iyz, i.izz,
+        );
+        let [r, p, y] = inertial.origin.rpy.0;
+        if !tensor.iter().all(|v| v.is_finite()) || ![r, p, y].iter().all(|v| v.is_finite()) {
+            return Err(KinematicsError::NotFinite {
+                file: self.file.to_path_buf(),
+                element: format!("link `{}` inertia", urdf.name),
+            });
+        }
+        let rotation = UnitQuaternion::from_euler_angles(r, p, y).to_rotation_matrix();
+        let inertia = rotation * tensor * rotation.transpose();
         let me = self.links.len();
         self.links.push(Link {
             name: urdf.name.clone(),
             mass,
             com,
+            inertia,
             parent,
             body,
             offset,
