@@ -147,12 +147,29 @@ impl Default for RobotLinks {
     }
 }
 
+/// The pose the floating base starts in: position of the base link origin (m) and unit
+/// quaternion `[w, x, y, z]`, world frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BasePose {
+    /// Position of the base link origin, m.
+    pub position: [f64; 3],
+    /// Orientation as a unit quaternion `[w, x, y, z]`.
+    pub quaternion: [f64; 4],
+}
+
 /// Everything that defines a simulated world besides the URDF and the initial posture.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimConfig {
     /// Gravity vector in world coordinates, m/s^2.
     pub gravity: [f64; 3],
+    /// Whether the world has the ground plane z = 0. Without it nothing touches the robot
+    /// (with zero gravity its momentum is then conserved: the momentum tests use this).
+    pub ground: bool,
+    /// Where the base starts. `None` puts it level at x = y = 0, at the height where the
+    /// lowest wheel just touches the ground.
+    pub base_pose: Option<BasePose>,
     /// Friction coefficient between the wheels and the ground (the ground and the wheel
     /// colliders both carry it, so their average is this value).
     pub ground_friction: f64,
@@ -211,6 +228,8 @@ impl Default for SimConfig {
     fn default() -> Self {
         Self {
             gravity: [0.0, 0.0, -9.81],
+            ground: true,
+            base_pose: None,
             ground_friction: 1.0,
             physics_step: 0.002,
             control_period: 0.01,
@@ -285,6 +304,21 @@ impl SimConfig {
     pub fn validate(&self) -> Result<(), SimError> {
         for (i, g) in self.gravity.iter().enumerate() {
             finite(&format!("gravity[{i}]"), *g)?;
+        }
+        if let Some(base) = &self.base_pose {
+            for (i, p) in base.position.iter().enumerate() {
+                finite(&format!("base_pose.position[{i}]"), *p)?;
+            }
+            for (i, w) in base.quaternion.iter().enumerate() {
+                finite(&format!("base_pose.quaternion[{i}]"), *w)?;
+            }
+            let norm = base.quaternion.iter().map(|w| w * w).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > 1e-6 {
+                return Err(SimError::InvalidConfig {
+                    key: "base_pose.quaternion".to_string(),
+                    message: format!("must be a unit quaternion [w, x, y, z], its norm is {norm}"),
+                });
+            }
         }
         non_negative("ground_friction", self.ground_friction)?;
         positive("physics_step", self.physics_step)?;

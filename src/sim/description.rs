@@ -174,7 +174,7 @@ impl Inertia {
         let r = pose.rotation.to_rotation_matrix();
         Self {
             mass: self.mass,
-            com: pose * nalgebra::Point3::from(self.com).coords,
+            com: (pose * nalgebra::Point3::from(self.com)).coords,
             inertia: r.matrix() * self.inertia * r.matrix().transpose(),
         }
     }

@@ -20,7 +20,9 @@ mod robot;
 pub mod state;
 pub mod world;
 
-pub use config::{Actuation, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig};
+pub use config::{
+    Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig,
+};
 pub use error::{Failure, SimError};
 pub use state::RobotState;
 pub use world::World;

@@ -224,6 +224,83 @@ impl RobotMultibody {
         Ok(())
     }
 
+    /// The generalized velocity of the free root: the linear velocity of the root body's
+    /// centre of mass and its angular velocity, world axes. This is the multibody's own
+    /// state: the rigid bodies' velocities are refreshed from it only at the start of the
+    /// next step, so after a step they lag one step behind.
+    pub(crate) fn root_velocity(
+        &self,
+        physics: &PhysicsWorld,
+    ) -> Option<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)> {
+        let multibody = self.multibody(physics)?;
+        let v = multibody.generalized_velocity();
+        if v.len() < 6 {
+            return None;
+        }
+        let f = |a: usize| v[a] as f64;
+        Some((
+            nalgebra::Vector3::new(f(0), f(1), f(2)),
+            nalgebra::Vector3::new(f(3), f(4), f(5)),
+        ))
+    }
+
+    /// Moves the root back to where its twist takes it. Rapier's free root joint carries the
+    /// velocity of the root body's centre of mass, `v_c`, and its integrator adds `h v_c` to
+    /// the root *origin*, whose velocity is `v_c - w x r` (`r` the centre of mass from the
+    /// origin): a rotating base would carry the whole robot sideways by `h w x r` per step
+    /// (0.5 mm in 0.3 s of a torso turn, with no force acting). This adds `-h w x r` to the
+    /// root's position after every step `h`.
+    pub(crate) fn correct_root_drift(
+        &self,
+        physics: &mut PhysicsWorld,
+        h: f64,
+    ) -> Result<(), SimError> {
+        let Some((_, w)) = self.root_velocity(physics) else {
+            return Ok(());
+        };
+        let root = &physics.bodies[self.root];
+        let local = root.local_center_of_mass();
+        let rotation = to_iso(root.position()).rotation;
+        let r = rotation * nalgebra::Vector3::new(local.x as f64, local.y as f64, local.z as f64);
+        let shift = -w.cross(&r) * h;
+        let missing = || SimError::Robot("the robot has no multibody joint".to_string());
+        let first = self.slots.iter().flatten().next().ok_or_else(missing)?;
+        let (multibody, _) = physics
+            .multibody_joints
+            .get_mut(first.handle)
+            .ok_or_else(missing)?;
+        let mut displacement: Vec<Real> = vec![0.0; multibody.ndofs()];
+        for a in 0..3 {
+            displacement[a] = shift[a] as Real;
+        }
+        multibody.apply_displacements(&displacement);
+        multibody.forward_kinematics(&physics.bodies, false);
+        multibody.update_rigid_bodies(&mut physics.bodies, false);
+        Ok(())
+    }
+
+    /// Sets the generalized velocity of the free root: the linear velocity of the root body's
+    /// centre of mass and its angular velocity, world axes.
+    pub(crate) fn set_root_velocity(
+        &self,
+        physics: &mut PhysicsWorld,
+        linear: &nalgebra::Vector3<f64>,
+        angular: &nalgebra::Vector3<f64>,
+    ) -> Result<(), SimError> {
+        let missing = || SimError::Robot("the robot has no multibody joint".to_string());
+        let first = self.slots.iter().flatten().next().ok_or_else(missing)?;
+        let (multibody, _) = physics
+            .multibody_joints
+            .get_mut(first.handle)
+            .ok_or_else(missing)?;
+        let mut v = multibody.generalized_velocity_mut();
+        for a in 0..3 {
+            v[a] = linear[a] as Real;
+            v[3 + a] = angular[a] as Real;
+        }
+        Ok(())
+    }
+
     /// The multibody (read-only).
     pub(crate) fn multibody<'a>(&self, physics: &'a PhysicsWorld) -> Option<&'a Multibody> {
         let first = self.slots.iter().flatten().next()?;

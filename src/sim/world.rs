@@ -4,11 +4,16 @@
 use std::collections::HashSet;
 use std::path::Path;
 
-use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    DVector, Isometry3, Matrix6xX, Quaternion, Translation3, UnitQuaternion, Vector3, Vector6,
+};
 use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 
-use crate::kinematics::{BaseKind, Model, Postures};
+use crate::kinematics::{
+    BaseKind, Configuration, Data, Model, Postures, base_velocity_for_momentum,
+    centroidal_momentum_matrix, forward_kinematics,
+};
 
 use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
 use super::config::{Actuation, SimConfig};
@@ -44,7 +49,8 @@ pub struct World {
     description: Description,
     robot: RobotMultibody,
     feet: Vec<Foot>,
-    ground: ColliderHandle,
+    ground: Option<ColliderHandle>,
+    momentum: MomentumModel,
     hands: Option<[Frame; 2]>,
     load: Option<RigidBodyHandle>,
     wheel_radius: f64,
@@ -54,6 +60,37 @@ pub struct World {
     initial_height: f64,
     physics_steps: u64,
     failure: Option<Failure>,
+}
+
+/// The project's kinematic model of the robot, used in kinematic mode to give the floating
+/// base the reaction of the prescribed joint motion (see [`World::step`]).
+struct MomentumModel {
+    model: Model,
+    data: Data,
+    a_g: Matrix6xX<f64>,
+}
+
+impl MomentumModel {
+    /// The kinematic model of `urdf` (the simulator's URDF crate writes it back as text for
+    /// the kinematics' parser), checked to share the description's joint order.
+    fn new(urdf: &urdf_rs::Robot, description: &Description) -> Result<Self, SimError> {
+        let text = urdf_rs::write_to_string(urdf)
+            .map_err(|e| SimError::Robot(format!("cannot write the URDF back: {e}")))?;
+        let model = Model::from_urdf_str(&text, Path::new(&urdf.name), BaseKind::Floating)
+            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+        let same_order = model
+            .joint_names()
+            .iter()
+            .eq(description.joints.iter().map(|j| &j.name));
+        if !same_order {
+            return Err(SimError::Robot(
+                "the kinematics' joint order differs from the simulator's".to_string(),
+            ));
+        }
+        let data = Data::new(&model);
+        let a_g = Matrix6xX::zeros(model.nv());
+        Ok(Self { model, data, a_g })
+    }
 }
 
 fn read_urdf(path: &Path) -> Result<urdf_rs::Robot, SimError> {
@@ -224,11 +261,22 @@ impl World {
         for foot in &config.links.feet {
             lowest = lowest.min(frame_pose(foot)?.translation.vector.z);
         }
-        let initial_height = wheel_radius - lowest;
-        let base = Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, initial_height),
-            UnitQuaternion::identity(),
-        );
+        let base = match &config.base_pose {
+            Some(pose) => {
+                let [x, y, z] = pose.position;
+                let [w, i, j, k] = pose.quaternion;
+                Isometry3::from_parts(
+                    Translation3::new(x, y, z),
+                    UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k)),
+                )
+            }
+            None => Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, wheel_radius - lowest),
+                UnitQuaternion::identity(),
+            ),
+        };
+        let initial_height = base.translation.vector.z;
+        let momentum = MomentumModel::new(urdf, &description)?;
 
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::new(
@@ -282,7 +330,9 @@ impl World {
             );
             feet.push(Foot { collider });
         }
-        let ground = insert_ground(&mut physics, config.ground_friction);
+        let ground = config
+            .ground
+            .then(|| insert_ground(&mut physics, config.ground_friction));
         for prop in &config.props {
             insert_box(&mut physics, prop);
         }
@@ -306,6 +356,14 @@ impl World {
             }
             _ => None,
         };
+        // Rapier refreshes mass properties lazily, at the first step; the momentum reaction
+        // of that step needs them now.
+        let PhysicsWorld {
+            bodies, colliders, ..
+        } = &mut physics;
+        for (_, body) in bodies.iter_mut() {
+            body.recompute_mass_properties_from_colliders(colliders);
+        }
         let n = description.joints.len();
         let q0 = DVector::from_column_slice(q0);
         Ok(Self {
@@ -314,6 +372,7 @@ impl World {
             robot,
             feet,
             ground,
+            momentum,
             hands,
             load,
             wheel_radius,
@@ -454,18 +513,28 @@ impl World {
     pub fn read_state(&self) -> RobotState {
         let root = &self.physics.bodies[self.robot.root];
         let base_pose = to_iso(root.position());
-        let origin = root.position().translation;
-        let v = root.velocity_at_point(origin);
-        let w = root.angvel();
+        // The base twist from the multibody's generalized velocity (current after a step,
+        // unlike the rigid body's), moved from the root's centre of mass to its origin.
+        let (v_com, w) = self.robot.root_velocity(&self.physics).unwrap_or_else(|| {
+            let (v, w) = (root.linvel(), root.angvel());
+            (
+                Vector3::new(v.x as f64, v.y as f64, v.z as f64),
+                Vector3::new(w.x as f64, w.y as f64, w.z as f64),
+            )
+        });
+        let local = root.local_center_of_mass();
+        let r = base_pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
+        let v = v_com - w.cross(&r);
         let (q, qdot) = self.joint_state();
         let h = self.config.physics_step;
         let mut foot_forces = Vec::with_capacity(self.feet.len());
         let mut feet_in_contact = Vec::with_capacity(self.feet.len());
         for foot in &self.feet {
-            let pair = self
-                .physics
-                .narrow_phase
-                .contact_pair(foot.collider, self.ground);
+            let pair = self.ground.and_then(|ground| {
+                self.physics
+                    .narrow_phase
+                    .contact_pair(foot.collider, ground)
+            });
             let (force, contact) = match pair {
                 Some(pair) => {
                     // `total_impulse` is the normal impulse along the manifold normal, which
@@ -489,8 +558,8 @@ impl World {
         RobotState {
             time: self.time(),
             base_pose,
-            base_linear_velocity: Vector3::new(v.x as f64, v.y as f64, v.z as f64),
-            base_angular_velocity: Vector3::new(w.x as f64, w.y as f64, w.z as f64),
+            base_linear_velocity: v,
+            base_angular_velocity: w,
             q,
             qdot,
             hands: self
@@ -555,6 +624,9 @@ impl World {
         } else {
             self.command.clone()
         };
+        if kinematic {
+            self.apply_joint_reaction(&velocities)?;
+        }
         for _ in 0..self.config.substeps() {
             if kinematic {
                 set_kinematic_velocities(&self.robot, &mut self.physics, &velocities);
@@ -571,6 +643,7 @@ impl World {
             }
             self.physics.step();
             self.physics_steps += 1;
+            self.robot.correct_root_drift(&mut self.physics, h)?;
             let root = &self.physics.bodies[self.robot.root];
             let base = to_iso(root.position());
             let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
@@ -595,5 +668,63 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// The centroidal momentum matrix at the current state (left in the momentum model) and
+    /// the current generalized velocity.
+    fn momentum_state(&mut self) -> Result<(RobotState, DVector<f64>), SimError> {
+        let state = self.read_state();
+        let m = &mut self.momentum;
+        let configuration = Configuration {
+            base_position: state.base_pose.translation.vector,
+            base_orientation: state.base_pose.rotation,
+            joints: state.q.clone(),
+        };
+        forward_kinematics(&m.model, &mut m.data, &configuration)
+            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+        centroidal_momentum_matrix(&m.model, &mut m.data, &mut m.a_g);
+        let n = state.q.len();
+        let mut nu = DVector::zeros(6 + n);
+        nu.fixed_rows_mut::<3>(0)
+            .copy_from(&state.base_linear_velocity);
+        nu.fixed_rows_mut::<3>(3)
+            .copy_from(&state.base_angular_velocity);
+        nu.rows_mut(6, n).copy_from(&state.qdot);
+        Ok((state, nu))
+    }
+
+    /// Sets the base velocity so that the robot, its joints moving at `qdot`, carries the
+    /// centroidal momentum `h` at the configuration of the last [`World::momentum_state`]:
+    /// `nu_b = A_b^-1 (h - A_j qdot)` (see [`base_velocity_for_momentum`]).
+    fn set_base_momentum(
+        &mut self,
+        state: &RobotState,
+        h: &Vector6<f64>,
+        qdot: &DVector<f64>,
+    ) -> Result<(), SimError> {
+        let Some(base) = base_velocity_for_momentum(&self.momentum.a_g, h, qdot) else {
+            return Err(SimError::Robot(
+                "the base's composite inertia is singular (massless robot?)".to_string(),
+            ));
+        };
+        let v_origin = Vector3::new(base[0], base[1], base[2]);
+        let w = Vector3::new(base[3], base[4], base[5]);
+        // Rapier's free root joint carries the velocity of the root body's centre of mass.
+        let local = self.physics.bodies[self.robot.root].local_center_of_mass();
+        let r =
+            state.base_pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
+        self.robot
+            .set_root_velocity(&mut self.physics, &(v_origin + w.cross(&r)), &w)
+    }
+
+    /// Gives the floating base the reaction of a change of the kinematic joint rates to
+    /// `qdot`: the base velocity jumps so that the robot's centroidal momentum is the same
+    /// before and after the change, the impulse form of the floating-base equation
+    /// `M_bb a_b + M_bj qddot_j = 0` under prescribed joint motion. Rapier's kinematic
+    /// multibody joints move their links without this term.
+    fn apply_joint_reaction(&mut self, qdot: &DVector<f64>) -> Result<(), SimError> {
+        let (state, nu) = self.momentum_state()?;
+        let h = &self.momentum.a_g * nu;
+        self.set_base_momentum(&state, &h, qdot)
     }
 }

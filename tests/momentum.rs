@@ -1,0 +1,183 @@
+//! Conservation of momentum: with zero gravity and no ground nothing acts on the robot from
+//! outside, so whatever its joints do, its linear momentum and its angular momentum about
+//! the centre of mass must stay what they were (zero), and the centre of mass must not move.
+//! Momentum is computed from the read-back state by the project's kinematics
+//! (`h_G = A_G nu`), independently of the simulator.
+
+use std::path::PathBuf;
+
+use mantra::kinematics::{
+    BaseKind, Configuration, Data, Model, center_of_mass, centroidal_momentum_matrix,
+    forward_kinematics,
+};
+use mantra::sim::{Actuation, RobotState, SimConfig, World};
+use nalgebra::{DVector, Matrix6xX, Vector3, Vector6};
+
+fn robot_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/centauro")
+}
+
+/// The robot in `home`, floating: zero gravity, no ground.
+fn floating(actuation: Actuation) -> World {
+    let config = SimConfig {
+        actuation,
+        gravity: [0.0; 3],
+        ground: false,
+        ..SimConfig::default()
+    };
+    let dir = robot_dir();
+    World::from_posture(
+        &dir.join("centauro.urdf"),
+        &dir.join("postures.yaml"),
+        "home",
+        config,
+    )
+    .expect("the floating world builds")
+}
+
+/// The centroidal momentum of a state, the part carried by the joint rates alone
+/// (`A_j qdot`, the momentum the motion would have with the base held), and the CoM.
+fn momentum(model: &Model, state: &RobotState) -> (Vector6<f64>, Vector6<f64>, Vector3<f64>) {
+    let mut data = Data::new(model);
+    let q = Configuration {
+        base_position: state.base_pose.translation.vector,
+        base_orientation: state.base_pose.rotation,
+        joints: state.q.clone(),
+    };
+    forward_kinematics(model, &mut data, &q).unwrap();
+    let mut a_g = Matrix6xX::zeros(model.nv());
+    centroidal_momentum_matrix(model, &mut data, &mut a_g);
+    let n = model.n_joints();
+    let mut nu = DVector::zeros(6 + n);
+    nu.fixed_rows_mut::<3>(0)
+        .copy_from(&state.base_linear_velocity);
+    nu.fixed_rows_mut::<3>(3)
+        .copy_from(&state.base_angular_velocity);
+    nu.rows_mut(6, n).copy_from(&state.qdot);
+    let joints_only = a_g.columns(6, n) * &state.qdot;
+    (&a_g * &nu, joints_only, center_of_mass(&data))
+}
+
+/// What a motion did to the floating robot.
+struct Conservation {
+    /// Largest |p| and |k_G| over the run.
+    drift: (f64, f64),
+    /// Largest |A_j qdot| (linear, angular) over the run: the momentum the swing carries.
+    carried: (f64, f64),
+    /// Largest CoM displacement, m.
+    com_motion: f64,
+    /// Final base yaw, rad.
+    base_yaw: f64,
+}
+
+/// Runs `command(t)` (joint name, rate) for `seconds` and measures momentum at every control
+/// step.
+fn swing(
+    actuation: Actuation,
+    seconds: f64,
+    command: impl Fn(f64) -> Vec<(&'static str, f64)>,
+) -> Conservation {
+    let mut world = floating(actuation);
+    let model =
+        Model::from_urdf_file(&robot_dir().join("centauro.urdf"), BaseKind::Floating).unwrap();
+    let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
+    let (_, _, c0) = momentum(&model, &world.read_state());
+    let period = world.config().control_period;
+    let mut out = Conservation {
+        drift: (0.0, 0.0),
+        carried: (0.0, 0.0),
+        com_motion: 0.0,
+        base_yaw: 0.0,
+    };
+    let steps = (seconds / period).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * period;
+        let mut qdot = vec![0.0; names.len()];
+        for (joint, rate) in command(t) {
+            let i = names.iter().position(|n| n == joint).expect("known joint");
+            qdot[i] = rate;
+        }
+        world.send_command(&qdot).unwrap();
+        world.step().expect("the floating robot must not fail");
+        let state = world.read_state();
+        let (h, carried, c) = momentum(&model, &state);
+        let lin = |v: &Vector6<f64>| v.fixed_rows::<3>(0).norm();
+        let ang = |v: &Vector6<f64>| v.fixed_rows::<3>(3).norm();
+        out.drift = (out.drift.0.max(lin(&h)), out.drift.1.max(ang(&h)));
+        out.carried = (
+            out.carried.0.max(lin(&carried)),
+            out.carried.1.max(ang(&carried)),
+        );
+        out.com_motion = out.com_motion.max((c - c0).norm());
+        out.base_yaw = state.base_pose.rotation.euler_angles().2;
+    }
+    out
+}
+
+fn assert_conserved(what: &str, actuation: Actuation, r: &Conservation) {
+    eprintln!(
+        "{what} ({actuation:?}): |p| max {:.2e} of {:.3} kg m/s carried, |k_G| max {:.2e} of {:.3} kg m^2/s, \
+         CoM moved {:.3} mm, base yaw {:.4} rad",
+        r.drift.0,
+        r.carried.0,
+        r.drift.1,
+        r.carried.1,
+        r.com_motion * 1e3,
+        r.base_yaw
+    );
+    assert!(
+        r.carried.0 > 0.1 && r.carried.1 > 0.1,
+        "{what}: the swing must carry momentum"
+    );
+    assert!(
+        r.drift.0 < 0.01 * r.carried.0,
+        "{what} ({actuation:?}): linear momentum {:.3e}",
+        r.drift.0
+    );
+    assert!(
+        r.drift.1 < 0.01 * r.carried.1,
+        "{what} ({actuation:?}): angular momentum {:.3e}",
+        r.drift.1
+    );
+    assert!(
+        r.com_motion < 1e-3,
+        "{what} ({actuation:?}): CoM moved {:.3e} m",
+        r.com_motion
+    );
+}
+
+/// Both arms swung back and forth at the shoulder and the elbow for 1 s, the rates changing
+/// at every control step.
+fn arm_swing(t: f64) -> Vec<(&'static str, f64)> {
+    let s = (2.0 * std::f64::consts::PI * t).sin();
+    vec![
+        ("j_arm1_1", 1.2 * s),
+        ("j_arm1_4", -0.8 * s),
+        ("j_arm2_1", -0.6 * s),
+        ("j_arm2_2", 0.9 * s),
+    ]
+}
+
+/// The torso turned at 1 rad/s for 0.3 s, then stopped.
+fn torso_turn(t: f64) -> Vec<(&'static str, f64)> {
+    vec![("torso_yaw", if t < 0.3 { 1.0 } else { 0.0 })]
+}
+
+#[test]
+fn kinematic_mode_conserves_momentum() {
+    let a = swing(Actuation::Kinematic, 1.0, arm_swing);
+    assert_conserved("arm swing", Actuation::Kinematic, &a);
+    let t = swing(Actuation::Kinematic, 0.6, torso_turn);
+    assert_conserved("torso turn", Actuation::Kinematic, &t);
+    // The legs turn against the torso.
+    assert!(t.base_yaw < -0.01, "base yaw {}", t.base_yaw);
+}
+
+#[test]
+fn motors_mode_conserves_momentum() {
+    let a = swing(Actuation::Motors, 1.0, arm_swing);
+    assert_conserved("arm swing", Actuation::Motors, &a);
+    let t = swing(Actuation::Motors, 0.6, torso_turn);
+    assert_conserved("torso turn", Actuation::Motors, &t);
+    assert!(t.base_yaw < -0.01, "base yaw {}", t.base_yaw);
+}
