@@ -2,7 +2,8 @@
 //!
 //! The Centauro robot reproduces manipulability-ellipsoid profiles learned from human
 //! demonstrations (GMM/GMR on the SPD manifold) while keeping its balance, in a Rapier
-//! physics world. The mathematics and the conventions are those of `shared/docs/method.md`.
+//! physics world. The mathematics and the conventions are stated in `docs/method.md` (the
+//! "method.md section N" of the doc comments), with the module that implements each part.
 //!
 //! Modules follow the architecture: [`spd`] (the SPD manifold), [`kinematics`] (the
 //! controller's own model), [`sim`] (the Rapier world), [`learning`] (GMM/GMR), [`human`]

@@ -1,6 +1,6 @@
 //! Joint limits in the command: velocity bounds from the position and velocity limits, and
 //! the saturation of joints in the null space of the whole hierarchy, which keeps the
-//! command consistent (method.md section 8: clamping single joints afterwards breaks it).
+//! command consistent (method.md section 6: clamping single joints afterwards breaks it).
 
 use nalgebra::{DMatrix, DVector};
 

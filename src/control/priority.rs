@@ -1,5 +1,6 @@
 //! Composition of prioritized velocity tasks: the recursive task-priority form (the
-//! default, method.md section 8) and the paper's literal eqs. 10-12.
+//! default, method.md section 6; its measured effect in section 8) and the paper's literal
+//! eqs. 10-12.
 
 use nalgebra::{DMatrix, DVector};
 
