@@ -15,7 +15,7 @@ use crate::control::{
 };
 use crate::kinematics::{BaseKind, Model, Postures};
 use crate::scenario::{Actuation, HierarchyKind, Scenario, Target};
-use crate::sim::{self, SimConfig, World};
+use crate::sim::{self, BasePose, SimConfig, World};
 use crate::spd;
 use crate::trace::summary::{Failure, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
@@ -66,9 +66,13 @@ fn sim_error(e: sim::SimError) -> ExperimentError {
     }
 }
 
-/// The simulator configuration of a scenario.
-fn sim_config(s: &Scenario) -> SimConfig {
+/// The simulator configuration of a scenario, the base starting at `base` when the posture
+/// gives one.
+fn sim_config(s: &Scenario, base: Option<BasePose>) -> SimConfig {
     let mut c = SimConfig {
+        gravity: s.world.gravity,
+        ground: s.world.ground,
+        base_pose: base,
         ground_friction: s.world.ground_friction,
         physics_step: s.physics.step,
         control_period: s.control.period,
@@ -170,9 +174,18 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         .parent()
         .unwrap_or(Path::new("."))
         .join("postures.yaml");
-    let q0 = Postures::read(&postures_file)
-        .and_then(|p| p.configuration(&model, &s.robot.posture))
+    let postures = Postures::read(&postures_file).map_err(kin)?;
+    let q0 = postures
+        .configuration(&model, &s.robot.posture)
         .map_err(kin)?;
+    let base = postures.has_base(&s.robot.posture).then(|| {
+        let p = q0.base_position;
+        let r = q0.base_orientation.quaternion();
+        BasePose {
+            position: [p.x, p.y, p.z],
+            quaternion: [r.w, r.i, r.j, r.k],
+        }
+    });
 
     // The desired profile, one point per control step.
     let dt = s.control.period;
@@ -195,7 +208,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     write(&out.join("profile.csv"), profile_csv.as_bytes())?;
 
     // The world.
-    let mut world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s))
+    let mut world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s, base))
         .map_err(sim_error)?;
     let frozen = world.frozen_joints();
     let joint_names: Vec<String> = model.joint_names().iter().map(|n| n.to_string()).collect();
@@ -284,14 +297,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             }
         };
         let priority = controller.hierarchy.priority(t);
-        let record = errors(
-            &eval,
-            &eval0,
-            &references,
-            &balance,
-            s,
-            state.base_pose.translation.z,
-        );
+        let record = errors(&eval, &eval0, &references, &balance, s);
         let (dist, e_m) = match manipulability_error(&eval, &md) {
             Ok(v) => v,
             Err(e) => {
@@ -325,7 +331,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             pos_err: record.pos_err,
             com_err: record.com_err,
             feet_drift: record.feet_drift,
-            base_z: record.base_z,
+            base_pose: state.base_pose,
             m: eval.manipulability,
             md,
             extra: &extra_values,
@@ -443,7 +449,6 @@ struct StepErrors {
     pos_err: f64,
     com_err: f64,
     feet_drift: f64,
-    base_z: f64,
 }
 
 fn errors(
@@ -452,7 +457,6 @@ fn errors(
     references: &References,
     balance: &BalanceReference,
     s: &Scenario,
-    base_z: f64,
 ) -> StepErrors {
     let pos_err = match s.target() {
         Target::Hold => eval
@@ -479,7 +483,6 @@ fn errors(
         pos_err,
         com_err,
         feet_drift,
-        base_z,
     }
 }
 

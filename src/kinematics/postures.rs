@@ -199,6 +199,19 @@ impl Postures {
         self.postures.iter().map(|(n, _)| n.as_str()).collect()
     }
 
+    /// Whether the named posture gives a base pose (`base:` with a position or a quaternion);
+    /// `false` for an unknown posture.
+    pub fn has_base(&self, name: &str) -> bool {
+        self.postures
+            .iter()
+            .find(|(n, _)| n == name)
+            .is_some_and(|(_, e)| {
+                e.base
+                    .as_ref()
+                    .is_some_and(|b| b.position.is_some() || b.quaternion.is_some())
+            })
+    }
+
     /// The configuration of a named posture for `model` (joints not named are 0, base at
     /// the origin unless the posture gives one). Errors: unknown posture, unknown joint,
     /// non-finite value, non-unit quaternion, each naming the file and the posture.

@@ -138,6 +138,11 @@ impl Default for RobotConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WorldConfig {
+    /// Gravity in world coordinates, m/s^2.
+    pub gravity: [f64; 3],
+    /// Whether there is a ground plane at z = 0 (without it, nothing holds the robot: with
+    /// zero gravity it floats and its momentum is conserved).
+    pub ground: bool,
     /// Coulomb friction coefficient of the ground.
     pub ground_friction: f64,
     /// The load gripped between the two hands (C5), or none.
@@ -149,6 +154,8 @@ pub struct WorldConfig {
 impl Default for WorldConfig {
     fn default() -> Self {
         WorldConfig {
+            gravity: [0.0, 0.0, -9.81],
+            ground: true,
             ground_friction: 1.0,
             load: None,
             props: Vec::new(),

@@ -81,6 +81,7 @@ pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), Scena
     }
 
     // World.
+    c.finite("world.gravity", &s.world.gravity)?;
     c.non_negative("world.ground_friction", s.world.ground_friction)?;
     if let Some(load) = &s.world.load {
         c.positive("world.load.mass", load.mass)?;

@@ -220,7 +220,12 @@ pub struct SimConfig {
     pub props: Vec<BoxProp>,
     /// Fall detection limits.
     pub fall: FallLimits,
-    /// Tolerance on joint limits before a run stops with a joint-limit error, rad or m.
+    /// How far a joint may leave its URDF range before the run stops with a joint-limit
+    /// error, rad or m. Kinematic joints never leave it (their command is clamped). In
+    /// [`Actuation::Motors`] the bounds are Rapier's multibody joint limits, soft constraints
+    /// that push an overshooting joint back within a few steps: a PD motor stopping at a bound
+    /// overshoots it (1.6 mrad measured on the shoulder of the straight-legged reach), which
+    /// is a saturation, not a failure. Default 0.01 rad (0.57 deg).
     pub joint_limit_tolerance: f64,
 }
 
@@ -254,7 +259,7 @@ impl Default for SimConfig {
             load: None,
             props: Vec::new(),
             fall: FallLimits::default(),
-            joint_limit_tolerance: 1.0e-3,
+            joint_limit_tolerance: 1.0e-2,
         }
     }
 }

@@ -16,13 +16,16 @@ use crate::kinematics::{
 };
 
 use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
-use super::config::{Actuation, SimConfig};
+use super::config::{Actuation, BasePose, SimConfig};
 use super::description::{Description, actuated_joint_names};
 use super::error::{Failure, SimError};
 use super::failure::{Snapshot, check};
 use super::props::{insert_box, insert_ground, insert_load};
 use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, to_iso, to_pose};
 use super::state::RobotState;
+
+/// How far a given start pose may put a wheel below the ground, m.
+const GROUND_PENETRATION_TOLERANCE: f64 = 1e-3;
 
 /// A foot: the body carrying the wheel and the wheel's ball collider.
 #[derive(Debug, Clone, Copy)]
@@ -276,6 +279,21 @@ impl World {
             ),
         };
         let initial_height = base.translation.vector.z;
+        if config.ground {
+            // A given base pose must not sink a wheel into the ground.
+            for foot in &config.links.feet {
+                let z = (base * frame_pose(foot)?).translation.vector.z - wheel_radius;
+                if z < -GROUND_PENETRATION_TOLERANCE {
+                    return Err(SimError::InvalidConfig {
+                        key: "base_pose".to_string(),
+                        message: format!(
+                            "puts wheel `{foot}` {:.1} mm below the ground (wheel radius {wheel_radius} m); raise the base",
+                            -z * 1e3
+                        ),
+                    });
+                }
+            }
+        }
         let momentum = MomentumModel::new(urdf, &description)?;
 
         let mut physics = PhysicsWorld::new();
@@ -388,19 +406,26 @@ impl World {
 
     /// Builds the world from the URDF file `urdf` with the robot in the posture `posture` of
     /// the postures file `postures` (read by the kinematics, whose joint order this world
-    /// checks it shares). The posture's base pose is not used: the base starts level at the
-    /// height that puts the wheels on the ground.
+    /// checks it shares). The base starts at the posture's base pose when it gives one and
+    /// `config.base_pose` is `None`.
     pub fn from_posture(
         urdf: &Path,
         postures: &Path,
         posture: &str,
-        config: SimConfig,
+        mut config: SimConfig,
     ) -> Result<Self, SimError> {
         let kin = |e: crate::kinematics::KinematicsError| SimError::Posture(e.to_string());
         let model = Model::from_urdf_file(urdf, BaseKind::Floating).map_err(kin)?;
-        let q0 = Postures::read(postures)
-            .and_then(|p| p.configuration(&model, posture))
-            .map_err(kin)?;
+        let all = Postures::read(postures).map_err(kin)?;
+        let q0 = all.configuration(&model, posture).map_err(kin)?;
+        if config.base_pose.is_none() && all.has_base(posture) {
+            let p = q0.base_position;
+            let r = q0.base_orientation.quaternion();
+            config.base_pose = Some(BasePose {
+                position: [p.x, p.y, p.z],
+                quaternion: [r.w, r.i, r.j, r.k],
+            });
+        }
         let world = Self::from_urdf_file(urdf, q0.joints.as_slice(), config)?;
         if world.joint_names() != model.joint_names() {
             return Err(SimError::Robot(format!(

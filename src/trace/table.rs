@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use nalgebra::Matrix3;
+use nalgebra::{Isometry3, Matrix3};
 
 use super::error::TraceError;
 use super::write_atomic;
@@ -19,10 +19,11 @@ pub use crate::control::Priority;
 pub const TIME_COLUMN: &str = "t";
 /// The name of the only text column.
 pub const PRIORITY_COLUMN: &str = "priority";
-/// The columns of every trace `mantra run` writes, in this order (issue 7, item 3); the
-/// ellipsoid columns hold the upper triangle of the current (`m_*`) and desired (`md_*`)
-/// 3 x 3 manipulability matrices.
-pub const STANDARD_COLUMNS: [&str; 19] = [
+/// The columns of every trace `mantra run` writes, in this order; the ellipsoid columns hold
+/// the upper triangle of the current (`m_*`) and desired (`md_*`) 3 x 3 manipulability
+/// matrices; `base_z` with `base_x`, `base_y` and the unit quaternion `base_qw .. base_qz`
+/// (world frame) is the pose of the floating base.
+pub const STANDARD_COLUMNS: [&str; 25] = [
     "t",
     "priority",
     "manip_dist",
@@ -42,6 +43,12 @@ pub const STANDARD_COLUMNS: [&str; 19] = [
     "md_yy",
     "md_yz",
     "md_zz",
+    "base_x",
+    "base_y",
+    "base_qw",
+    "base_qx",
+    "base_qy",
+    "base_qz",
 ];
 /// The error columns that a summary reports statistics of.
 pub const ERROR_COLUMNS: [&str; 4] = ["manip_dist", "pos_err", "com_err", "feet_drift"];
@@ -74,8 +81,9 @@ pub struct StepRecord<'a> {
     pub com_err: f64,
     /// Largest foot displacement since the start (m).
     pub feet_drift: f64,
-    /// Height of the floating base (m).
-    pub base_z: f64,
+    /// Pose of the floating base (world frame): `base_x`, `base_y`, `base_z` and the unit
+    /// quaternion `base_qw, base_qx, base_qy, base_qz`.
+    pub base_pose: Isometry3<f64>,
     /// The current manipulability ellipsoid M.
     pub m: Matrix3<f64>,
     /// The desired manipulability ellipsoid M_hat.
@@ -328,12 +336,15 @@ impl Trace {
             step.pos_err,
             step.com_err,
             step.feet_drift,
-            step.base_z,
+            step.base_pose.translation.z,
         ] {
             cells.push(Cell::Number(x));
         }
         cells.extend(m(&step.m).map(Cell::Number));
         cells.extend(m(&step.md).map(Cell::Number));
+        let p = &step.base_pose.translation;
+        let q = step.base_pose.rotation.quaternion();
+        cells.extend([p.x, p.y, q.w, q.i, q.j, q.k].map(Cell::Number));
         cells.extend(step.extra.iter().map(|&x| Cell::Number(x)));
         let standard = self
             .columns
@@ -491,7 +502,7 @@ mod tests {
             pos_err: 0.1 * t + 1e-9,
             com_err: 3e-7,
             feet_drift: 0.002,
-            base_z: 0.8,
+            base_pose: Isometry3::translation(0.1, -0.2, 0.8),
             m: Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.1),
             md: Matrix3::new(0.25, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0, 0.0, 1e17),
             extra,
@@ -520,7 +531,8 @@ mod tests {
         let header = std::fs::read_to_string(&path).unwrap();
         assert!(header.starts_with(
             "t,priority,manip_dist,pos_err,com_err,feet_drift,base_z,m_xx,m_xy,m_xz,m_yy,m_yz,\
-             m_zz,md_xx,md_xy,md_xz,md_yy,md_yz,md_zz,q.torso_yaw,q.j_arm1_1\n0,manipulability,1,"
+             m_zz,md_xx,md_xy,md_xz,md_yy,md_yz,md_zz,base_x,base_y,base_qw,base_qx,base_qy,\
+             base_qz,q.torso_yaw,q.j_arm1_1\n0,manipulability,1,"
         ));
         assert_eq!(back.priorities().unwrap()[25], Priority::Position);
         let m = back.matrix("m", 3).unwrap();
