@@ -1,9 +1,9 @@
 //! The hierarchies of the secondary tasks and the switch between them (paper eqs. 11-12).
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
-use super::limits::{VelocityBounds, solve_within_bounds};
-use super::priority::{Task, literal_composition, recursive_task_priority};
+use super::limits::{Saturation, VelocityBounds};
+use super::priority::{RecursiveTaskPriority, Task, literal_composition};
 use crate::scenario::{Composition, HierarchyKind};
 
 /// The secondary task that has priority at a control step (method.md section 6); traces
@@ -72,8 +72,10 @@ impl Hierarchy {
 }
 
 /// The whole-body velocity controller: balance first, then the two secondary tasks in the
-/// hierarchy's order, composed recursively (default) or literally, within joint bounds.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// hierarchy's order, composed recursively (default) or literally, within joint bounds. It
+/// keeps the workspaces of its solvers and its last command, so that a controller called
+/// at every control step allocates nothing on the recursive composition's usual path.
+#[derive(Debug, Clone)]
 pub struct Controller {
     /// The hierarchy of the secondary tasks.
     pub hierarchy: Hierarchy,
@@ -81,6 +83,9 @@ pub struct Controller {
     pub composition: Composition,
     /// Damped least-squares threshold on the smallest singular value.
     pub damping_threshold: f64,
+    recursive: RecursiveTaskPriority,
+    saturation: Saturation,
+    command: Command,
 }
 
 /// One control step's result.
@@ -95,17 +100,33 @@ pub struct Command {
 }
 
 impl Controller {
+    /// A controller with empty workspaces.
+    pub fn new(hierarchy: Hierarchy, composition: Composition, damping_threshold: f64) -> Self {
+        Controller {
+            hierarchy,
+            composition,
+            damping_threshold,
+            recursive: RecursiveTaskPriority::new(),
+            saturation: Saturation::default(),
+            command: Command {
+                nu: DVector::zeros(0),
+                priority: hierarchy.priority(0.0),
+                held: Vec::new(),
+            },
+        }
+    }
+
     /// The generalized velocity at time `t` for the balance, position and manipulability
     /// tasks, with joint `j`'s velocity (generalized index `6 + j`) kept within
-    /// `bounds[j]` by saturation in the null space ([`solve_within_bounds`]).
+    /// `bounds[j]` by saturation in the null space ([`Saturation`]).
     pub fn command(
-        &self,
+        &mut self,
         t: f64,
         balance: &Task,
         position: &Task,
         manipulability: &Task,
         bounds: &[VelocityBounds],
-    ) -> Command {
+    ) -> &Command {
         let priority = self.hierarchy.priority(t);
         let (first, second) = match priority {
             Priority::Manipulability => (manipulability, position),
@@ -113,30 +134,50 @@ impl Controller {
         };
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
-        let (nu, held) = solve_within_bounds(dim, offset, bounds, |p0, nu_held| {
-            let shift = |task: &Task| {
-                Task::new(
-                    task.jacobian.clone(),
-                    &task.velocity - &task.jacobian * nu_held,
-                )
-            };
-            let (b, f, s) = (shift(balance), shift(first), shift(second));
-            let free = match self.composition {
-                Composition::Recursive => {
-                    recursive_task_priority(&[b, f, s], p0, self.damping_threshold)
-                }
-                Composition::Literal => literal_composition(&b, &f, &s, p0, self.damping_threshold),
-            };
-            free + nu_held
-        });
-        Command { nu, priority, held }
+        let threshold = self.damping_threshold;
+        let recursive = &mut self.recursive;
+        match self.composition {
+            Composition::Recursive => {
+                self.saturation
+                    .solve(dim, offset, bounds, |held, nu_held, nu| {
+                        nu.copy_from(recursive.solve(
+                            &[balance, first, second],
+                            held,
+                            nu_held,
+                            threshold,
+                        ));
+                    })
+            }
+            Composition::Literal => self.saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
+                let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
+                    dim,
+                    held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
+                ));
+                let shift = |task: &Task| {
+                    Task::new(
+                        task.jacobian.clone(),
+                        &task.velocity - &task.jacobian * nu_held,
+                    )
+                };
+                let (b, f, s) = (shift(balance), shift(first), shift(second));
+                nu.copy_from(&(literal_composition(&b, &f, &s, &p0, threshold) + nu_held));
+            }),
+        }
+        let command = &mut self.command;
+        if command.nu.len() != dim {
+            command.nu = DVector::zeros(dim);
+        }
+        command.nu.copy_from(self.saturation.velocity());
+        command.priority = priority;
+        command.held.clear();
+        command.held.extend_from_slice(self.saturation.held());
+        &self.command
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::DMatrix;
 
     #[test]
     fn switching_changes_priority_at_the_switch_time() {
@@ -169,15 +210,15 @@ mod tests {
             lower: -10.0,
             upper: 10.0,
         }; 2];
-        let c = Controller {
-            hierarchy: Hierarchy::Switching { t: 1.0 },
-            composition: Composition::Recursive,
-            damping_threshold: 1e-6,
-        };
-        let before = c.command(0.5, &balance, &position, &manip, &wide);
+        let mut c = Controller::new(
+            Hierarchy::Switching { t: 1.0 },
+            Composition::Recursive,
+            1e-6,
+        );
+        let before = c.command(0.5, &balance, &position, &manip, &wide).clone();
         assert_eq!(before.priority, Priority::Manipulability);
         assert!(manip.residual(&before.nu).norm() < 1e-9);
-        let after = c.command(1.5, &balance, &position, &manip, &wide);
+        let after = c.command(1.5, &balance, &position, &manip, &wide).clone();
         assert_eq!(after.priority, Priority::Position);
         assert!(position.residual(&after.nu).norm() < 1e-9);
         // The remaining freedom (j0 - j1) still serves manipulability.
@@ -195,7 +236,7 @@ mod tests {
                 upper: 10.0,
             },
         ];
-        let held = c.command(1.5, &balance, &position, &manip, &tight);
+        let held = c.command(1.5, &balance, &position, &manip, &tight).clone();
         assert_eq!(held.held, vec![0]);
         assert!(held.nu[1].abs() <= 0.1 + 1e-12);
         assert!(position.residual(&held.nu).norm() < 1e-9);

@@ -2,7 +2,7 @@
 //! the saturation of joints in the null space of the whole hierarchy, which keeps the
 //! command consistent (method.md section 6: clamping single joints afterwards breaks it).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 /// Lower and upper bounds of one joint's velocity over the next control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,9 +14,10 @@ pub struct VelocityBounds {
 }
 
 /// The joint velocity bounds that keep `q + qdot dt` within `[lower + margin, upper -
-/// margin]` and `|qdot| <= vmax`: `lo = max(-vmax, (lower + margin - q) / dt)`, `hi =
-/// min(vmax, (upper - margin - q) / dt)`. A joint already past a margin may only move back
-/// (at most at `vmax`). Infinite position limits (continuous joints) bound only the speed.
+/// margin]` and `|qdot| <= vmax`, written into `out` (one per joint): `lo = max(-vmax,
+/// (lower + margin - q) / dt)`, `hi = min(vmax, (upper - margin - q) / dt)`. A joint already
+/// past a margin may only move back (at most at `vmax`). Infinite position limits
+/// (continuous joints) bound only the speed.
 pub fn joint_velocity_bounds(
     q: &[f64],
     lower: &[f64],
@@ -24,101 +25,123 @@ pub fn joint_velocity_bounds(
     vmax: &[f64],
     dt: f64,
     margin: f64,
-) -> Vec<VelocityBounds> {
-    q.iter()
-        .enumerate()
-        .map(|(i, &qi)| {
-            let v = vmax[i].abs();
-            let mut lo = ((lower[i] + margin - qi) / dt).max(-v);
-            let mut hi = ((upper[i] - margin - qi) / dt).min(v);
-            lo = lo.min(v);
-            hi = hi.max(-v);
-            if lo > hi {
-                let mid = 0.5 * (lo + hi);
-                lo = mid;
-                hi = mid;
-            }
-            VelocityBounds {
-                lower: lo,
-                upper: hi,
-            }
-        })
-        .collect()
+    out: &mut Vec<VelocityBounds>,
+) {
+    out.clear();
+    out.extend(q.iter().enumerate().map(|(i, &qi)| {
+        let v = vmax[i].abs();
+        let mut lo = ((lower[i] + margin - qi) / dt).max(-v);
+        let mut hi = ((upper[i] - margin - qi) / dt).min(v);
+        lo = lo.min(v);
+        hi = hi.max(-v);
+        if lo > hi {
+            let mid = 0.5 * (lo + hi);
+            lo = mid;
+            hi = mid;
+        }
+        VelocityBounds {
+            lower: lo,
+            upper: hi,
+        }
+    }));
 }
 
-/// Solves a prioritized problem under joint velocity bounds by saturation in the null
-/// space: `solve(P0, nu_held)` returns a generalized velocity for the free coordinates
-/// selected by the diagonal `P0` given the velocities `nu_held` of the held ones (it must
-/// realize `P0 nu + nu_held`). While some joint `j` (generalized index `offset + j`) leaves
-/// its bounds, the joint that overshoots most (relative to its commanded velocity) is held
-/// at its bound and the problem is solved again for the others, so every task sees the held
-/// joint's motion and compensates with the remaining ones. Returns the final velocity and
-/// the indices of the held joints (joints with `lower == upper`, such as frozen joints,
-/// are held from the start). If holding joints cannot remove the violations (all held
-/// or the bounds conflict), the last command is scaled as a whole into the bounds.
-pub fn solve_within_bounds(
-    dim: usize,
-    offset: usize,
-    bounds: &[VelocityBounds],
-    mut solve: impl FnMut(&DMatrix<f64>, &DVector<f64>) -> DVector<f64>,
-) -> (DVector<f64>, Vec<usize>) {
-    let mut p0 = DMatrix::<f64>::identity(dim, dim);
-    let mut held_velocity = DVector::<f64>::zeros(dim);
-    let mut held = Vec::new();
-    // Joints whose bounds leave a single velocity (frozen joints, joints pushed back from
-    // a limit) are held from the start.
-    for (j, b) in bounds.iter().enumerate() {
-        if b.lower == b.upper {
-            held.push(j);
-            p0[(offset + j, offset + j)] = 0.0;
-            held_velocity[offset + j] = b.lower;
+/// Saturation in the null space: a prioritized problem solved under joint velocity bounds.
+/// `solve(held, nu_held, nu)` must write into `nu` the generalized velocity of the problem
+/// with the coordinates where `held` is true kept at their velocities in `nu_held` (zero
+/// elsewhere). While some joint `j` (generalized index `offset + j`) leaves its bounds, the
+/// joint that overshoots most (relative to its commanded velocity) is held at its bound and
+/// the problem is solved again for the others, so every task sees the held joint's motion
+/// and compensates with the remaining ones. Joints with `lower == upper`, such as frozen
+/// joints, are held from the start. If holding joints cannot remove the violations (all
+/// held or the bounds conflict), the last command is scaled as a whole into the bounds
+/// ([`scale_into_bounds`]). The buffers are reused from call to call.
+#[derive(Debug, Clone, Default)]
+pub struct Saturation {
+    mask: Vec<bool>,
+    held_velocity: DVector<f64>,
+    held: Vec<usize>,
+    nu: DVector<f64>,
+}
+
+impl Saturation {
+    /// Solves the problem of dimension `dim` under `bounds` (see [`Saturation`]).
+    pub fn solve(
+        &mut self,
+        dim: usize,
+        offset: usize,
+        bounds: &[VelocityBounds],
+        mut solve: impl FnMut(&[bool], &DVector<f64>, &mut DVector<f64>),
+    ) {
+        self.mask.clear();
+        self.mask.resize(dim, false);
+        if self.held_velocity.len() != dim {
+            self.held_velocity = DVector::zeros(dim);
+            self.nu = DVector::zeros(dim);
+        } else {
+            self.held_velocity.fill(0.0);
         }
-    }
-    if held.len() == bounds.len() {
-        let nu = solve(&p0, &held_velocity);
-        return (scale_into_bounds(nu, offset, bounds), held);
-    }
-    loop {
-        let nu = solve(&p0, &held_velocity);
-        let worst = bounds
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| !held.contains(j))
-            .filter_map(|(j, b)| {
-                let v = nu[offset + j];
-                let excess = if v > b.upper {
-                    v - b.upper
-                } else if v < b.lower {
-                    b.lower - v
-                } else {
-                    return None;
-                };
-                Some((j, excess / v.abs().max(1e-12), v.clamp(b.lower, b.upper)))
-            })
-            .max_by(|a, b| a.1.total_cmp(&b.1));
-        match worst {
-            None => return (nu, held),
-            Some((j, _, clamped)) => {
-                held.push(j);
-                p0[(offset + j, offset + j)] = 0.0;
-                held_velocity[offset + j] = clamped;
-                if held.len() == bounds.len() {
-                    let nu = solve(&p0, &held_velocity);
-                    return (scale_into_bounds(nu, offset, bounds), held);
+        self.held.clear();
+        // Joints whose bounds leave a single velocity (frozen joints, joints pushed back
+        // from a limit) are held from the start.
+        for (j, b) in bounds.iter().enumerate() {
+            if b.lower == b.upper {
+                self.held.push(j);
+                self.mask[offset + j] = true;
+                self.held_velocity[offset + j] = b.lower;
+            }
+        }
+        loop {
+            solve(&self.mask, &self.held_velocity, &mut self.nu);
+            if self.held.len() == bounds.len() {
+                scale_into_bounds(&mut self.nu, offset, bounds);
+                return;
+            }
+            let nu = &self.nu;
+            let mask = &self.mask;
+            let worst = bounds
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| !mask[offset + j])
+                .filter_map(|(j, b)| {
+                    let v = nu[offset + j];
+                    let excess = if v > b.upper {
+                        v - b.upper
+                    } else if v < b.lower {
+                        b.lower - v
+                    } else {
+                        return None;
+                    };
+                    Some((j, excess / v.abs().max(1e-12), v.clamp(b.lower, b.upper)))
+                })
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match worst {
+                None => return,
+                Some((j, _, clamped)) => {
+                    self.held.push(j);
+                    self.mask[offset + j] = true;
+                    self.held_velocity[offset + j] = clamped;
                 }
             }
         }
+    }
+
+    /// The generalized velocity of the last solve.
+    pub fn velocity(&self) -> &DVector<f64> {
+        &self.nu
+    }
+
+    /// The joints held at a bound by the last solve (indices into the joint vector), in
+    /// the order they were held.
+    pub fn held(&self) -> &[usize] {
+        &self.held
     }
 }
 
 /// Scales the joint part of `nu` (and with it the base part) by the largest factor in
 /// `[0, 1]` that brings every joint velocity into its bounds, keeping the direction of the
 /// command. Bounds that exclude zero are met as closely as the scaling allows.
-pub fn scale_into_bounds(
-    nu: DVector<f64>,
-    offset: usize,
-    bounds: &[VelocityBounds],
-) -> DVector<f64> {
+pub fn scale_into_bounds(nu: &mut DVector<f64>, offset: usize, bounds: &[VelocityBounds]) {
     let mut s: f64 = 1.0;
     for (j, b) in bounds.iter().enumerate() {
         let v = nu[offset + j];
@@ -128,23 +151,26 @@ pub fn scale_into_bounds(
             s = s.min(b.lower / v);
         }
     }
-    nu * s.max(0.0)
+    *nu *= s.max(0.0);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::priority::{Task, recursive_task_priority};
+    use crate::control::priority::{RecursiveTaskPriority, Task};
+    use nalgebra::DMatrix;
 
     #[test]
     fn bounds_come_from_positions_speeds_and_margins() {
-        let b = joint_velocity_bounds(
+        let mut b = Vec::new();
+        joint_velocity_bounds(
             &[0.0, 0.95, 2.0, 0.0],
             &[-1.0, -1.0, -1.0, f64::NEG_INFINITY],
             &[1.0, 1.0, 1.0, f64::INFINITY],
             &[5.0, 5.0, 5.0, 3.0],
             0.01,
             0.02,
+            &mut b,
         );
         assert_eq!(
             b[0],
@@ -193,14 +219,12 @@ mod tests {
                 upper: 5.0,
             },
         ];
-        let tasks = [base.clone(), task.clone()];
-        let (nu, held) = solve_within_bounds(3, 1, &bounds, |p0, held| {
-            let shifted: Vec<Task> = tasks
-                .iter()
-                .map(|t| Task::new(t.jacobian.clone(), &t.velocity - &t.jacobian * held))
-                .collect();
-            recursive_task_priority(&shifted, p0, 1e-6) + held
+        let mut solver = RecursiveTaskPriority::new();
+        let mut saturation = Saturation::default();
+        saturation.solve(3, 1, &bounds, |held, nu_held, nu| {
+            nu.copy_from(solver.solve(&[&base, &task], held, nu_held, 1e-6));
         });
+        let (nu, held) = (saturation.velocity().clone(), saturation.held().to_vec());
         assert_eq!(held, vec![0]);
         assert!((nu[1] - 1.0).abs() < 1e-9);
         assert!((nu[2] - 2.0).abs() < 1e-9);
@@ -221,7 +245,8 @@ mod tests {
                 upper: 3.0,
             },
         ];
-        let s = scale_into_bounds(nu, 1, &b);
+        let mut s = nu;
+        scale_into_bounds(&mut s, 1, &b);
         assert!((s - DVector::from_vec(vec![0.5, 2.0, -1.0])).norm() < 1e-12);
     }
 }

@@ -13,13 +13,13 @@ mod reference;
 mod tasks;
 
 pub use hierarchy::{Command, Controller, Hierarchy, Priority};
-pub use limits::{VelocityBounds, joint_velocity_bounds, scale_into_bounds, solve_within_bounds};
+pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use pinv::{
     damped_pinv, damped_pinv_scaled, row_space_projector, row_space_projector_scaled,
     smallest_singular_value,
 };
-pub use priority::{Task, literal_composition, recursive_task_priority};
+pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};
 pub use reference::minimum_jerk;
 pub use tasks::{
-    BalanceReference, balance_task, manipulability_task, position_task, with_orientation_hold,
+    BalanceReference, OrientationHold, balance_task, manipulability_task, position_task,
 };

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Squared singular values below this fraction of the largest count as zero.
-const NULL_RELATIVE: f64 = 1e-12;
+pub(crate) const NULL_RELATIVE: f64 = 1e-12;
 
 /// Damped least-squares inverse `A^+ = A^T (A A^T + lambda^2 I)^-1`.
 ///

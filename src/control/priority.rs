@@ -4,9 +4,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::pinv::{
-    damped_pinv, damped_pinv_scaled, row_space_projector, row_space_projector_scaled,
-};
+use nalgebra::SymmetricEigen;
+
+use super::pinv::{NULL_RELATIVE, damped_pinv, row_space_projector};
 
 /// A velocity task `A nu = xdot`: a Jacobian `A` (m x (6 + n)) and a desired task velocity.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,28 +28,278 @@ impl Task {
     pub fn residual(&self, nu: &DVector<f64>) -> DVector<f64> {
         &self.velocity - &self.jacobian * nu
     }
+
+    /// Sets every entry to zero with `rows` rows and `dim` columns, reallocating only when
+    /// the shape changes (so that a task rebuilt every control step allocates nothing).
+    pub fn reset(&mut self, rows: usize, dim: usize) {
+        if self.jacobian.shape() != (rows, dim) {
+            self.jacobian = DMatrix::zeros(rows, dim);
+        } else {
+            self.jacobian.fill(0.0);
+        }
+        if self.velocity.len() != rows {
+            self.velocity = DVector::zeros(rows);
+        } else {
+            self.velocity.fill(0.0);
+        }
+    }
 }
 
-/// Recursive task priority, highest priority first:
-/// `nu_k = nu_{k-1} + (A_k N_{k-1})^+ (xdot_k - A_k nu_{k-1})`,
-/// `N_k = N_{k-1} - (A_k N_{k-1})^# (A_k N_{k-1})`, starting from `nu_0 = 0` and
-/// `N_0 = P0` (`P0` the identity, or a diagonal selection of the free coordinates when some
-/// joints are held by the limits, see [`super::limits`]). `^+` is [`damped_pinv`]; the
-/// null-space update uses the exact projector `^#` ([`row_space_projector`]) so that a
-/// lower task never disturbs a higher one, even where damping is on.
-pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64) -> DVector<f64> {
-    let dim = p0.nrows();
-    let mut nu = DVector::zeros(dim);
-    let mut null = p0.clone();
-    for task in tasks {
-        let projected = &task.jacobian * &null;
-        // Null level relative to the task's own scale before projection.
-        let scale2 = task.jacobian.norm_squared();
-        let inv = damped_pinv_scaled(&projected, threshold, scale2);
-        nu += &inv * task.residual(&nu);
-        null -= row_space_projector_scaled(&projected, scale2);
+/// Recursive task priority, highest priority first, over the free coordinates of a
+/// generalized velocity (the others held at given velocities `nu_h`):
+/// `nu_k = nu_{k-1} + (A_k N_{k-1})^+ (xdot_k - A_k nu_h - A_k nu_{k-1})`,
+/// `N_k = N_{k-1} - (A_k N_{k-1})^# (A_k N_{k-1})`, from `nu_0 = 0` and `N_0 = I` on the
+/// free coordinates; the result is `nu_k + nu_h`. `^+` is the damped inverse of
+/// [`damped_pinv`] and `^#` the exact, rank-revealing one of [`row_space_projector`] (a
+/// lower task never disturbs a higher one, even where damping is on), each with the null
+/// level relative to the task's own scale `||A_k||_F^2` before projection.
+///
+/// The work is done without `n x n` matrices: the held columns are dropped before the
+/// solve, and the null space is kept as `N_k = I - Q_k Q_k^T` with `Q_k` the orthonormal
+/// basis of the row spaces solved so far, so that `A_k N_{k-1} = A_k - (A_k Q) Q^T` (m x
+/// free) and every inverse goes through the m x m Gram matrix `G = (A_k N)(A_k N)^T`. When
+/// `G - lambda_t^2 I` is positive definite (`lambda_t` the damping threshold: the damping
+/// is off and no direction is numerically null) its Cholesky factor `G = L L^T` gives both
+/// the inverse, `(A_k N)^+ r = W^T L^-1 r` with `W = L^-1 (A_k N)`, and the new basis rows
+/// `W` (orthonormal: `W W^T = I`). Otherwise the symmetric eigendecomposition of `G`
+/// applies the damping and the null level of [`damped_pinv`] direction by direction. A
+/// reused solver allocates nothing on the Cholesky path once its buffers have their size.
+#[derive(Debug, Clone)]
+pub struct RecursiveTaskPriority {
+    free: Vec<usize>,
+    nu_free: DVector<f64>,
+    basis: DMatrix<f64>,
+    basis_t: DMatrix<f64>,
+    reduced: DMatrix<f64>,
+    aq: DMatrix<f64>,
+    projected: DMatrix<f64>,
+    projected_t: DMatrix<f64>,
+    gram: DMatrix<f64>,
+    factor: DMatrix<f64>,
+    residual: DVector<f64>,
+    work: DVector<f64>,
+    nu: DVector<f64>,
+}
+
+impl Default for RecursiveTaskPriority {
+    fn default() -> Self {
+        RecursiveTaskPriority::new()
     }
-    nu
+}
+
+/// Lower Cholesky factor of the leading `m x m` block of `a`, in place (the upper triangle
+/// is left as it was); `false` when a pivot is not positive.
+fn cholesky_in_place(a: &mut DMatrix<f64>, m: usize) -> bool {
+    for j in 0..m {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if !(d > 0.0) {
+            return false;
+        }
+        let l = d.sqrt();
+        a[(j, j)] = l;
+        for i in j + 1..m {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / l;
+        }
+    }
+    true
+}
+
+impl RecursiveTaskPriority {
+    /// An empty solver; its buffers grow to the problem's size at the first solve.
+    pub fn new() -> RecursiveTaskPriority {
+        RecursiveTaskPriority {
+            free: Vec::new(),
+            nu_free: DVector::zeros(0),
+            basis: DMatrix::zeros(0, 0),
+            basis_t: DMatrix::zeros(0, 0),
+            reduced: DMatrix::zeros(0, 0),
+            aq: DMatrix::zeros(0, 0),
+            projected: DMatrix::zeros(0, 0),
+            projected_t: DMatrix::zeros(0, 0),
+            gram: DMatrix::zeros(0, 0),
+            factor: DMatrix::zeros(0, 0),
+            residual: DVector::zeros(0),
+            work: DVector::zeros(0),
+            nu: DVector::zeros(0),
+        }
+    }
+
+    fn reserve(&mut self, dim: usize, rows: usize) {
+        let grow = |m: &mut DMatrix<f64>, r: usize, c: usize| {
+            if m.nrows() < r || m.ncols() < c {
+                *m = DMatrix::zeros(r.max(m.nrows()), c.max(m.ncols()));
+            }
+        };
+        grow(&mut self.basis, dim, dim);
+        grow(&mut self.basis_t, dim, dim);
+        grow(&mut self.reduced, rows, dim);
+        grow(&mut self.aq, rows, dim);
+        grow(&mut self.projected, rows, dim);
+        grow(&mut self.projected_t, dim, rows);
+        grow(&mut self.gram, rows, rows);
+        grow(&mut self.factor, rows, rows);
+        for (v, n) in [
+            (&mut self.nu_free, dim),
+            (&mut self.residual, rows),
+            (&mut self.work, rows),
+        ] {
+            if v.len() < n {
+                *v = DVector::zeros(n);
+            }
+        }
+        if self.nu.len() != dim {
+            self.nu = DVector::zeros(dim);
+        }
+        if self.free.capacity() < dim {
+            self.free.reserve(dim);
+        }
+    }
+
+    /// Solves `tasks` (highest priority first) with the coordinates where `held` is true
+    /// held at `held_velocity` (zero elsewhere) and returns the generalized velocity.
+    pub fn solve(
+        &mut self,
+        tasks: &[&Task],
+        held: &[bool],
+        held_velocity: &DVector<f64>,
+        threshold: f64,
+    ) -> &DVector<f64> {
+        let dim = held.len();
+        let rows = tasks.iter().map(|t| t.velocity.len()).max().unwrap_or(0);
+        self.reserve(dim, rows);
+        self.free.clear();
+        self.free.extend((0..dim).filter(|&c| !held[c]));
+        let nf = self.free.len();
+        self.nu_free.fill(0.0);
+        let mut rank = 0;
+        let t2 = threshold * threshold;
+        for task in tasks {
+            let m = task.velocity.len();
+            if m == 0 || nf == 0 {
+                continue;
+            }
+            // The task's columns of the free coordinates, and its residual.
+            for (jf, &c) in self.free.iter().enumerate() {
+                self.reduced
+                    .view_mut((0, jf), (m, 1))
+                    .copy_from(&task.jacobian.column(c));
+            }
+            let a = self.reduced.view((0, 0), (m, nf));
+            let mut residual = self.residual.rows_mut(0, m);
+            residual.copy_from(&task.velocity);
+            residual.gemv(-1.0, &task.jacobian, held_velocity, 1.0);
+            residual.gemv(-1.0, &a, &self.nu_free.rows(0, nf), 1.0);
+            // The task projected into the null space of the higher ones: A - (A Q) Q^T.
+            let mut p = self.projected.view_mut((0, 0), (m, nf));
+            p.copy_from(&a);
+            if rank > 0 {
+                let mut aq = self.aq.view_mut((0, 0), (m, rank));
+                aq.gemm(1.0, &a, &self.basis.view((0, 0), (nf, rank)), 0.0);
+                p.gemm(-1.0, &aq, &self.basis_t.view((0, 0), (rank, nf)), 1.0);
+            }
+            let mut pt = self.projected_t.view_mut((0, 0), (nf, m));
+            p.transpose_to(&mut pt);
+            let mut g = self.gram.view_mut((0, 0), (m, m));
+            g.gemm(1.0, &p, &pt, 0.0);
+            let scale2 = task.jacobian.norm_squared();
+            let trace: f64 = g.diagonal().sum();
+            let null_level = NULL_RELATIVE * trace.max(scale2).max(0.0);
+            let mut factored = false;
+            if t2 > null_level {
+                let mut f = self.factor.view_mut((0, 0), (m, m));
+                f.copy_from(&g);
+                for i in 0..m {
+                    f[(i, i)] -= t2;
+                }
+                if cholesky_in_place(&mut self.factor, m) {
+                    self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
+                    factored = cholesky_in_place(&mut self.factor, m);
+                }
+            }
+            if factored {
+                // W = L^-1 (A N), z = L^-1 r: nu += W^T z, Q <- [Q, W^T].
+                let l = &self.factor;
+                for i in 0..m {
+                    for k in 0..i {
+                        let lik = l[(i, k)];
+                        for c in 0..nf {
+                            let v = self.projected[(k, c)];
+                            self.projected[(i, c)] -= lik * v;
+                        }
+                    }
+                    let inv = 1.0 / l[(i, i)];
+                    for c in 0..nf {
+                        self.projected[(i, c)] *= inv;
+                    }
+                    let mut zi = self.residual[i];
+                    for k in 0..i {
+                        zi -= l[(i, k)] * self.residual[k];
+                    }
+                    self.residual[i] = zi * inv;
+                }
+                let w = self.projected.view((0, 0), (m, nf));
+                self.nu_free
+                    .rows_mut(0, nf)
+                    .gemv_tr(1.0, &w, &self.residual.rows(0, m), 1.0);
+                self.basis_t.view_mut((rank, 0), (m, nf)).copy_from(&w);
+                w.transpose_to(&mut self.basis.view_mut((0, rank), (nf, m)));
+                rank += m;
+            } else {
+                // G = U diag(s^2) U^T: nu += (A N)^T U diag(1 / (s^2 + lambda^2)) U^T r over
+                // the directions above the null level, Q <- [Q, (A N)^T u / s].
+                let eig = SymmetricEigen::new(g.clone_owned());
+                let s2_min = eig.eigenvalues.min().max(0.0);
+                let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
+                let lambda2 = if s2_min < t2 { t2 - s2_min } else { 0.0 };
+                let mut coeff = self.work.rows_mut(0, m);
+                coeff.gemv_tr(1.0, &eig.eigenvectors, &self.residual.rows(0, m), 0.0);
+                for (j, c) in coeff.iter_mut().enumerate() {
+                    let s2 = eig.eigenvalues[j].max(0.0);
+                    let d = s2 + lambda2;
+                    *c *= if s2 > null_level && d > 0.0 {
+                        1.0 / d
+                    } else {
+                        0.0
+                    };
+                }
+                let mut dir = self.residual.rows_mut(0, m);
+                dir.gemv(1.0, &eig.eigenvectors, &coeff, 0.0);
+                let pt = self.projected_t.view((0, 0), (nf, m));
+                self.nu_free.rows_mut(0, nf).gemv(1.0, &pt, &dir, 1.0);
+                for (j, s2) in eig.eigenvalues.iter().enumerate() {
+                    if *s2 > null_level && *s2 > 0.0 {
+                        let mut v = self.basis.view_mut((0, rank), (nf, 1));
+                        v.gemm(1.0 / s2.sqrt(), &pt, &eig.eigenvectors.column(j), 0.0);
+                        v.transpose_to(&mut self.basis_t.view_mut((rank, 0), (1, nf)));
+                        rank += 1;
+                    }
+                }
+            }
+        }
+        self.nu.copy_from(held_velocity);
+        for (jf, &c) in self.free.iter().enumerate() {
+            self.nu[c] += self.nu_free[jf];
+        }
+        &self.nu
+    }
+}
+
+/// Recursive task priority for a one-off problem (see [`RecursiveTaskPriority`]):
+/// `P0` the identity, or a diagonal selection of the free coordinates (diagonal 1) when
+/// some are held still (diagonal 0).
+pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64) -> DVector<f64> {
+    let held: Vec<bool> = p0.diagonal().iter().map(|&d| d == 0.0).collect();
+    let refs: Vec<&Task> = tasks.iter().collect();
+    RecursiveTaskPriority::new()
+        .solve(&refs, &held, &DVector::zeros(held.len()), threshold)
+        .clone()
 }
 
 /// The paper's literal composition (eqs. 10-12) of a balance task and two secondary tasks:

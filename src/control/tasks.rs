@@ -1,6 +1,6 @@
 //! The tasks of the whole-body controller (method.md section 6), from plain kinematic data.
 
-use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 
 use super::priority::Task;
 
@@ -28,19 +28,21 @@ pub struct BalanceReference {
     pub hold_base_height: bool,
 }
 
-/// The balance task: `J_b` stacks the linear Jacobians (the first 3 rows of each 6 x (6 + n)
-/// point Jacobian) of the foot contact points and the x, y rows of the centre-of-mass
-/// Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref - c)_xy]`. With
-/// `no_rolling` every foot adds its angular rows x, y with desired velocity 0 (after the
-/// foot rows), with `hold_base_orientation` three rows `omega_base = 0` and with
+/// The balance task, written into `out` (reshaped only when its size is wrong, so a
+/// reused task allocates nothing): `J_b` stacks the linear Jacobians (the first 3 rows of
+/// each 6 x (6 + n) point Jacobian) of the foot contact points and the x, y rows of the
+/// centre-of-mass Jacobian; `xdot_b = [K_f (x_f,ref - x_f) for each foot ; K_com (c_ref -
+/// c)_xy]`. With `no_rolling` every foot adds its angular rows x, y with desired velocity 0
+/// (after the foot rows), with `hold_base_orientation` three rows `omega_base = 0` and with
 /// `hold_base_height` one row `v_base,z = 0` (in that order, before the CoM rows).
 pub fn balance_task(
     reference: &BalanceReference,
-    foot_jacobians: &[DMatrix<f64>],
+    foot_jacobians: &[Matrix6xX<f64>],
     foot_positions: &[Vector3<f64>],
-    com_jacobian: &DMatrix<f64>,
+    com_jacobian: &Matrix3xX<f64>,
     com: &Vector3<f64>,
-) -> Task {
+    out: &mut Task,
+) {
     let dim = com_jacobian.ncols();
     let nf = foot_jacobians.len();
     let rolling_rows = if reference.no_rolling { 2 * nf } else { 0 };
@@ -51,10 +53,10 @@ pub fn balance_task(
     };
     let base_rows = orientation_rows + usize::from(reference.hold_base_height);
     let rows = 3 * nf + rolling_rows + base_rows + 2;
-    let mut jacobian = DMatrix::zeros(rows, dim);
-    let mut velocity = DVector::zeros(rows);
+    out.reset(rows, dim);
+    let (jacobian, velocity) = (&mut out.jacobian, &mut out.velocity);
     for (f, jf) in foot_jacobians.iter().enumerate() {
-        jacobian.rows_mut(3 * f, 3).copy_from(&jf.rows(0, 3));
+        jacobian.rows_mut(3 * f, 3).copy_from(&jf.fixed_rows::<3>(0));
         let e = reference.feet[f] - foot_positions[f];
         velocity
             .rows_mut(3 * f, 3)
@@ -62,7 +64,7 @@ pub fn balance_task(
         if reference.no_rolling {
             jacobian
                 .rows_mut(3 * nf + 2 * f, 2)
-                .copy_from(&jf.rows(3, 2));
+                .copy_from(&jf.fixed_rows::<2>(3));
         }
     }
     let b = 3 * nf + rolling_rows;
@@ -75,85 +77,94 @@ pub fn balance_task(
         jacobian[(b + orientation_rows, 2)] = 1.0;
     }
     let r = 3 * nf + rolling_rows + base_rows;
-    jacobian.rows_mut(r, 2).copy_from(&com_jacobian.rows(0, 2));
+    jacobian
+        .rows_mut(r, 2)
+        .copy_from(&com_jacobian.fixed_rows::<2>(0));
     velocity[r] = reference.k_com * (reference.com.x - com.x);
     velocity[r + 1] = reference.k_com * (reference.com.y - com.y);
-    Task::new(jacobian, velocity)
 }
 
-/// The end-effector position task of one or more hands: the linear Jacobians stacked,
+/// The orientations an end-effector task holds: the hands' current and reference
+/// orientations (world), in the order of the hands.
+#[derive(Debug, Clone, Copy)]
+pub struct OrientationHold<'a> {
+    /// Current orientations `R`.
+    pub current: &'a [UnitQuaternion<f64>],
+    /// Reference orientations `R_ref`.
+    pub reference: &'a [UnitQuaternion<f64>],
+}
+
+/// The end-effector task of one or more hands, written into `out` (reshaped only when its
+/// size is wrong): the linear Jacobians (rows 0..3 of the point Jacobians) stacked,
 /// `xdot = xdot_ref + K_x (x_ref - x)` per hand (`xdot_ref` the reference's velocity, zero
-/// for a fixed target).
+/// for a fixed target). With an orientation hold, the angular Jacobians (rows 3..6) follow
+/// below the linear ones with `omega = K_x log(R_ref R^T)` (the rotation vector of the
+/// orientation error, world axes): used when both hands grip one rigid load, since the
+/// grasp fixes the hands' relative pose and turning a wrist under a held position would
+/// fight the load's fixed joints.
 pub fn position_task(
-    jacobians: &[DMatrix<f64>],
+    jacobians: &[Matrix6xX<f64>],
     positions: &[Vector3<f64>],
     references: &[Vector3<f64>],
     reference_velocities: &[Vector3<f64>],
+    orientations: Option<OrientationHold<'_>>,
     k_x: f64,
-) -> Task {
+    out: &mut Task,
+) {
     let dim = jacobians.first().map_or(0, |j| j.ncols());
-    let rows = 3 * jacobians.len();
-    let mut jacobian = DMatrix::zeros(rows, dim);
-    let mut velocity = DVector::zeros(rows);
+    let hands = jacobians.len();
+    let rows = if orientations.is_some() { 6 } else { 3 } * hands;
+    out.reset(rows, dim);
+    let (jacobian, velocity) = (&mut out.jacobian, &mut out.velocity);
     for (h, j) in jacobians.iter().enumerate() {
-        jacobian.rows_mut(3 * h, 3).copy_from(&j.rows(0, 3));
+        jacobian.rows_mut(3 * h, 3).copy_from(&j.fixed_rows::<3>(0));
         let v = reference_velocities[h] + (references[h] - positions[h]) * k_x;
         velocity.rows_mut(3 * h, 3).copy_from(&v);
     }
-    Task::new(jacobian, velocity)
-}
-
-/// The position task extended with an orientation hold of every hand: the angular
-/// Jacobians appended below the linear ones, `omega = K_x log(R_ref R^T)` (the rotation
-/// vector of the orientation error, world axes). Used when both hands grip one rigid load:
-/// the grasp fixes the hands' relative pose, so turning a wrist under a held position
-/// would fight the load's fixed joints.
-pub fn with_orientation_hold(
-    position: Task,
-    angular_jacobians: &[DMatrix<f64>],
-    rotations: &[UnitQuaternion<f64>],
-    references: &[UnitQuaternion<f64>],
-    k_x: f64,
-) -> Task {
-    let rows = position.jacobian.nrows();
-    let extra = 3 * angular_jacobians.len();
-    let dim = position.jacobian.ncols();
-    let mut jacobian = DMatrix::zeros(rows + extra, dim);
-    let mut velocity = DVector::zeros(rows + extra);
-    jacobian.rows_mut(0, rows).copy_from(&position.jacobian);
-    velocity.rows_mut(0, rows).copy_from(&position.velocity);
-    for (h, j) in angular_jacobians.iter().enumerate() {
-        jacobian.rows_mut(rows + 3 * h, 3).copy_from(j);
-        let error = (references[h] * rotations[h].inverse()).scaled_axis();
-        velocity.rows_mut(rows + 3 * h, 3).copy_from(&(error * k_x));
+    if let Some(hold) = orientations {
+        let top = 3 * hands;
+        for (h, j) in jacobians.iter().enumerate() {
+            jacobian
+                .rows_mut(top + 3 * h, 3)
+                .copy_from(&j.fixed_rows::<3>(3));
+            let error = (hold.reference[h] * hold.current[h].inverse()).scaled_axis();
+            velocity.rows_mut(top + 3 * h, 3).copy_from(&(error * k_x));
+        }
     }
-    Task::new(jacobian, velocity)
 }
 
-/// The manipulability tracking task: `J_m nu = K_M e_M` with `J_m` the manipulability
-/// Jacobian (6 x (6 + n), Mandel rows) and `e_M = vec(Log_M(M_hat))` the Mandel vector of
-/// the logarithmic map of the desired ellipsoid at the current one.
+/// The manipulability tracking task, written into `out`: `J_m nu = K_M e_M` with `J_m` the
+/// manipulability Jacobian (6 x (6 + n), Mandel rows) and `e_M = vec(Log_M(M_hat))` the
+/// Mandel vector of the logarithmic map of the desired ellipsoid at the current one.
 pub fn manipulability_task(
-    manipulability_jacobian: &DMatrix<f64>,
-    error: &DVector<f64>,
+    manipulability_jacobian: &Matrix6xX<f64>,
+    error: &Vector6<f64>,
     k_m: f64,
-) -> Task {
-    Task::new(manipulability_jacobian.clone(), error * k_m)
+    out: &mut Task,
+) {
+    out.reset(6, manipulability_jacobian.ncols());
+    out.jacobian.copy_from(manipulability_jacobian);
+    out.velocity.copy_from(&(error * k_m));
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn empty() -> Task {
+        Task::new(DMatrix::zeros(0, 0), DVector::zeros(0))
+    }
 
     #[test]
     fn balance_rows_and_velocities_follow_the_layout() {
         let dim = 8;
-        let feet: Vec<DMatrix<f64>> = (0..4)
-            .map(|f| DMatrix::from_fn(6, dim, |i, j| (f * 100 + i * 10 + j) as f64))
+        let feet: Vec<Matrix6xX<f64>> = (0..4)
+            .map(|f| Matrix6xX::from_fn(dim, |i, j| (f * 100 + i * 10 + j) as f64))
             .collect();
         let pos: Vec<Vector3<f64>> = (0..4).map(|f| Vector3::new(f as f64, 0.0, 0.0)).collect();
         let refs: Vec<Vector3<f64>> = (0..4).map(|f| Vector3::new(f as f64, 1.0, 0.0)).collect();
-        let com_j = DMatrix::from_fn(3, dim, |i, j| -((i * 10 + j) as f64));
+        let com_j = Matrix3xX::from_fn(dim, |i, j| -((i * 10 + j) as f64));
         let reference = BalanceReference {
             feet: refs,
             com: Vector3::new(0.0, 0.0, 5.0),
@@ -163,12 +174,14 @@ mod tests {
             hold_base_orientation: false,
             hold_base_height: false,
         };
-        let t = balance_task(
+        let mut t = empty();
+        balance_task(
             &reference,
             &feet,
             &pos,
             &com_j,
             &Vector3::new(0.1, 0.2, 0.9),
+            &mut t,
         );
         assert_eq!(t.jacobian.shape(), (14, dim));
         // Foot 2, row y is the source's row 1 (linear rows only).
@@ -182,7 +195,14 @@ mod tests {
             no_rolling: true,
             ..reference
         };
-        let t = balance_task(&rolling, &feet, &pos, &com_j, &Vector3::new(0.1, 0.2, 0.9));
+        balance_task(
+            &rolling,
+            &feet,
+            &pos,
+            &com_j,
+            &Vector3::new(0.1, 0.2, 0.9),
+            &mut t,
+        );
         assert_eq!(t.jacobian.shape(), (22, dim));
         // Foot 1's angular x row is its source row 3; desired 0.
         assert_eq!(t.jacobian[(14, 2)], 132.0);
@@ -195,7 +215,14 @@ mod tests {
             hold_base_height: true,
             ..rolling.clone()
         };
-        let t = balance_task(&held, &feet, &pos, &com_j, &Vector3::new(0.1, 0.2, 0.9));
+        balance_task(
+            &held,
+            &feet,
+            &pos,
+            &com_j,
+            &Vector3::new(0.1, 0.2, 0.9),
+            &mut t,
+        );
         assert_eq!(t.jacobian.shape(), (26, dim));
         for (row, col) in [(20, 3), (21, 4), (22, 5), (23, 2)] {
             assert_eq!(t.jacobian.row(row).sum(), 1.0);
@@ -206,12 +233,13 @@ mod tests {
             hold_base_height: false,
             ..held
         };
-        let t = balance_task(
+        balance_task(
             &orientation_only,
             &feet,
             &pos,
             &com_j,
             &Vector3::new(0.1, 0.2, 0.9),
+            &mut t,
         );
         assert_eq!(t.jacobian.shape(), (25, dim));
         assert_eq!(t.jacobian[(22, 5)], 1.0);
@@ -221,38 +249,71 @@ mod tests {
 
     #[test]
     fn orientation_hold_appends_angular_rows_with_the_rotation_error() {
-        let position = Task::new(
-            DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
-            DVector::from_vec(vec![0.1, 0.2, 0.3]),
+        // One hand over two coordinates: linear rows x, y from the columns, angular z from both.
+        let j = Matrix6xX::from_row_slice(&[
+                1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0,
+            ],
         );
-        let angular = [DMatrix::from_row_slice(
-            3,
-            2,
-            &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
-        )];
         let current = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2)];
         let reference = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5)];
-        let task = with_orientation_hold(position, &angular, &current, &reference, 2.0);
-        assert_eq!(task.jacobian.nrows(), 6);
+        let mut task = empty();
+        position_task(
+            std::slice::from_ref(&j),
+            &[Vector3::zeros()],
+            &[Vector3::new(0.05, 0.1, 0.15)],
+            &[Vector3::zeros()],
+            Some(OrientationHold {
+                current: &current,
+                reference: &reference,
+            }),
+            2.0,
+            &mut task,
+        );
+        assert_eq!(task.jacobian.shape(), (6, 2));
         assert_eq!(task.jacobian[(5, 0)], 1.0);
-        assert_eq!(task.velocity[0], 0.1);
+        assert_eq!(task.jacobian[(1, 1)], 1.0);
+        assert!((task.velocity[0] - 0.1).abs() < 1e-15);
         // A 0.3 rad error about z, times the gain.
         assert!((task.velocity[5] - 0.6).abs() < 1e-12);
         assert!(task.velocity[3].abs() < 1e-12 && task.velocity[4].abs() < 1e-12);
+        // Without the hold: the linear rows only.
+        position_task(
+            std::slice::from_ref(&j),
+            &[Vector3::zeros()],
+            &[Vector3::new(0.05, 0.1, 0.15)],
+            &[Vector3::zeros()],
+            None,
+            2.0,
+            &mut task,
+        );
+        assert_eq!(task.jacobian.shape(), (3, 2));
     }
 
     #[test]
     fn position_task_adds_feed_forward_to_the_error_term() {
-        let j = DMatrix::from_fn(6, 4, |i, c| (i + c) as f64);
-        let t = position_task(
+        let j = Matrix6xX::from_fn(4, |i, c| (i + c) as f64);
+        let mut t = empty();
+        position_task(
             &[j.clone(), j],
             &[Vector3::zeros(), Vector3::new(1.0, 1.0, 1.0)],
             &[Vector3::new(1.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 1.0)],
             &[Vector3::new(0.0, 0.5, 0.0), Vector3::zeros()],
+            None,
             4.0,
+            &mut t,
         );
         assert_eq!(t.jacobian.shape(), (6, 4));
         assert_eq!(t.velocity.as_slice(), &[4.0, 0.5, 0.0, 0.0, 0.0, 0.0]);
+        // Hand 2's row z is the source's row 2.
         assert_eq!(t.jacobian[(5, 3)], 5.0);
+    }
+
+    #[test]
+    fn a_reused_task_is_rewritten_whole() {
+        let jm = Matrix6xX::from_fn(3, |i, c| (i * 3 + c) as f64);
+        let mut t = Task::new(DMatrix::from_element(6, 3, 9.0), DVector::from_element(6, 9.0));
+        manipulability_task(&jm, &Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0), 0.5, &mut t);
+        assert_eq!(t.jacobian, DMatrix::from_fn(6, 3, |i, c| (i * 3 + c) as f64));
+        assert_eq!(t.velocity.as_slice(), &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
     }
 }

@@ -2,6 +2,7 @@
 //! controller only reads the simulator's state and sends joint velocities - and the
 //! outputs) and sweeps of runs, on this machine or on a Slurm cluster.
 
+mod control_loop;
 mod desired;
 mod error;
 mod robot;
@@ -9,7 +10,8 @@ mod run;
 pub mod slurm;
 pub mod sweep;
 
+pub use control_loop::{ControlLoop, ControlStep, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};
 pub use error::ExperimentError;
 pub use robot::{Evaluation, FEET, RobotKinematics};
-pub use run::{LOAD_COLUMNS, RunOptions, RunReport, run};
+pub use run::{Prepared, Recording, RunOptions, RunReport, Simulated, prepare, record, run};

@@ -1,7 +1,7 @@
 //! The controller's view of the robot at one control step: the kinematic quantities the
 //! tasks need, computed with [`crate::kinematics`] from the state the simulator reports.
 
-use nalgebra::{DMatrix, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
 
 use super::error::ExperimentError;
 use crate::kinematics::{
@@ -14,7 +14,8 @@ use crate::sim::RobotState;
 /// Names of the foot (wheel) links, in the simulator's foot order.
 pub const FEET: [&str; 4] = ["wheel_1", "wheel_2", "wheel_3", "wheel_4"];
 
-/// The kinematic model, its workspace and the links and columns a run uses.
+/// The kinematic model, its workspace, the links and columns a run uses and the
+/// evaluation it fills at every control step (reused: an evaluation allocates nothing).
 pub struct RobotKinematics {
     model: Model,
     data: Data,
@@ -22,54 +23,37 @@ pub struct RobotKinematics {
     feet: Vec<LinkId>,
     hands: Vec<LinkId>,
     columns: Vec<usize>,
-    foot_j: Vec<Matrix6xX<f64>>,
-    hand_j: Vec<Matrix6xX<f64>>,
-    com_j: Matrix3xX<f64>,
-    manip_j: Matrix6xX<f64>,
+    configuration: Configuration,
     force_j: Matrix6xX<f64>,
-    hand_orientations: bool,
+    evaluation: Evaluation,
 }
 
-/// What one evaluation gives the controller (Jacobians as dense 6+n-column matrices).
+/// What one evaluation gives the controller (Jacobians with all 6 + n columns, world axes).
+#[derive(Debug, Clone)]
 pub struct Evaluation {
     /// Foot contact points (wheel centres), world.
     pub feet: Vec<Vector3<f64>>,
     /// Point Jacobians (6 x (6 + n), linear rows first) of the foot contact points.
-    pub foot_jacobians: Vec<DMatrix<f64>>,
+    pub foot_jacobians: Vec<Matrix6xX<f64>>,
     /// Hand positions, world, in the scenario's end-effector order.
     pub hands: Vec<Vector3<f64>>,
-    /// Linear Jacobians of the hands.
-    pub hand_jacobians: Vec<DMatrix<f64>>,
+    /// Point Jacobians of the hands (linear rows 0..3, angular rows 3..6).
+    pub hand_jacobians: Vec<Matrix6xX<f64>>,
     /// Hand orientations, world.
     pub hand_rotations: Vec<UnitQuaternion<f64>>,
-    /// Angular Jacobians of the hands (rows 4-6 of their point Jacobians); empty unless
-    /// [`RobotKinematics::set_hand_orientations`] asked for them.
-    pub hand_angular_jacobians: Vec<DMatrix<f64>>,
     /// Whole-body centre of mass.
     pub com: Vector3<f64>,
     /// Its Jacobian (3 x (6 + n)).
-    pub com_jacobian: DMatrix<f64>,
+    pub com_jacobian: Matrix3xX<f64>,
     /// The robot's ellipsoid: velocity manipulability of the right hand (SM) or dual-arm
     /// force manipulability (C5).
     pub manipulability: Matrix3<f64>,
     /// Its manipulability Jacobian (6 x (6 + n), Mandel rows).
-    pub manipulability_jacobian: DMatrix<f64>,
+    pub manipulability_jacobian: Matrix6xX<f64>,
 }
 
 fn group(name: &str) -> Option<JointGroup> {
     JointGroup::ALL.into_iter().find(|g| g.name() == name)
-}
-
-fn linear_rows(j: &Matrix6xX<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(3, j.ncols(), |r, c| j[(r, c)])
-}
-
-fn angular_rows(j: &Matrix6xX<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(3, j.ncols(), |r, c| j[(3 + r, c)])
-}
-
-fn dense6(j: &Matrix6xX<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(6, j.ncols(), |r, c| j[(r, c)])
 }
 
 impl RobotKinematics {
@@ -105,15 +89,27 @@ impl RobotKinematics {
         let columns = kinematics::joint_groups_columns(&model, &groups).map_err(kin)?;
         let nv = model.nv();
         let data = Data::new(&model);
+        let evaluation = Evaluation {
+            feet: vec![Vector3::zeros(); feet.len()],
+            foot_jacobians: vec![Matrix6xX::zeros(nv); feet.len()],
+            hands: vec![Vector3::zeros(); hand_ids.len()],
+            hand_jacobians: vec![Matrix6xX::zeros(nv); hand_ids.len()],
+            hand_rotations: vec![UnitQuaternion::identity(); hand_ids.len()],
+            com: Vector3::zeros(),
+            com_jacobian: Matrix3xX::zeros(nv),
+            manipulability: Matrix3::zeros(),
+            manipulability_jacobian: Matrix6xX::zeros(nv),
+        };
         Ok(RobotKinematics {
             data,
             task,
-            foot_j: vec![Matrix6xX::zeros(nv); feet.len()],
-            hand_j: vec![Matrix6xX::zeros(nv); hand_ids.len()],
-            com_j: Matrix3xX::zeros(nv),
-            manip_j: Matrix6xX::zeros(nv),
+            configuration: Configuration {
+                base_position: Vector3::zeros(),
+                base_orientation: UnitQuaternion::identity(),
+                joints: DVector::zeros(model.n_joints()),
+            },
             force_j: Matrix6xX::zeros(nv),
-            hand_orientations: true,
+            evaluation,
             feet,
             hands: hand_ids,
             columns,
@@ -121,94 +117,75 @@ impl RobotKinematics {
         })
     }
 
-    /// Whether [`RobotKinematics::evaluate`] fills the hands' angular Jacobians (on by
-    /// default; only an orientation hold uses them).
-    pub fn set_hand_orientations(&mut self, needed: bool) {
-        self.hand_orientations = needed;
-    }
-
     /// The kinematic model.
     pub fn model(&self) -> &Model {
         &self.model
     }
 
-    /// Evaluates every quantity at the configuration the simulator reports.
-    pub fn evaluate(&mut self, state: &RobotState) -> Result<Evaluation, ExperimentError> {
+    /// Evaluates every quantity at the configuration the simulator reports (forward
+    /// kinematics once, then every Jacobian from it).
+    pub fn evaluate(&mut self, state: &RobotState) -> Result<&Evaluation, ExperimentError> {
         let kin = |e: kinematics::KinematicsError| ExperimentError::Kinematics {
             message: e.to_string(),
         };
-        let q = Configuration {
-            base_position: state.base_pose.translation.vector,
-            base_orientation: state.base_pose.rotation,
-            joints: state.q.clone(),
-        };
-        forward_kinematics(&self.model, &mut self.data, &q).map_err(kin)?;
+        let q = &mut self.configuration;
+        q.base_position = state.base_pose.translation.vector;
+        q.base_orientation = state.base_pose.rotation;
+        if q.joints.len() == state.q.len() {
+            q.joints.copy_from(&state.q);
+        } else {
+            q.joints = state.q.clone();
+        }
+        forward_kinematics(&self.model, &mut self.data, q).map_err(kin)?;
+        let e = &mut self.evaluation;
         let origin = Vector3::zeros();
-        let mut feet = Vec::with_capacity(self.feet.len());
         for (f, id) in self.feet.iter().enumerate() {
-            point_jacobian(&self.model, &self.data, *id, &origin, &mut self.foot_j[f]);
-            feet.push(link_pose(&self.data, *id).translation.vector);
+            point_jacobian(&self.model, &self.data, *id, &origin, &mut e.foot_jacobians[f]);
+            e.feet[f] = link_pose(&self.data, *id).translation.vector;
         }
-        let mut hands = Vec::with_capacity(self.hands.len());
-        let mut hand_rotations = Vec::with_capacity(self.hands.len());
         for (h, id) in self.hands.iter().enumerate() {
-            point_jacobian(&self.model, &self.data, *id, &origin, &mut self.hand_j[h]);
+            point_jacobian(&self.model, &self.data, *id, &origin, &mut e.hand_jacobians[h]);
             let pose = link_pose(&self.data, *id);
-            hands.push(pose.translation.vector);
-            hand_rotations.push(pose.rotation);
+            e.hands[h] = pose.translation.vector;
+            e.hand_rotations[h] = pose.rotation;
         }
-        let com = center_of_mass(&self.data);
-        com_jacobian(&self.model, &self.data, &mut self.com_j);
-        let manipulability = match self.task {
+        e.com = center_of_mass(&self.data);
+        com_jacobian(&self.model, &self.data, &mut e.com_jacobian);
+        e.manipulability = match self.task {
             Task::Sm => {
                 kinematics::manipulability_jacobian(
                     &self.model,
                     self.hands[0],
-                    &self.hand_j[0],
+                    &e.hand_jacobians[0],
                     &self.columns,
-                    &mut self.manip_j,
+                    &mut e.manipulability_jacobian,
                 );
-                kinematics::velocity_manipulability(&self.hand_j[0], &self.columns)
+                kinematics::velocity_manipulability(&e.hand_jacobians[0], &self.columns)
             }
             Task::C5 => {
                 let velocity = kinematics::dual_velocity_manipulability(
-                    &self.hand_j[1],
-                    &self.hand_j[0],
+                    &e.hand_jacobians[1],
+                    &e.hand_jacobians[0],
                     &self.columns,
                 );
                 kinematics::dual_manipulability_jacobian(
                     &self.model,
                     self.hands[1],
-                    &self.hand_j[1],
+                    &e.hand_jacobians[1],
                     self.hands[0],
-                    &self.hand_j[0],
+                    &e.hand_jacobians[0],
                     &self.columns,
                     &mut self.force_j,
                 );
                 kinematics::force_manipulability_jacobian(
                     &velocity,
                     &self.force_j,
-                    &mut self.manip_j,
+                    &mut e.manipulability_jacobian,
                 )
                 .map_err(kin)?;
                 kinematics::force_manipulability(&velocity).map_err(kin)?
             }
         };
-        Ok(Evaluation {
-            feet,
-            foot_jacobians: self.foot_j.iter().map(dense6).collect(),
-            hands,
-            hand_jacobians: self.hand_j.iter().map(linear_rows).collect(),
-            hand_rotations,
-            hand_angular_jacobians: if self.hand_orientations {
-                self.hand_j.iter().map(angular_rows).collect()
-            } else {
-                Vec::new()
-            },
-            com,
-            com_jacobian: DMatrix::from_fn(3, self.com_j.ncols(), |r, c| self.com_j[(r, c)]),
-            manipulability,
-            manipulability_jacobian: dense6(&self.manip_j),
-        })
+        Ok(&self.evaluation)
     }
 }

@@ -4,28 +4,16 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use nalgebra::{DVector, Vector3};
 
-use super::desired::desired_profile;
+use super::control_loop::{ControlLoop, RunFailure};
+use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
-use super::robot::{Evaluation, RobotKinematics};
-use crate::control::{
-    self, BalanceReference, Controller, Hierarchy, VelocityBounds, joint_velocity_bounds,
-    minimum_jerk,
-};
 use crate::kinematics::{BaseKind, Model, Postures};
-use crate::scenario::{Actuation, HierarchyKind, Scenario, Target};
-use crate::sim::{self, SimConfig, World};
-use crate::spd;
+use crate::scenario::{Actuation, Scenario};
+use crate::sim::{self, RobotState, SimConfig, World};
 use crate::trace::summary::{Failure, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
 use crate::trace::write_atomic;
-
-/// Trace columns of the load's centre (world, m), present when the world has a load.
-pub const LOAD_COLUMNS: [&str; 3] = ["load_x", "load_y", "load_z"];
-
-/// Margin kept from every joint limit by the command, rad or m.
-const LIMIT_MARGIN: f64 = 0.02;
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -110,56 +98,39 @@ fn sim_config(s: &Scenario) -> SimConfig {
     c
 }
 
-/// The hand references of a run: minimum-jerk from the initial hand position to the
-/// target over `reach_time`, starting at the switch for `switching` and at 0 otherwise;
-/// `hold` keeps the initial positions.
-struct References {
-    start: Vec<Vector3<f64>>,
-    goal: Vec<Vector3<f64>>,
-    begin: f64,
-    length: f64,
+/// A run's simulation before its first control step: the desired profile (and the
+/// learned model's text), the simulated world at the scenario's initial posture and the
+/// control loop with its references from the world's first state.
+pub struct Prepared {
+    /// The desired profile over the run, one point per control step.
+    pub desired: DesiredProfile,
+    /// The simulated world.
+    pub world: World,
+    /// The control loop.
+    pub control: ControlLoop,
+    /// The number of control periods (`round(duration / period)`); the loop visits the
+    /// states `0..=steps`.
+    pub steps: usize,
+    /// The control period, s.
+    pub period: f64,
 }
 
-impl References {
-    fn new(s: &Scenario, hands: &[Vector3<f64>]) -> References {
-        let begin = match s.hierarchy() {
-            HierarchyKind::Switching => s.control.switch_time,
-            _ => 0.0,
-        };
-        let remaining = (s.control.duration - begin).max(s.control.period);
-        let length = s.control.reach_time.unwrap_or(0.6 * remaining);
-        let goal = match s.target() {
-            Target::Hold => hands.to_vec(),
-            Target::Point(p) => vec![Vector3::from(p); hands.len()],
-        };
-        References {
-            start: hands.to_vec(),
-            goal,
-            begin,
-            length,
-        }
-    }
-
-    fn at(&self, t: f64) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
-        self.start
-            .iter()
-            .zip(&self.goal)
-            .map(|(a, b)| minimum_jerk(a, b, t - self.begin, self.length))
-            .unzip()
-    }
+/// How the control loop of [`Prepared::simulate`] ended.
+#[derive(Debug, Clone)]
+pub struct Simulated {
+    /// The failure that ended it early, with its control step.
+    pub failure: Option<Failure>,
+    /// The time of the last traced state, s.
+    pub last_traced: f64,
+    /// Wall time spent in physics steps, s.
+    pub physics_time: f64,
 }
 
-/// Runs a scenario and writes its outputs into `options.out`: `scenario.yaml` (resolved),
-/// `model.yaml` (learned model, when learned), `profile.csv` (desired profile),
-/// `trace.csv`, `summary.json`. A failure inside the control loop (fall, NaN, joint
-/// limit) ends the run early: what was simulated is written, marked `failed` with the
-/// error and the control step, and returned as a report. Errors before the loop are
-/// returned as errors.
-pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
-    let out = &options.out;
-    write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
-
-    // The controller's model and the initial posture.
+/// Builds what a run of scenario `s` needs before its control loop: the robot model and
+/// the initial posture (`postures.yaml` next to the URDF), the desired profile (learned
+/// models cached in `cache_dir`), the world and the [`ControlLoop`]. `mantra run` and the
+/// control-step benchmark start from here.
+pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared, ExperimentError> {
     let kin = |e: crate::kinematics::KinematicsError| ExperimentError::Kinematics {
         message: e.to_string(),
     };
@@ -175,14 +146,88 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         .map_err(kin)?;
 
     // The desired profile, one point per control step.
-    let dt = s.control.period;
-    let duration = s.control.duration;
-    let steps = (duration / dt).round() as usize;
+    let period = s.control.period;
+    let steps = (s.control.duration / period).round() as usize;
+    let desired = desired_profile(s, steps + 1, cache_dir)?;
+
+    let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s))
+        .map_err(sim_error)?;
+    let control = ControlLoop::new(
+        s,
+        model,
+        &world.read_state(),
+        desired.profile.clone(),
+        world.frozen_joints(),
+        joints,
+    )?;
+    Ok(Prepared {
+        desired,
+        world,
+        control,
+        steps,
+        period,
+    })
+}
+
+impl Prepared {
+    /// The control loop: for `k = 0..=steps`, `t = k period`, read the state, take the
+    /// control step, hand the state and its trace row to `observe`, then (before the last
+    /// state) send the joint velocities and step the physics over one period. The first
+    /// failure ends the loop; it is returned with its step.
+    pub fn simulate(
+        &mut self,
+        mut observe: impl FnMut(&RobotState, &StepRecord<'_>) -> Result<(), RunFailure>,
+    ) -> Simulated {
+        let mut physics_time = 0.0;
+        let mut last_traced = 0.0;
+        let mut run = || -> Result<(), (usize, RunFailure)> {
+            for k in 0..=self.steps {
+                let at = |e: RunFailure| (k, e);
+                let t = k as f64 * self.period;
+                let state = self.world.read_state();
+                let step = self.control.step(t, &state).map_err(at)?;
+                observe(&state, &step.record).map_err(at)?;
+                last_traced = t;
+                if k == self.steps {
+                    break;
+                }
+                let stepped = Instant::now();
+                let result = self
+                    .world
+                    .send_command(step.qdot)
+                    .and_then(|_| self.world.step());
+                physics_time += stepped.elapsed().as_secs_f64();
+                result.map_err(|e| at(e.into()))?;
+            }
+            Ok(())
+        };
+        let failure = run().err().map(|(k, e)| Failure {
+            error: e.to_string(),
+            step: Some(k),
+        });
+        Simulated {
+            failure,
+            last_traced,
+            physics_time,
+        }
+    }
+}
+
+/// Runs a scenario and writes its outputs into `options.out`: `scenario.yaml` (resolved),
+/// `model.yaml` (learned model, when learned), `profile.csv` (desired profile),
+/// `trace.csv`, `summary.json`. A failure inside the control loop (fall, NaN, joint
+/// limit) ends the run early: what was simulated is written, marked `failed` with the
+/// error and the control step, and returned as a report. Errors before the loop are
+/// returned as errors.
+pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
+    let out = &options.out;
+    write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
     let cache_dir = options
         .cache_dir
         .clone()
         .unwrap_or_else(|| out.parent().unwrap_or(Path::new(".")).join(".cache"));
-    let desired = desired_profile(s, steps + 1, &cache_dir)?;
+    let mut prepared = prepare(s, &cache_dir, options.joints)?;
+    let desired = &prepared.desired;
     if let Some(text) = &desired.model_yaml {
         write(&out.join("model.yaml"), text.as_bytes())?;
     }
@@ -193,63 +238,19 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             message: e.to_string(),
         })?;
     write(&out.join("profile.csv"), profile_csv.as_bytes())?;
+    let cached_model = desired.cached;
 
-    // The world.
-    let mut world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s))
-        .map_err(sim_error)?;
-    let frozen = world.frozen_joints();
-    let joint_names: Vec<String> = model.joint_names().iter().map(|n| n.to_string()).collect();
-    let lower: Vec<f64> = model.joints().iter().map(|j| j.lower).collect();
-    let upper: Vec<f64> = model.joints().iter().map(|j| j.upper).collect();
-    let vmax: Vec<f64> = model
-        .joints()
-        .iter()
-        .map(|j| if j.velocity > 0.0 { j.velocity } else { 1.0 })
-        .collect();
-    let mut robot = RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?;
-    // A load gripped by both hands fixes their relative pose: the hands' orientations are
-    // held along with their positions, which needs their angular Jacobians.
-    let gripped = s.world.load.is_some();
-    robot.set_hand_orientations(gripped);
-
-    // References from the initial state.
-    let state0 = world.read_state();
-    let eval0 = robot.evaluate(&state0)?;
-    let balance = BalanceReference {
-        feet: eval0.feet.clone(),
-        com: eval0.com,
-        k_feet: s.control.gains.feet,
-        k_com: s.control.gains.com,
-        no_rolling: s.control.no_rolling,
-        hold_base_orientation: s.control.hold_base_orientation,
-        hold_base_height: s.control.hold_base_height,
-    };
-    let references = References::new(s, &eval0.hands);
-    let hold_orientations = gripped.then(|| eval0.hand_rotations.clone());
-    let controller = Controller {
-        hierarchy: Hierarchy::new(s.hierarchy(), s.control.switch_time),
-        composition: s.control.composition,
-        damping_threshold: s.control.damping_threshold,
-    };
-
-    // Extra trace columns: the load's centre when there is a load, then the joints.
-    let with_load = state0.load_pose.is_some();
-    let mut extra: Vec<String> = Vec::new();
-    if with_load {
-        extra.extend(LOAD_COLUMNS.iter().map(|c| c.to_string()));
-    }
-    if options.joints {
-        extra.extend(joint_names.iter().map(|n| format!("q_{n}")));
-    }
-    let mut trace = Trace::standard(&extra).map_err(|e| ExperimentError::Output {
-        path: out.join("trace.csv"),
-        message: e.to_string(),
+    let mut trace = Trace::standard(&prepared.control.extra_columns()).map_err(|e| {
+        ExperimentError::Output {
+            path: out.join("trace.csv"),
+            message: e.to_string(),
+        }
     })?;
-
+    let steps = prepared.steps as u64;
     let bar = if options.progress {
-        ProgressBar::new(steps as u64)
+        ProgressBar::new(steps)
     } else {
-        ProgressBar::with_draw_target(Some(steps as u64), ProgressDrawTarget::hidden())
+        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
     };
     if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps ({eta})") {
         bar.set_style(style);
@@ -257,159 +258,18 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     bar.set_message(s.name.clone());
 
     let started = Instant::now();
-    let mut physics_time = 0.0;
-    let mut failure: Option<Failure> = None;
-    let mut simulated = 0.0;
-    for k in 0..=steps {
-        let t = k as f64 * dt;
-        let state = world.read_state();
-        let eval = match robot.evaluate(&state) {
-            Ok(e) => e,
-            Err(e) => {
-                failure = Some(Failure {
-                    error: e.to_string(),
-                    step: Some(k),
-                });
-                break;
-            }
-        };
-        let md = match desired.profile.at(t, duration) {
-            Ok(m) => m,
-            Err(e) => {
-                failure = Some(Failure {
-                    error: e.to_string(),
-                    step: Some(k),
-                });
-                break;
-            }
-        };
-        let priority = controller.hierarchy.priority(t);
-        let record = errors(
-            &eval,
-            &eval0,
-            &references,
-            &balance,
-            s,
-            state.base_pose.translation.z,
-        );
-        let (dist, e_m) = match manipulability_error(&eval, &md) {
-            Ok(v) => v,
-            Err(e) => {
-                failure = Some(Failure {
-                    error: format!("manipulability at control step {k}: {e}"),
-                    step: Some(k),
-                });
-                break;
-            }
-        };
-        let mut extra_values: Vec<f64> = Vec::with_capacity(extra.len());
-        if with_load {
-            match state.load_pose {
-                Some(pose) => extra_values.extend(pose.translation.vector.iter()),
-                None => {
-                    failure = Some(Failure {
-                        error: format!("the load is missing from the state at control step {k}"),
-                        step: Some(k),
-                    });
-                    break;
-                }
-            }
-        }
-        if options.joints {
-            extra_values.extend(state.q.iter());
-        }
-        let pushed = trace.push_step(&StepRecord {
-            t,
-            priority,
-            manip_dist: dist,
-            pos_err: record.pos_err,
-            com_err: record.com_err,
-            feet_drift: record.feet_drift,
-            base_z: record.base_z,
-            m: eval.manipulability,
-            md,
-            extra: &extra_values,
-        });
-        if let Err(e) = pushed {
-            failure = Some(Failure {
-                error: e.to_string(),
-                step: Some(k),
-            });
-            break;
-        }
-        simulated = t;
-        if k == steps {
-            break;
-        }
-
-        // The command.
-        let (refs, ref_vel) = references.at(t);
-        let balance_task = control::balance_task(
-            &balance,
-            &eval.foot_jacobians,
-            &eval.feet,
-            &eval.com_jacobian,
-            &eval.com,
-        );
-        let mut position_task = control::position_task(
-            &eval.hand_jacobians,
-            &eval.hands,
-            &refs,
-            &ref_vel,
-            s.control.gains.position,
-        );
-        if let Some(orientations) = &hold_orientations {
-            position_task = control::with_orientation_hold(
-                position_task,
-                &eval.hand_angular_jacobians,
-                &eval.hand_rotations,
-                orientations,
-                s.control.gains.position,
-            );
-        }
-        let manip_task = control::manipulability_task(
-            &eval.manipulability_jacobian,
-            &e_m,
-            s.control.gains.manipulability,
-        );
-        let q: Vec<f64> = state.q.iter().copied().collect();
-        let mut bounds = joint_velocity_bounds(&q, &lower, &upper, &vmax, dt, LIMIT_MARGIN);
-        for (b, f) in bounds.iter_mut().zip(&frozen) {
-            if *f {
-                *b = VelocityBounds {
-                    lower: 0.0,
-                    upper: 0.0,
-                };
-            }
-        }
-        let command = controller.command(t, &balance_task, &position_task, &manip_task, &bounds);
-        let nv = command.nu.len();
-        let qdot: Vec<f64> = command
-            .nu
-            .rows(nv - q.len(), q.len())
-            .iter()
-            .copied()
-            .collect();
-        let sent = world.send_command(&qdot);
-        let stepped = Instant::now();
-        let result = sent.and_then(|_| world.step());
-        physics_time += stepped.elapsed().as_secs_f64();
-        if let Err(e) = result {
-            failure = Some(Failure {
-                error: e.to_string(),
-                step: Some(k),
-            });
-            break;
-        }
+    let simulated = prepared.simulate(|_, record| {
+        trace.push_step(record)?;
         bar.inc(1);
-    }
+        Ok(())
+    });
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     // The simulated time of a failed run is what was simulated before the failure.
-    let simulated_time = if failure.is_some() {
-        world.time()
+    let simulated_time = if simulated.failure.is_some() {
+        prepared.world.time()
     } else {
-        simulated
+        simulated.last_traced
     };
 
     write(&out.join("trace.csv"), trace.to_csv_string().as_bytes())?;
@@ -423,75 +283,46 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         &trace,
         wall,
         simulated_time,
-        failure,
+        simulated.failure,
     )
     .map_err(|e| ExperimentError::Output {
         path: out.join("summary.json"),
         message: e.to_string(),
     })?
-    .with_time_split(physics_time);
+    .with_time_split(simulated.physics_time);
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {
         summary,
         trace,
-        cached_model: desired.cached,
+        cached_model,
     })
 }
 
-/// The error columns of one step.
-struct StepErrors {
-    pos_err: f64,
-    com_err: f64,
-    feet_drift: f64,
-    base_z: f64,
+/// The states a run visits and its control loop, to replay control steps on them
+/// (benchmarks, tests).
+pub struct Recording {
+    /// The control loop the run used (it keeps no state from step to step but its
+    /// references and buffers, so it replays any recorded state).
+    pub control: ControlLoop,
+    /// The time and the state of every control step, as the run's loop read them.
+    pub states: Vec<(f64, RobotState)>,
+    /// The failure that ended the run early.
+    pub failure: Option<Failure>,
 }
 
-fn errors(
-    eval: &Evaluation,
-    eval0: &Evaluation,
-    references: &References,
-    balance: &BalanceReference,
-    s: &Scenario,
-    base_z: f64,
-) -> StepErrors {
-    let pos_err = match s.target() {
-        Target::Hold => eval
-            .hands
-            .iter()
-            .zip(&eval0.hands)
-            .map(|(h, h0)| (h - h0).norm())
-            .fold(0.0, f64::max),
-        Target::Point(_) => eval
-            .hands
-            .iter()
-            .zip(&references.goal)
-            .map(|(h, g)| (h - g).norm())
-            .fold(0.0, f64::max),
-    };
-    let com_err = (eval.com - balance.com).xy().norm();
-    let feet_drift = eval
-        .feet
-        .iter()
-        .zip(&balance.feet)
-        .map(|(f, f0)| (f - f0).norm())
-        .fold(0.0, f64::max);
-    StepErrors {
-        pos_err,
-        com_err,
-        feet_drift,
-        base_z,
-    }
-}
-
-/// The affine-invariant distance between the robot's and the desired ellipsoid and the
-/// Mandel vector of `Log_M(M_hat)` (the manipulability task's error).
-fn manipulability_error(
-    eval: &Evaluation,
-    md: &nalgebra::Matrix3<f64>,
-) -> Result<(f64, DVector<f64>), spd::SpdError> {
-    let point = spd::SpdPoint::new(&eval.manipulability)?;
-    let dist = point.distance(md)?;
-    let log = point.log(md)?;
-    let e = spd::mandel3(&log);
-    Ok((dist, DVector::from_iterator(6, e.iter().copied())))
+/// Runs scenario `s` through the same [`prepare`] and [`Prepared::simulate`] as [`run`]
+/// (without the joint columns and without outputs) and records the states of its control
+/// loop.
+pub fn record(s: &Scenario, cache_dir: &Path) -> Result<Recording, ExperimentError> {
+    let mut prepared = prepare(s, cache_dir, false)?;
+    let mut states = Vec::with_capacity(prepared.steps + 1);
+    let simulated = prepared.simulate(|state, record| {
+        states.push((record.t, state.clone()));
+        Ok(())
+    });
+    Ok(Recording {
+        control: prepared.control,
+        states,
+        failure: simulated.failure,
+    })
 }

@@ -1,0 +1,366 @@
+//! The control loop's unit: one control step from the state the simulator reports to the
+//! joint velocities sent back and the trace row, with every reference, workspace and buffer
+//! kept from step to step. `mantra run`, the benchmarks and any other caller share it.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
+
+use super::error::ExperimentError;
+use super::robot::{Evaluation, RobotKinematics};
+use crate::control::{
+    self, BalanceReference, Command, Controller, Hierarchy, OrientationHold, Task,
+    VelocityBounds, joint_velocity_bounds, minimum_jerk,
+};
+use crate::kinematics::Model;
+use crate::learning::Profile;
+use crate::scenario::{HierarchyKind, Scenario, Target};
+use crate::sim::RobotState;
+use crate::spd;
+use crate::trace::table::StepRecord;
+
+/// Trace columns of the load's centre (world, m), present when the world has a load.
+pub const LOAD_COLUMNS: [&str; 3] = ["load_x", "load_y", "load_z"];
+
+/// Margin kept from every joint limit by the command, rad or m.
+const LIMIT_MARGIN: f64 = 0.02;
+
+/// Why a run stopped inside its control loop (recorded in the summary with the step).
+#[derive(Debug, thiserror::Error)]
+pub enum RunFailure {
+    /// The kinematics could not be evaluated at the reported state.
+    #[error(transparent)]
+    Kinematics(#[from] ExperimentError),
+    /// The desired profile could not be evaluated.
+    #[error(transparent)]
+    Profile(#[from] crate::learning::LearnError),
+    /// The robot's ellipsoid is not SPD (or the distance to the desired one is undefined).
+    #[error("manipulability: {0}")]
+    Manipulability(#[from] spd::SpdError),
+    /// The world has a load but the state does not report it.
+    #[error("the load is missing from the state")]
+    MissingLoad,
+    /// The trace refused the step's row.
+    #[error(transparent)]
+    Trace(#[from] crate::trace::TraceError),
+    /// The simulator refused the command or failed to step.
+    #[error(transparent)]
+    Simulation(#[from] crate::sim::SimError),
+}
+
+/// The hand references of a run: minimum-jerk from the initial hand position to the
+/// target over `reach_time`, starting at the switch for `switching` and at 0 otherwise;
+/// `hold` keeps the initial positions.
+struct References {
+    start: Vec<Vector3<f64>>,
+    goal: Vec<Vector3<f64>>,
+    begin: f64,
+    length: f64,
+}
+
+impl References {
+    fn new(s: &Scenario, hands: &[Vector3<f64>]) -> References {
+        let begin = match s.hierarchy() {
+            HierarchyKind::Switching => s.control.switch_time,
+            _ => 0.0,
+        };
+        let remaining = (s.control.duration - begin).max(s.control.period);
+        let length = s.control.reach_time.unwrap_or(0.6 * remaining);
+        let goal = match s.target() {
+            Target::Hold => hands.to_vec(),
+            Target::Point(p) => vec![Vector3::from(p); hands.len()],
+        };
+        References {
+            start: hands.to_vec(),
+            goal,
+            begin,
+            length,
+        }
+    }
+
+    /// The reference positions and velocities at `t`, into `positions` and `velocities`.
+    fn at(&self, t: f64, positions: &mut [Vector3<f64>], velocities: &mut [Vector3<f64>]) {
+        for (h, (a, b)) in self.start.iter().zip(&self.goal).enumerate() {
+            (positions[h], velocities[h]) = minimum_jerk(a, b, t - self.begin, self.length);
+        }
+    }
+}
+
+/// What one control step gives: the command, the joint velocities to send (its joint
+/// part) and the trace row.
+pub struct ControlStep<'a> {
+    /// The controller's command (generalized velocity, priority, held joints).
+    pub command: &'a Command,
+    /// The joint part of `command.nu`, in the kinematics' joint order.
+    pub qdot: &'a [f64],
+    /// The trace row of the state the step was given.
+    pub record: StepRecord<'a>,
+}
+
+/// The control loop of one run: balance, position and manipulability tasks, composed in
+/// the scenario's hierarchy within joint bounds (method.md section 6), with the references
+/// fixed from the first state (foot positions, centre of mass, hand positions and, when a
+/// load is gripped, hand orientations).
+pub struct ControlLoop {
+    robot: RobotKinematics,
+    profile: Profile,
+    duration: f64,
+    dt: f64,
+    k_x: f64,
+    k_m: f64,
+    balance: BalanceReference,
+    references: References,
+    hold_orientations: Option<Vec<UnitQuaternion<f64>>>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    vmax: Vec<f64>,
+    frozen: Vec<bool>,
+    with_load: bool,
+    joints_in_trace: bool,
+    controller: Controller,
+    balance_task: Task,
+    position_task: Task,
+    manipulability_task: Task,
+    reference_positions: Vec<Vector3<f64>>,
+    reference_velocities: Vec<Vector3<f64>>,
+    bounds: Vec<VelocityBounds>,
+    extra: Vec<f64>,
+    qdot: Vec<f64>,
+}
+
+fn empty_task() -> Task {
+    Task::new(nalgebra::DMatrix::zeros(0, 0), nalgebra::DVector::zeros(0))
+}
+
+impl ControlLoop {
+    /// The control loop of scenario `s` on `model`, with its references taken at the first
+    /// state `first`, the desired ellipsoid from `profile` (over normalized time), joints
+    /// where `frozen` is true held still, and the joint positions in the trace rows when
+    /// `joints_in_trace`.
+    pub fn new(
+        s: &Scenario,
+        model: Model,
+        first: &RobotState,
+        profile: Profile,
+        frozen: Vec<bool>,
+        joints_in_trace: bool,
+    ) -> Result<ControlLoop, ExperimentError> {
+        let lower: Vec<f64> = model.joints().iter().map(|j| j.lower).collect();
+        let upper: Vec<f64> = model.joints().iter().map(|j| j.upper).collect();
+        let vmax: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| if j.velocity > 0.0 { j.velocity } else { 1.0 })
+            .collect();
+        let n = lower.len();
+        let mut robot =
+            RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?;
+        let eval0 = robot.evaluate(first)?;
+        let balance = BalanceReference {
+            feet: eval0.feet.clone(),
+            com: eval0.com,
+            k_feet: s.control.gains.feet,
+            k_com: s.control.gains.com,
+            no_rolling: s.control.no_rolling,
+            hold_base_orientation: s.control.hold_base_orientation,
+            hold_base_height: s.control.hold_base_height,
+        };
+        let references = References::new(s, &eval0.hands);
+        // A load gripped by both hands fixes their relative pose: the hands' orientations
+        // are held along with their positions.
+        let hold_orientations = s
+            .world
+            .load
+            .is_some()
+            .then(|| eval0.hand_rotations.clone());
+        let hands = eval0.hands.len();
+        let with_load = first.load_pose.is_some();
+        let extra = usize::from(with_load) * LOAD_COLUMNS.len() + usize::from(joints_in_trace) * n;
+        Ok(ControlLoop {
+            robot,
+            profile,
+            duration: s.control.duration,
+            dt: s.control.period,
+            k_x: s.control.gains.position,
+            k_m: s.control.gains.manipulability,
+            balance,
+            references,
+            hold_orientations,
+            lower,
+            upper,
+            vmax,
+            frozen,
+            with_load,
+            joints_in_trace,
+            controller: Controller::new(
+                Hierarchy::new(s.hierarchy(), s.control.switch_time),
+                s.control.composition,
+                s.control.damping_threshold,
+            ),
+            balance_task: empty_task(),
+            position_task: empty_task(),
+            manipulability_task: empty_task(),
+            reference_positions: vec![Vector3::zeros(); hands],
+            reference_velocities: vec![Vector3::zeros(); hands],
+            bounds: Vec::with_capacity(n),
+            extra: Vec::with_capacity(extra),
+            qdot: vec![0.0; n],
+        })
+    }
+
+    /// The names of the extra trace columns of the rows this loop gives: the load's centre
+    /// ([`LOAD_COLUMNS`]) when the first state had a load, then `q_<joint>` per joint when
+    /// the joint positions are traced.
+    pub fn extra_columns(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        if self.with_load {
+            names.extend(LOAD_COLUMNS.iter().map(|c| c.to_string()));
+        }
+        if self.joints_in_trace {
+            names.extend(
+                self.robot
+                    .model()
+                    .joint_names()
+                    .iter()
+                    .map(|n| format!("q_{n}")),
+            );
+        }
+        names
+    }
+
+    /// One control step at time `t` from the reported `state`: the kinematics at the
+    /// state, the desired ellipsoid `M_hat(t / duration)`, the trace row (errors against
+    /// the references, `d(M, M_hat)`) and the command of the hierarchy at `t` for the
+    /// balance task, the hand task (`xdot = xdot_ref + K_x (x_ref - x)`, with the
+    /// orientation hold when a load is gripped) and the manipulability task (`J_m nu = K_M
+    /// vec(Log_M(M_hat))`), within the joint velocity bounds that keep every joint
+    /// `LIMIT_MARGIN` inside its limits over one period (frozen joints held at 0).
+    pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
+        let eval = self.robot.evaluate(state)?;
+        let md = self.profile.at(t, self.duration)?;
+        let (dist, e_m) = manipulability_error(&eval.manipulability, &md)?;
+        self.extra.clear();
+        if self.with_load {
+            let pose = state.load_pose.ok_or(RunFailure::MissingLoad)?;
+            self.extra.extend(pose.translation.vector.iter());
+        }
+        if self.joints_in_trace {
+            self.extra.extend(state.q.iter());
+        }
+
+        // The command.
+        self.references.at(
+            t,
+            &mut self.reference_positions,
+            &mut self.reference_velocities,
+        );
+        control::balance_task(
+            &self.balance,
+            &eval.foot_jacobians,
+            &eval.feet,
+            &eval.com_jacobian,
+            &eval.com,
+            &mut self.balance_task,
+        );
+        control::position_task(
+            &eval.hand_jacobians,
+            &eval.hands,
+            &self.reference_positions,
+            &self.reference_velocities,
+            self.hold_orientations
+                .as_deref()
+                .map(|reference| OrientationHold {
+                    current: &eval.hand_rotations,
+                    reference,
+                }),
+            self.k_x,
+            &mut self.position_task,
+        );
+        control::manipulability_task(
+            &eval.manipulability_jacobian,
+            &e_m,
+            self.k_m,
+            &mut self.manipulability_task,
+        );
+        joint_velocity_bounds(
+            state.q.as_slice(),
+            &self.lower,
+            &self.upper,
+            &self.vmax,
+            self.dt,
+            LIMIT_MARGIN,
+            &mut self.bounds,
+        );
+        for (b, f) in self.bounds.iter_mut().zip(&self.frozen) {
+            if *f {
+                *b = VelocityBounds {
+                    lower: 0.0,
+                    upper: 0.0,
+                };
+            }
+        }
+        let command = self.controller.command(
+            t,
+            &self.balance_task,
+            &self.position_task,
+            &self.manipulability_task,
+            &self.bounds,
+        );
+        let n = self.qdot.len();
+        let nv = command.nu.len();
+        self.qdot
+            .copy_from_slice(command.nu.rows(nv - n, n).as_slice());
+
+        let (pos_err, com_err, feet_drift) = errors(eval, &self.references, &self.balance);
+        let record = StepRecord {
+            t,
+            priority: command.priority,
+            manip_dist: dist,
+            pos_err,
+            com_err,
+            feet_drift,
+            base_z: state.base_pose.translation.z,
+            m: eval.manipulability,
+            md,
+            extra: &self.extra,
+        };
+        Ok(ControlStep {
+            command,
+            qdot: &self.qdot,
+            record,
+        })
+    }
+}
+
+/// The error columns of one step: the largest hand distance to its goal (the initial
+/// position for `hold`), the horizontal CoM error and the largest foot drift.
+fn errors(
+    eval: &Evaluation,
+    references: &References,
+    balance: &BalanceReference,
+) -> (f64, f64, f64) {
+    let pos_err = eval
+        .hands
+        .iter()
+        .zip(&references.goal)
+        .map(|(h, g)| (h - g).norm())
+        .fold(0.0, f64::max);
+    let com_err = (eval.com - balance.com).xy().norm();
+    let feet_drift = eval
+        .feet
+        .iter()
+        .zip(&balance.feet)
+        .map(|(f, f0)| (f - f0).norm())
+        .fold(0.0, f64::max);
+    (pos_err, com_err, feet_drift)
+}
+
+/// The affine-invariant distance `d(M, M_hat)` between the robot's and the desired
+/// ellipsoid and the Mandel vector of `Log_M(M_hat)` (the manipulability task's error).
+fn manipulability_error(
+    m: &Matrix3<f64>,
+    md: &Matrix3<f64>,
+) -> Result<(f64, Vector6<f64>), spd::SpdError> {
+    let point = spd::SpdPoint::new(m)?;
+    let dist = point.distance(md)?;
+    let log = point.log(md)?;
+    Ok((dist, spd::mandel3(&log)))
+}
