@@ -224,32 +224,34 @@ impl RecursiveTaskPriority {
                 }
             }
             if factored {
-                // W = L^-1 (A N), z = L^-1 r: nu += W^T z, Q <- [Q, W^T].
+                // W = L^-1 (A N), z = L^-1 r: nu += W^T z, Q <- [Q, W^T]. Forward
+                // substitution on the columns of W^T = (A N)^T L^-T (contiguous).
                 let l = &self.factor;
+                let ld = self.projected_t.nrows();
+                let data = self.projected_t.as_mut_slice();
                 for i in 0..m {
-                    for k in 0..i {
-                        let lik = l[(i, k)];
-                        for c in 0..nf {
-                            let v = self.projected[(k, c)];
-                            self.projected[(i, c)] -= lik * v;
-                        }
-                    }
-                    let inv = 1.0 / l[(i, i)];
-                    for c in 0..nf {
-                        self.projected[(i, c)] *= inv;
-                    }
+                    let (done, rest) = data.split_at_mut(i * ld);
+                    let column = &mut rest[..nf];
                     let mut zi = self.residual[i];
                     for k in 0..i {
-                        zi -= l[(i, k)] * self.residual[k];
+                        let lik = l[(i, k)];
+                        for (x, y) in column.iter_mut().zip(&done[k * ld..k * ld + nf]) {
+                            *x -= lik * y;
+                        }
+                        zi -= lik * self.residual[k];
+                    }
+                    let inv = 1.0 / l[(i, i)];
+                    for x in column.iter_mut() {
+                        *x *= inv;
                     }
                     self.residual[i] = zi * inv;
                 }
-                let w = self.projected.view((0, 0), (m, nf));
+                let wt = self.projected_t.view((0, 0), (nf, m));
                 self.nu_free
                     .rows_mut(0, nf)
-                    .gemv_tr(1.0, &w, &self.residual.rows(0, m), 1.0);
-                self.basis_t.view_mut((rank, 0), (m, nf)).copy_from(&w);
-                w.transpose_to(&mut self.basis.view_mut((0, rank), (nf, m)));
+                    .gemv(1.0, &wt, &self.residual.rows(0, m), 1.0);
+                self.basis.view_mut((0, rank), (nf, m)).copy_from(&wt);
+                wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (m, nf)));
                 rank += m;
             } else {
                 // G = U diag(s^2) U^T: nu += (A N)^T U diag(1 / (s^2 + lambda^2)) U^T r over
