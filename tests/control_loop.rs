@@ -116,7 +116,11 @@ fn a_step_at_a_singular_posture_stays_finite_and_within_the_joint_bounds() {
         .collect();
     let first = stretched(&model, 0.02);
     // At the first state before and after the switch, and closer to the singularity.
-    let cases = [(0.0, first.clone()), (2.0, first.clone()), (2.0, stretched(&model, 0.005))];
+    let cases = [
+        (0.0, first.clone()),
+        (2.0, first.clone()),
+        (2.0, stretched(&model, 0.005)),
+    ];
     let point = |t: f64| ProfilePoint {
         t,
         mean: Matrix3::from_diagonal(&Vector3::new(0.2, 0.05, 0.1)),

@@ -148,20 +148,23 @@ impl Controller {
                         ));
                     })
             }
-            Composition::Literal => self.saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
-                let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
-                    dim,
-                    held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
-                ));
-                let shift = |task: &Task| {
-                    Task::new(
-                        task.jacobian.clone(),
-                        &task.velocity - &task.jacobian * nu_held,
-                    )
-                };
-                let (b, f, s) = (shift(balance), shift(first), shift(second));
-                nu.copy_from(&(literal_composition(&b, &f, &s, &p0, threshold) + nu_held));
-            }),
+            Composition::Literal => {
+                self.saturation
+                    .solve(dim, offset, bounds, |held, nu_held, nu| {
+                        let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
+                            dim,
+                            held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
+                        ));
+                        let shift = |task: &Task| {
+                            Task::new(
+                                task.jacobian.clone(),
+                                &task.velocity - &task.jacobian * nu_held,
+                            )
+                        };
+                        let (b, f, s) = (shift(balance), shift(first), shift(second));
+                        nu.copy_from(&(literal_composition(&b, &f, &s, &p0, threshold) + nu_held));
+                    })
+            }
         }
         let command = &mut self.command;
         if command.nu.len() != dim {

@@ -14,10 +14,7 @@ mod tasks;
 
 pub use hierarchy::{Command, Controller, Hierarchy, Priority};
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
-pub use pinv::{
-    damped_pinv, damped_pinv_scaled, row_space_projector, row_space_projector_scaled,
-    smallest_singular_value,
-};
+pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};
 pub use reference::minimum_jerk;
 pub use tasks::{

@@ -17,26 +17,18 @@ pub(crate) const NULL_RELATIVE: f64 = 1e-12;
 /// projected, rank-deficient task from being amplified by a small damping. A matrix with a
 /// zero dimension gives the (transposed) empty matrix.
 pub fn damped_pinv(a: &DMatrix<f64>, threshold: f64) -> DMatrix<f64> {
-    damped_pinv_scaled(a, threshold, 0.0)
-}
-
-/// [`damped_pinv`] with the numerical null level taken relative to `scale2` (a squared
-/// singular value of reference, such as `||A||_F^2` of a task before it was projected)
-/// when that is larger than the matrix's own largest squared singular value: a projected
-/// task with no freedom left is rounding noise and must count as zero.
-pub fn damped_pinv_scaled(a: &DMatrix<f64>, threshold: f64, scale2: f64) -> DMatrix<f64> {
     let (m, n) = a.shape();
     if m == 0 || n == 0 {
         return DMatrix::zeros(n, m);
     }
     if m > n {
-        return damped_pinv_scaled(&a.transpose(), threshold, scale2).transpose();
+        return damped_pinv(&a.transpose(), threshold).transpose();
     }
     // Wide (or square): A A^T = U diag(s^2) U^T, A^+ = A^T U diag(1 / (s^2 + lambda^2)) U^T.
     let gram = a * a.transpose();
     let eig = SymmetricEigen::new(gram);
     let s2_min = eig.eigenvalues.min().max(0.0);
-    let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
+    let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(0.0);
     let t2 = threshold * threshold;
     let lambda2 = if s2_min < t2 { t2 - s2_min } else { 0.0 };
     let mut scaled = eig.eigenvectors.clone();
@@ -57,19 +49,13 @@ pub fn damped_pinv_scaled(a: &DMatrix<f64>, threshold: f64, scale2: f64) -> DMat
 /// projectors `I - A^# A` are built from it: a damped inverse would make them leak, and a
 /// lower task would then disturb a higher one whenever damping is on.
 pub fn row_space_projector(a: &DMatrix<f64>) -> DMatrix<f64> {
-    row_space_projector_scaled(a, 0.0)
-}
-
-/// [`row_space_projector`] with the null level relative to `scale2` as in
-/// [`damped_pinv_scaled`].
-pub fn row_space_projector_scaled(a: &DMatrix<f64>, scale2: f64) -> DMatrix<f64> {
     let (m, n) = a.shape();
     if m == 0 || n == 0 {
         return DMatrix::zeros(n, n);
     }
     let gram = a * a.transpose();
     let eig = SymmetricEigen::new(gram);
-    let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
+    let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(0.0);
     let mut projector = DMatrix::zeros(n, n);
     for (j, s2) in eig.eigenvalues.iter().enumerate() {
         if *s2 > null_level && *s2 > 0.0 {

@@ -95,7 +95,7 @@ fn cholesky_in_place(a: &mut DMatrix<f64>, m: usize) -> bool {
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let l = d.sqrt();

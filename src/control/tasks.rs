@@ -56,7 +56,9 @@ pub fn balance_task(
     out.reset(rows, dim);
     let (jacobian, velocity) = (&mut out.jacobian, &mut out.velocity);
     for (f, jf) in foot_jacobians.iter().enumerate() {
-        jacobian.rows_mut(3 * f, 3).copy_from(&jf.fixed_rows::<3>(0));
+        jacobian
+            .rows_mut(3 * f, 3)
+            .copy_from(&jf.fixed_rows::<3>(0));
         let e = reference.feet[f] - foot_positions[f];
         velocity
             .rows_mut(3 * f, 3)
@@ -251,9 +253,8 @@ mod tests {
     fn orientation_hold_appends_angular_rows_with_the_rotation_error() {
         // One hand over two coordinates: linear rows x, y from the columns, angular z from both.
         let j = Matrix6xX::from_row_slice(&[
-                1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0,
-            ],
-        );
+            1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0,
+        ]);
         let current = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2)];
         let reference = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5)];
         let mut task = empty();
@@ -311,9 +312,20 @@ mod tests {
     #[test]
     fn a_reused_task_is_rewritten_whole() {
         let jm = Matrix6xX::from_fn(3, |i, c| (i * 3 + c) as f64);
-        let mut t = Task::new(DMatrix::from_element(6, 3, 9.0), DVector::from_element(6, 9.0));
-        manipulability_task(&jm, &Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0), 0.5, &mut t);
-        assert_eq!(t.jacobian, DMatrix::from_fn(6, 3, |i, c| (i * 3 + c) as f64));
+        let mut t = Task::new(
+            DMatrix::from_element(6, 3, 9.0),
+            DVector::from_element(6, 9.0),
+        );
+        manipulability_task(
+            &jm,
+            &Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0),
+            0.5,
+            &mut t,
+        );
+        assert_eq!(
+            t.jacobian,
+            DMatrix::from_fn(6, 3, |i, c| (i * 3 + c) as f64)
+        );
         assert_eq!(t.velocity.as_slice(), &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
     }
 }

@@ -7,8 +7,8 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 use super::error::ExperimentError;
 use super::robot::{Evaluation, RobotKinematics};
 use crate::control::{
-    self, BalanceReference, Command, Controller, Hierarchy, OrientationHold, Task,
-    VelocityBounds, joint_velocity_bounds, minimum_jerk,
+    self, BalanceReference, Command, Controller, Hierarchy, OrientationHold, Task, VelocityBounds,
+    joint_velocity_bounds, minimum_jerk,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
@@ -166,11 +166,7 @@ impl ControlLoop {
         let references = References::new(s, &eval0.hands);
         // A load gripped by both hands fixes their relative pose: the hands' orientations
         // are held along with their positions.
-        let hold_orientations = s
-            .world
-            .load
-            .is_some()
-            .then(|| eval0.hand_rotations.clone());
+        let hold_orientations = s.world.load.is_some().then(|| eval0.hand_rotations.clone());
         let hands = eval0.hands.len();
         let with_load = first.load_pose.is_some();
         let extra = usize::from(with_load) * LOAD_COLUMNS.len() + usize::from(joints_in_trace) * n;

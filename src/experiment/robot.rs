@@ -140,11 +140,23 @@ impl RobotKinematics {
         let e = &mut self.evaluation;
         let origin = Vector3::zeros();
         for (f, id) in self.feet.iter().enumerate() {
-            point_jacobian(&self.model, &self.data, *id, &origin, &mut e.foot_jacobians[f]);
+            point_jacobian(
+                &self.model,
+                &self.data,
+                *id,
+                &origin,
+                &mut e.foot_jacobians[f],
+            );
             e.feet[f] = link_pose(&self.data, *id).translation.vector;
         }
         for (h, id) in self.hands.iter().enumerate() {
-            point_jacobian(&self.model, &self.data, *id, &origin, &mut e.hand_jacobians[h]);
+            point_jacobian(
+                &self.model,
+                &self.data,
+                *id,
+                &origin,
+                &mut e.hand_jacobians[h],
+            );
             let pose = link_pose(&self.data, *id);
             e.hands[h] = pose.translation.vector;
             e.hand_rotations[h] = pose.rotation;
