@@ -32,6 +32,7 @@ fn golden_scenario(dir: &Path) -> (Scenario, GoldenSettings) {
 #[test]
 fn replaying_a_recorded_run_gives_the_runs_trace_and_the_old_loops_golden() {
     let tmp = tempfile::tempdir().unwrap();
+    let mut off_golden = Vec::new();
     let names = [
         "c5_carrying",
         "sm_manipulability_first",
@@ -70,8 +71,11 @@ fn replaying_a_recorded_run_gives_the_runs_trace_and_the_old_loops_golden() {
         // And the unit behaves like the loop that wrote the golden traces.
         let golden = Trace::read_csv(&dir.join("trace.csv")).unwrap();
         let check = check_traces(&replayed, &golden, settings.tolerance).unwrap();
-        assert!(check.passed(), "{name}: {check}");
+        if !check.passed() {
+            off_golden.push(format!("{name}: {check}"));
+        }
     }
+    assert!(off_golden.is_empty(), "{}", off_golden.join("\n"));
 }
 
 /// A posture next to a singularity: every joint at 0 (legs straight, the left arm
