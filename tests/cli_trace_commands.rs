@@ -26,7 +26,7 @@ fn write_run(dir: &Path, hierarchy: &str, rate: f64) {
                 pos_err: 0.3 * decay,
                 com_err: 0.004 * (1.0 - decay),
                 feet_drift: 0.002 * t,
-                base_z: 0.9,
+                base_pose: nalgebra::Isometry3::translation(0.0, 0.0, 0.9),
                 m,
                 md: Matrix3::from_diagonal(&nalgebra::Vector3::new(0.4, 0.3, 0.15)),
                 extra: &[],
