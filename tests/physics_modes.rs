@@ -125,3 +125,60 @@ fn straight_legged_reach_keeps_the_feet() {
     assert!(feet < 0.01, "feet drift {feet} m");
     assert!(last(&r, "pos_err") < 0.02);
 }
+
+/// The physics step by convergence: the SM run at 2 ms (the default) stays within 1 mm
+/// (hand error, feet drift, CoM error, base position) and 2 % (manip_dist) of the same run
+/// at 0.5 ms, in kinematic mode. The figures at 1 and 5 ms are printed for the README.
+#[test]
+fn the_default_physics_step_is_converged() {
+    let path = scenarios().join("sm_prescrewing.yaml");
+    let runs: Vec<(f64, RunReport, tempfile::TempDir)> = [0.0005, 0.001, 0.002, 0.005]
+        .into_iter()
+        .map(|h| {
+            let (r, dir) = run(&path, &[("physics.step", json!(h))]);
+            (h, r, dir)
+        })
+        .collect();
+    let reference = &runs[0].1;
+    let column = |r: &RunReport, c: &str| r.trace.numbers(c).unwrap().to_vec();
+    for (h, r, _) in &runs[1..] {
+        let largest = |c: &str| {
+            column(r, c)
+                .iter()
+                .zip(column(reference, c))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let base = (0..r.trace.len())
+            .map(|k| {
+                ["base_x", "base_y", "base_z"]
+                    .iter()
+                    .map(|c| (column(r, c)[k] - column(reference, c)[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0, f64::max);
+        let manip = column(r, "manip_dist")
+            .iter()
+            .zip(column(reference, "manip_dist"))
+            .map(|(a, b)| (a - b).abs() / b)
+            .fold(0.0, f64::max);
+        let worst = ["pos_err", "feet_drift", "com_err"]
+            .map(largest)
+            .into_iter()
+            .fold(base, f64::max);
+        eprintln!(
+            "h = {} ms: pos_err {:.3} mm, feet {:.3} mm, CoM {:.3} mm, base {:.3} mm, manip_dist {:.2} % from 0.5 ms",
+            h * 1e3,
+            largest("pos_err") * 1e3,
+            largest("feet_drift") * 1e3,
+            largest("com_err") * 1e3,
+            base * 1e3,
+            manip * 100.0
+        );
+        if *h == 0.002 {
+            assert!(worst < 1e-3, "2 ms: {worst} m from the 0.5 ms run");
+            assert!(manip < 0.02, "2 ms: manip_dist {manip} from the 0.5 ms run");
+        }
+    }
+}
