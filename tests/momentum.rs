@@ -7,11 +7,10 @@
 use std::path::PathBuf;
 
 use mantra::kinematics::{
-    BaseKind, Configuration, Data, Model, center_of_mass, centroidal_momentum_matrix,
-    forward_kinematics,
+    BaseKind, Data, Model, center_of_mass, centroidal_momentum_matrix, forward_kinematics,
 };
 use mantra::sim::{Actuation, RobotState, SimConfig, World};
-use nalgebra::{DVector, Matrix6xX, Vector3, Vector6};
+use nalgebra::{Matrix6xX, Vector3, Vector6};
 
 fn robot_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/centauro")
@@ -39,21 +38,11 @@ fn floating(actuation: Actuation) -> World {
 /// (`A_j qdot`, the momentum the motion would have with the base held), and the CoM.
 fn momentum(model: &Model, state: &RobotState) -> (Vector6<f64>, Vector6<f64>, Vector3<f64>) {
     let mut data = Data::new(model);
-    let q = Configuration {
-        base_position: state.base_pose.translation.vector,
-        base_orientation: state.base_pose.rotation,
-        joints: state.q.clone(),
-    };
-    forward_kinematics(model, &mut data, &q).unwrap();
+    forward_kinematics(model, &mut data, &state.configuration()).unwrap();
     let mut a_g = Matrix6xX::zeros(model.nv());
     centroidal_momentum_matrix(model, &mut data, &mut a_g);
     let n = model.n_joints();
-    let mut nu = DVector::zeros(6 + n);
-    nu.fixed_rows_mut::<3>(0)
-        .copy_from(&state.base_linear_velocity);
-    nu.fixed_rows_mut::<3>(3)
-        .copy_from(&state.base_angular_velocity);
-    nu.rows_mut(6, n).copy_from(&state.qdot);
+    let nu = state.generalized_velocity();
     let joints_only = a_g.columns(6, n) * &state.qdot;
     (&a_g * &nu, joints_only, center_of_mass(&data))
 }

@@ -263,12 +263,7 @@ impl RobotMultibody {
         let rotation = to_iso(root.position()).rotation;
         let r = rotation * nalgebra::Vector3::new(local.x as f64, local.y as f64, local.z as f64);
         let shift = -w.cross(&r) * h;
-        let missing = || SimError::Robot("the robot has no multibody joint".to_string());
-        let first = self.slots.iter().flatten().next().ok_or_else(missing)?;
-        let (multibody, _) = physics
-            .multibody_joints
-            .get_mut(first.handle)
-            .ok_or_else(missing)?;
+        let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
         let mut displacement: Vec<Real> = vec![0.0; multibody.ndofs()];
         for a in 0..3 {
             displacement[a] = shift[a] as Real;
@@ -287,18 +282,27 @@ impl RobotMultibody {
         linear: &nalgebra::Vector3<f64>,
         angular: &nalgebra::Vector3<f64>,
     ) -> Result<(), SimError> {
-        let missing = || SimError::Robot("the robot has no multibody joint".to_string());
-        let first = self.slots.iter().flatten().next().ok_or_else(missing)?;
-        let (multibody, _) = physics
-            .multibody_joints
-            .get_mut(first.handle)
-            .ok_or_else(missing)?;
-        let mut v = multibody.generalized_velocity_mut();
+        let mut v = self
+            .multibody_mut(&mut physics.multibody_joints)?
+            .generalized_velocity_mut();
         for a in 0..3 {
             v[a] = linear[a] as Real;
             v[3 + a] = angular[a] as Real;
         }
         Ok(())
+    }
+
+    /// The multibody, for writing.
+    fn multibody_mut<'a>(
+        &self,
+        joints: &'a mut MultibodyJointSet,
+    ) -> Result<&'a mut Multibody, SimError> {
+        let missing = || SimError::Robot("the robot has no multibody joint".to_string());
+        let first = self.slots.iter().flatten().next().ok_or_else(missing)?;
+        joints
+            .get_mut(first.handle)
+            .map(|(multibody, _)| multibody)
+            .ok_or_else(missing)
     }
 
     /// The multibody (read-only).

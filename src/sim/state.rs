@@ -27,3 +27,27 @@ pub struct RobotState {
     /// Whether each foot had an active contact with the ground in the last physics step.
     pub feet_in_contact: Vec<bool>,
 }
+
+impl RobotState {
+    /// The configuration in the kinematics' coordinates: base pose, then the joints.
+    pub fn configuration(&self) -> crate::kinematics::Configuration {
+        crate::kinematics::Configuration {
+            base_position: self.base_pose.translation.vector,
+            base_orientation: self.base_pose.rotation,
+            joints: self.q.clone(),
+        }
+    }
+
+    /// The generalized velocity in the kinematics' layout (length 6 + n): base origin
+    /// linear velocity, base angular velocity (world axes), then the joint rates.
+    pub fn generalized_velocity(&self) -> DVector<f64> {
+        let n = self.qdot.len();
+        let mut nu = DVector::zeros(6 + n);
+        nu.fixed_rows_mut::<3>(0)
+            .copy_from(&self.base_linear_velocity);
+        nu.fixed_rows_mut::<3>(3)
+            .copy_from(&self.base_angular_velocity);
+        nu.rows_mut(6, n).copy_from(&self.qdot);
+        nu
+    }
+}

@@ -11,8 +11,8 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 
 use crate::kinematics::{
-    BaseKind, Configuration, Data, Model, Postures, base_velocity_for_momentum,
-    centroidal_momentum_matrix, forward_kinematics,
+    BaseKind, Data, Model, Postures, base_velocity_for_momentum, centroidal_momentum_matrix,
+    forward_kinematics,
 };
 
 use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
@@ -700,21 +700,10 @@ impl World {
     fn momentum_state(&mut self) -> Result<(RobotState, DVector<f64>), SimError> {
         let state = self.read_state();
         let m = &mut self.momentum;
-        let configuration = Configuration {
-            base_position: state.base_pose.translation.vector,
-            base_orientation: state.base_pose.rotation,
-            joints: state.q.clone(),
-        };
-        forward_kinematics(&m.model, &mut m.data, &configuration)
+        forward_kinematics(&m.model, &mut m.data, &state.configuration())
             .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
         centroidal_momentum_matrix(&m.model, &mut m.data, &mut m.a_g);
-        let n = state.q.len();
-        let mut nu = DVector::zeros(6 + n);
-        nu.fixed_rows_mut::<3>(0)
-            .copy_from(&state.base_linear_velocity);
-        nu.fixed_rows_mut::<3>(3)
-            .copy_from(&state.base_angular_velocity);
-        nu.rows_mut(6, n).copy_from(&state.qdot);
+        let nu = state.generalized_velocity();
         Ok((state, nu))
     }
 
