@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::experiment::{self, RunOptions};
-use crate::scenario::{self, Scenario};
+use crate::scenario::Scenario;
 use crate::trace::summary::RunStatus;
 
 /// Arguments of `mantra run`.
@@ -28,28 +28,10 @@ pub struct Args {
     pub set: Vec<String>,
 }
 
-/// The scenario of the file with the `--set` overrides applied, validated.
-fn load_scenario(path: &std::path::Path, overrides: &[String]) -> anyhow::Result<Scenario> {
-    if overrides.is_empty() {
-        return Ok(Scenario::load(path)?);
-    }
-    let mut value = scenario::load_value(path)?;
-    for item in overrides {
-        let (key, text) = item
-            .split_once('=')
-            .with_context(|| format!("--set `{item}`: expected KEY=VALUE"))?;
-        let new: serde_json::Value = serde_saphyr::from_str(text)
-            .with_context(|| format!("--set `{item}`: the value is not YAML"))?;
-        scenario::set_key(&mut value, key.trim(), new)
-            .with_context(|| format!("--set `{item}`"))?;
-    }
-    Ok(Scenario::from_value(value, path)?)
-}
-
 /// Runs `mantra run`: learns (or reuses the cached model), simulates, writes the outputs;
 /// a run that fails inside the simulation exits non-zero after writing what it has.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let scenario = load_scenario(&args.scenario, &args.set)?;
+    let scenario = Scenario::load_with_overrides(&args.scenario, &args.set)?;
     let out = args.out.unwrap_or_else(|| scenario.output_directory());
     let options = RunOptions {
         out: out.clone(),

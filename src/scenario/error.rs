@@ -32,7 +32,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range or inconsistent with the others.
-    #[error("{}{}: key `{key}`: {message}", file.display(), LinePrefix(*line))]
+    #[error("{}{}: key `{key}`{}: {message}", file.display(), LinePrefix(*line), SetBy(set_by))]
     Invalid {
         /// The scenario file.
         file: PathBuf,
@@ -40,7 +40,20 @@ pub enum ScenarioError {
         line: Option<u64>,
         /// The dotted key.
         key: String,
+        /// The command-line override that gave the key its value (`--set KEY=VALUE`),
+        /// when it did not come from the file.
+        set_by: Option<String>,
         /// What is wrong.
+        message: String,
+    },
+    /// A `--set KEY=VALUE` override that cannot be applied.
+    #[error("{}: --set `{item}`: {message}", file.display())]
+    Set {
+        /// The scenario file the override applies to.
+        file: PathBuf,
+        /// The override as given.
+        item: String,
+        /// What is wrong, and what to give instead.
         message: String,
     },
     /// A dotted key given to [`set_key`](super::set_key) does not fit the schema.
@@ -64,6 +77,17 @@ impl fmt::Display for KeyPrefix<'_> {
     }
 }
 
+struct SetBy<'a>(&'a Option<String>);
+
+impl fmt::Display for SetBy<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(item) => write!(f, " (from `--set {item}`)"),
+            None => Ok(()),
+        }
+    }
+}
+
 struct LinePrefix(Option<u64>);
 
 impl fmt::Display for LinePrefix {
@@ -76,6 +100,20 @@ impl fmt::Display for LinePrefix {
 }
 
 impl ScenarioError {
+    /// The error of a non-finite number (`.nan`, `.inf`) at `key` of a scenario file, if
+    /// the text holds one: no key of the schema accepts one.
+    pub(super) fn non_finite(file: &Path, lines: &KeyLines) -> Option<Self> {
+        lines
+            .non_finite()
+            .map(|(key, line, text)| ScenarioError::Invalid {
+                file: file.to_path_buf(),
+                line: Some(line),
+                key: key.to_string(),
+                set_by: None,
+                message: format!("must be a finite number, got {text}"),
+            })
+    }
+
     /// Turns a serde-saphyr error into a [`ScenarioError::Parse`], locating the key written
     /// on the error's line.
     pub(super) fn from_yaml(file: &Path, lines: &KeyLines, err: &serde_saphyr::Error) -> Self {

@@ -1,5 +1,6 @@
 //! Where each key of a YAML document is written: a map from dotted key paths to lines,
-//! read with serde-saphyr's spans, so that validation errors can point at the line.
+//! read with serde-saphyr's spans, so that validation errors can point at the line; and
+//! where the document holds a non-finite number (`.nan`, `.inf`), which no key accepts.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -12,13 +13,20 @@ use serde_saphyr::Spanned;
 #[derive(Debug, Default, Clone)]
 pub(super) struct KeyLines {
     lines: BTreeMap<String, u64>,
+    /// The first non-finite number in document order: its dotted key (empty for a
+    /// document that is just the number), its line and its text as written.
+    non_finite: Option<(String, u64, String)>,
 }
 
 impl KeyLines {
-    /// Reads the key lines of `text`; empty if the text is not valid YAML.
+    /// Reads the key lines of `text`; empty if the text is not valid YAML. Non-finite
+    /// numbers are read as such (not refused), so that they do not hide every line.
     pub(super) fn parse(text: &str) -> KeyLines {
         let mut out = KeyLines::default();
-        if let Ok(root) = serde_saphyr::from_str::<Spanned<Node>>(text) {
+        let options = serde_saphyr::options! {
+            non_finite_float_policy: serde_saphyr::NonFiniteFloatPolicy::PassThrough,
+        };
+        if let Ok(root) = serde_saphyr::from_str_with_options::<Spanned<Node>>(text, options) {
             out.collect("", &root);
         }
         out
@@ -28,6 +36,18 @@ impl KeyLines {
         if !prefix.is_empty() {
             self.lines
                 .insert(prefix.to_string(), node.referenced.line());
+        }
+        if let Node::NonFinite(v) = node.value
+            && self.non_finite.is_none()
+        {
+            let text = if v.is_nan() {
+                ".nan"
+            } else if v < 0.0 {
+                "-.inf"
+            } else {
+                ".inf"
+            };
+            self.non_finite = Some((prefix.to_string(), node.referenced.line(), text.into()));
         }
         let join = |k: &str| {
             if prefix.is_empty() {
@@ -47,8 +67,21 @@ impl KeyLines {
                     self.collect(&join(&i.to_string()), child);
                 }
             }
-            Node::Leaf => {}
+            Node::Leaf | Node::NonFinite(_) => {}
         }
+    }
+
+    /// The first non-finite number of the document: its dotted key (empty when the whole
+    /// document is the number), its line and its canonical text (`.nan`, `.inf`, `-.inf`).
+    pub(super) fn non_finite(&self) -> Option<(&str, u64, &str)> {
+        self.non_finite
+            .as_ref()
+            .map(|(key, line, text)| (key.as_str(), *line, text.as_str()))
+    }
+
+    /// Whether `key` is written in the document itself (not only an ancestor of it).
+    pub(super) fn contains(&self, key: &str) -> bool {
+        self.lines.contains_key(key)
     }
 
     /// The line of `key`, or of its closest written ancestor.
@@ -76,6 +109,8 @@ impl KeyLines {
 enum Node {
     Map(Vec<(String, Spanned<Node>)>),
     Seq(Vec<Spanned<Node>>),
+    /// A non-finite number.
+    NonFinite(f64),
     Leaf,
 }
 
@@ -130,8 +165,12 @@ impl<'de> Deserialize<'de> for Node {
             fn visit_u64<E: de::Error>(self, _: u64) -> Result<Node, E> {
                 Ok(Node::Leaf)
             }
-            fn visit_f64<E: de::Error>(self, _: f64) -> Result<Node, E> {
-                Ok(Node::Leaf)
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Node, E> {
+                Ok(if v.is_finite() {
+                    Node::Leaf
+                } else {
+                    Node::NonFinite(v)
+                })
             }
             fn visit_str<E: de::Error>(self, _: &str) -> Result<Node, E> {
                 Ok(Node::Leaf)

@@ -5,6 +5,10 @@
 //! task-dependent defaults, resolves relative paths against the scenario file's folder and
 //! validates every value before anything runs. Errors name the file, the line and the key.
 //!
+//! [`Scenario::load_with_overrides`] applies command-line `--set KEY=VALUE` overrides to the
+//! file; its errors still name the file's line of every key written there, and say which
+//! key's value came from `--set`. No key accepts a non-finite number (`.nan`, `.inf`).
+//!
 //! Sweeps edit a parsed scenario as a generic value: [`load_value`], [`set_key`] (a dotted
 //! path such as `control.switch_time`, checked against the schema) and
 //! [`Scenario::from_value`].
@@ -19,29 +23,156 @@ use std::path::{Path, PathBuf};
 pub use error::ScenarioError;
 pub use schema::{
     Actuation, Composition, ControlConfig, DemonstrationsConfig, Desired, Gains, HierarchyKind,
-    LearningConfig, LoadConfig, OutputConfig, PhysicsConfig, PropConfig, RobotConfig, Scenario,
-    SyntheticConfig, Target, Task, WorldConfig,
+    LearningConfig, LoadConfig, MAX_CONTROL_STEPS, OutputConfig, PhysicsConfig, PropConfig,
+    RobotConfig, Scenario, SyntheticConfig, Target, Task, WorldConfig,
 };
 
 use keys::KeyLines;
 
+/// Where the keys of a scenario come from: the lines of its file, and the `--set`
+/// overrides applied after it (dotted key, the override as given).
+#[derive(Debug, Default, Clone)]
+struct KeyOrigins {
+    lines: KeyLines,
+    overrides: Vec<(String, String)>,
+}
+
+impl KeyOrigins {
+    /// The override that gave `key` its value: one of `key` itself or of an enclosing
+    /// section, or of a key inside `key` when `key` is not written in the file.
+    fn set_by(&self, key: &str) -> Option<&str> {
+        let under = |inner: &str, outer: &str| {
+            inner.len() > outer.len()
+                && inner.starts_with(outer)
+                && inner.as_bytes()[outer.len()] == b'.'
+        };
+        self.overrides
+            .iter()
+            .rev()
+            .find(|(set, _)| {
+                set == key || under(key, set) || (under(set, key) && !self.lines.contains(key))
+            })
+            .map(|(_, item)| item.as_str())
+    }
+
+    /// The line of `key` in the file, unless its value came from an override.
+    fn line_of(&self, key: &str) -> Option<u64> {
+        match self.set_by(key) {
+            Some(_) => None,
+            None => self.lines.line_of(key),
+        }
+    }
+}
+
+fn read_text(path: &Path) -> Result<String, ScenarioError> {
+    std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+        file: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The key lines of scenario text, refusing a non-finite number with its line and key.
+fn key_lines(text: &str, path: &Path) -> Result<KeyLines, ScenarioError> {
+    let lines = KeyLines::parse(text);
+    match ScenarioError::non_finite(path, &lines) {
+        Some(err) => Err(err),
+        None => Ok(lines),
+    }
+}
+
+/// Parses one `--set KEY=VALUE` override into its key and its (YAML) value.
+fn parse_override(path: &Path, item: &str) -> Result<(String, serde_json::Value), ScenarioError> {
+    let bad = |message: String| ScenarioError::Set {
+        file: path.to_path_buf(),
+        item: item.to_string(),
+        message,
+    };
+    let (key, text) = item
+        .split_once('=')
+        .ok_or_else(|| bad("expected KEY=VALUE, for example `control.duration=2.0`".into()))?;
+    let key = key.trim();
+    if let Some((inner, _, number)) = KeyLines::parse(text).non_finite() {
+        let at = if inner.is_empty() {
+            format!("key `{key}`")
+        } else {
+            format!("key `{key}.{inner}`")
+        };
+        return Err(bad(format!("{at}: must be a finite number, got {number}")));
+    }
+    let value = serde_saphyr::from_str(text).map_err(|e| {
+        bad(format!(
+            "the value is not YAML ({}); quote a string value, for example `name=\"my run\"`",
+            e.without_snippet()
+        ))
+    })?;
+    Ok((key.to_string(), value))
+}
+
 impl Scenario {
     /// Reads, resolves and validates the scenario file at `path`.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
-        Scenario::from_yaml(&text, path)
+        Scenario::from_yaml(&read_text(path)?, path)
+    }
+
+    /// Reads the scenario file at `path`, applies the `overrides` (`KEY=VALUE`, the key a
+    /// dotted path, the value YAML, in order), then resolves and validates the result.
+    /// Errors name the file's line of every key written there, and the override of every
+    /// key whose value came from one.
+    pub fn load_with_overrides(
+        path: &Path,
+        overrides: &[String],
+    ) -> Result<Scenario, ScenarioError> {
+        let text = read_text(path)?;
+        if overrides.is_empty() {
+            return Scenario::from_yaml(&text, path);
+        }
+        let lines = key_lines(&text, path)?;
+        // The file alone must fit the schema: its errors then carry their lines.
+        serde_saphyr::from_str::<Scenario>(&text)
+            .map_err(|err| ScenarioError::from_yaml(path, &lines, &err))?;
+        let mut value: serde_json::Value = serde_saphyr::from_str(&text)
+            .map_err(|err| ScenarioError::from_yaml(path, &lines, &err))?;
+        let mut origins = KeyOrigins {
+            lines,
+            overrides: Vec::new(),
+        };
+        for item in overrides {
+            let (key, new) = parse_override(path, item)?;
+            set_key(&mut value, &key, new).map_err(|e| ScenarioError::Set {
+                file: path.to_path_buf(),
+                item: item.clone(),
+                message: match e {
+                    ScenarioError::Key { message, .. } => message,
+                    other => other.to_string(),
+                },
+            })?;
+            origins.overrides.push((key, item.clone()));
+        }
+        // `set_key` checked the schema after every override.
+        let scenario: Scenario =
+            serde_json::from_value(value).map_err(|err| ScenarioError::Invalid {
+                file: path.to_path_buf(),
+                line: None,
+                key: String::new(),
+                set_by: None,
+                message: err.to_string(),
+            })?;
+        scenario.finish(path, &origins)
     }
 
     /// Parses, resolves and validates scenario text; `path` names the file in errors and
     /// is the base of relative paths (its folder).
     pub fn from_yaml(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
-        let lines = KeyLines::parse(text);
+        let lines = key_lines(text, path)?;
         let scenario: Scenario = serde_saphyr::from_str(text)
             .map_err(|err| ScenarioError::from_yaml(path, &lines, &err))?;
-        scenario.finish(path, &lines)
+        scenario.finish(
+            path,
+            &KeyOrigins {
+                lines,
+                overrides: Vec::new(),
+            },
+        )
     }
 
     /// Builds a scenario from a generic value (see [`load_value`] and [`set_key`]), then
@@ -53,19 +184,20 @@ impl Scenario {
                 file: path.to_path_buf(),
                 line: None,
                 key: String::new(),
+                set_by: None,
                 message: err.to_string(),
             })?;
-        scenario.finish(path, &KeyLines::default())
+        scenario.finish(path, &KeyOrigins::default())
     }
 
-    fn finish(mut self, path: &Path, lines: &KeyLines) -> Result<Scenario, ScenarioError> {
+    fn finish(mut self, path: &Path, origins: &KeyOrigins) -> Result<Scenario, ScenarioError> {
         let base = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .to_path_buf();
         self.resolve(&base);
-        validate::validate(&self, path, lines)?;
+        validate::validate(&self, path, origins)?;
         Ok(self)
     }
 
@@ -161,11 +293,8 @@ impl Scenario {
 /// Reads a scenario file as a generic value (no defaults filled in, no validation), for
 /// editing with [`set_key`] and turning into a [`Scenario`] with [`Scenario::from_value`].
 pub fn load_value(path: &Path) -> Result<serde_json::Value, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-        file: path.to_path_buf(),
-        source,
-    })?;
-    let lines = KeyLines::parse(&text);
+    let text = read_text(path)?;
+    let lines = key_lines(&text, path)?;
     serde_saphyr::from_str(&text).map_err(|err| ScenarioError::from_yaml(path, &lines, &err))
 }
 

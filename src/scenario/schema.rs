@@ -11,6 +11,9 @@ use std::path::PathBuf;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
+/// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).
+pub const MAX_CONTROL_STEPS: u64 = 100_000;
+
 /// A complete scenario: one transfer experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -359,6 +362,9 @@ pub struct ControlConfig {
     pub hold_base_orientation: bool,
     /// Balance also holds the base height.
     pub hold_base_height: bool,
+    /// The most control steps (`duration / period`) a run may take: its trace and its
+    /// desired profile are held in memory, one entry per step.
+    pub max_steps: u64,
 }
 
 impl Default for ControlConfig {
@@ -378,6 +384,7 @@ impl Default for ControlConfig {
             no_rolling: true,
             hold_base_orientation: true,
             hold_base_height: true,
+            max_steps: MAX_CONTROL_STEPS,
         }
     }
 }

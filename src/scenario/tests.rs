@@ -324,3 +324,114 @@ fn the_shipped_scenarios_are_valid() {
     assert_eq!(c5.world.load.as_ref().map(|l| l.mass), Some(5.0));
     assert_eq!(c5.target(), Target::Hold);
 }
+
+#[test]
+fn non_finite_numbers_are_refused_with_their_line_and_keep_every_other_line() {
+    let f = Fixture::new();
+    let file = f.path().display().to_string();
+    // The issue's example: a `.nan` used to empty the key-to-line map.
+    let err = f.error(&GOOD.replace("position: 2.0", "position: .nan"));
+    assert_eq!(
+        err,
+        format!("{file}:10: key `control.gains.position`: must be a finite number, got .nan")
+    );
+    // Variant: an infinity inside a list, reported at its element.
+    let err = f.error(&format!("{GOOD}  target: [0.5, -.inf, 1.0]\n"));
+    assert_eq!(
+        err,
+        format!("{file}:11: key `control.target.1`: must be a finite number, got -.inf")
+    );
+    assert!(
+        load_value(&f.path())
+            .unwrap_err()
+            .to_string()
+            .contains(":11: key `control.target.1`")
+    );
+}
+
+#[test]
+fn set_overrides_keep_the_file_lines_and_name_themselves() {
+    let f = Fixture::new();
+    let file = f.path().display().to_string();
+    let load = |text: &str, sets: &[&str]| {
+        std::fs::write(f.path(), text).unwrap();
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        Scenario::load_with_overrides(&f.path(), &sets)
+            .unwrap_err()
+            .to_string()
+    };
+    // The issue's example: any `--set` used to drop the file's line numbers.
+    let err = load(
+        &GOOD.replace("duration: 2.0", "duration: -2.0"),
+        &["learning.states=3"],
+    );
+    assert_eq!(
+        err,
+        format!("{file}:8: key `control.duration`: must be a positive number, got -2")
+    );
+    // Variant: the bad value came from `--set`, which the error names instead of a line.
+    let err = load(GOOD, &["learning.states=3", "learning.states=0"]);
+    assert_eq!(
+        err,
+        format!(
+            "{file}: key `learning.states` (from `--set learning.states=0`): must be at least 1"
+        )
+    );
+    let err = load(GOOD, &["control.gains.com=-1"]);
+    assert_eq!(
+        err,
+        format!(
+            "{file}: key `control.gains.com` (from `--set control.gains.com=-1`): must be zero or positive, got -1"
+        )
+    );
+    // A schema error of the file itself keeps its line under `--set`.
+    let err = load(
+        &GOOD.replace("duration: 2.0", "duratoin: 2.0"),
+        &["learning.states=3"],
+    );
+    assert!(err.starts_with(&format!("{file}:8:")), "{err}");
+    // `.nan` given to `--set` is a non-finite number, not "not YAML".
+    let err = load(GOOD, &["control.duration=.nan"]);
+    assert_eq!(
+        err,
+        format!(
+            "{file}: --set `control.duration=.nan`: key `control.duration`: must be a finite number, got .nan"
+        )
+    );
+    let err = load(GOOD, &["control.duration"]);
+    assert_eq!(
+        err,
+        format!(
+            "{file}: --set `control.duration`: expected KEY=VALUE, for example `control.duration=2.0`"
+        )
+    );
+    let s =
+        Scenario::load_with_overrides(&f.path(), &["control.duration=2.5".to_string()]).unwrap();
+    assert_eq!(s.control.duration, 2.5);
+}
+
+#[test]
+fn the_control_step_count_is_capped_by_a_key_that_raises_it() {
+    let f = Fixture::new();
+    let file = f.path().display().to_string();
+    // The issue's example: `control.duration: 1e9` used to be accepted.
+    let err = f.error(&GOOD.replace("duration: 2.0", "duration: 1e9"));
+    assert_eq!(
+        err,
+        format!(
+            "{file}:8: key `control.duration`: 1000000000 s at a control period of 0.01 s is \
+             100000000000 control steps, more than `control.max_steps` = 100000 (memory and \
+             time grow with the steps): shorten the run, or raise `control.max_steps` if the \
+             machine can hold it"
+        )
+    );
+    // Variant: just above the default fails, and raising the cap accepts it.
+    let long = GOOD.replace("duration: 2.0", "duration: 1000.01");
+    assert!(f.error(&long).contains("100001 control steps"));
+    let raised = long.replace("control:\n", "control:\n  max_steps: 100001\n");
+    assert_eq!(f.load(&raised).unwrap().control.max_steps, 100_001);
+    assert!(
+        f.error(&GOOD.replace("control:\n", "control:\n  max_steps: 0\n"))
+            .contains(":6: key `control.max_steps`: must be at least 1")
+    );
+}

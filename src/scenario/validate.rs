@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
+use super::KeyOrigins;
 use super::error::ScenarioError;
-use super::keys::KeyLines;
 use super::schema::{Desired, Scenario, Target, Task};
 
 /// The joint groups an ellipsoid can be built from (the kinematics' group names).
@@ -19,15 +19,16 @@ pub fn task_actions(task: Task) -> &'static [&'static str] {
 
 struct Checker<'a> {
     file: &'a Path,
-    lines: &'a KeyLines,
+    origins: &'a KeyOrigins,
 }
 
 impl Checker<'_> {
     fn err(&self, key: &str, message: impl Into<String>) -> ScenarioError {
         ScenarioError::Invalid {
             file: self.file.to_path_buf(),
-            line: self.lines.line_of(key),
+            line: self.origins.line_of(key),
             key: key.to_string(),
+            set_by: self.origins.set_by(key).map(str::to_string),
             message: message.into(),
         }
     }
@@ -66,8 +67,12 @@ impl Checker<'_> {
 }
 
 /// Checks every value of a resolved scenario; the first problem found is returned.
-pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), ScenarioError> {
-    let c = Checker { file, lines };
+pub(super) fn validate(
+    s: &Scenario,
+    file: &Path,
+    origins: &KeyOrigins,
+) -> Result<(), ScenarioError> {
+    let c = Checker { file, origins };
     if s.name.trim().is_empty() || s.name.contains(['/', '\\']) {
         return Err(c.err("name", "must be a non-empty name without path separators"));
     }
@@ -183,6 +188,21 @@ pub fn validate(s: &Scenario, file: &Path, lines: &KeyLines) -> Result<(), Scena
     }
     if ctl.period > ctl.duration {
         return Err(c.err("control.period", "is longer than the duration"));
+    }
+    if ctl.max_steps == 0 {
+        return Err(c.err("control.max_steps", "must be at least 1"));
+    }
+    let steps = (ctl.duration / ctl.period).round();
+    if steps > ctl.max_steps as f64 {
+        return Err(c.err(
+            "control.duration",
+            format!(
+                "{} s at a control period of {} s is {steps:.0} control steps, more than \
+                 `control.max_steps` = {} (memory and time grow with the steps): shorten the \
+                 run, or raise `control.max_steps` if the machine can hold it",
+                ctl.duration, ctl.period, ctl.max_steps
+            ),
+        ));
     }
     c.non_negative("control.gains.position", ctl.gains.position)?;
     c.non_negative("control.gains.manipulability", ctl.gains.manipulability)?;
