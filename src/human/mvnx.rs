@@ -42,9 +42,21 @@ pub const SEGMENTS: [&str; 7] = [
     "LeftHand",
 ];
 
-/// What can be wrong with a recording or a label file; every variant names the file.
+/// What can be wrong with a recording or a label file; every variant but
+/// [`MvnxError::Argument`] names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum MvnxError {
+    /// An argument of the reading that cannot be used.
+    #[error("{0}")]
+    Argument(String),
+    /// The file is empty, not XML, or XML without an `<mvnx>` root element.
+    #[error("{path}: not an MVNX recording: {reason}")]
+    NotMvnx {
+        /// The file.
+        path: PathBuf,
+        /// What was found instead.
+        reason: String,
+    },
     /// The file could not be opened or read.
     #[error("{path}: {source}")]
     Io {
@@ -54,7 +66,7 @@ pub enum MvnxError {
         source: std::io::Error,
     },
     /// Malformed XML.
-    #[error("{path}: XML error after frame {last_frame:?}: {message}")]
+    #[error("{path}: XML error {}: {message}", After(*last_frame))]
     Xml {
         /// The file.
         path: PathBuf,
@@ -65,7 +77,9 @@ pub enum MvnxError {
     },
     /// The file ends before `</mvnx>`.
     #[error(
-        "{path}: truncated: the file ends inside frame {frame:?} (last complete frame {last_frame:?})"
+        "{path}: truncated: the file ends {} ({}); the recording is incomplete, export it again",
+        Inside(*frame),
+        LastComplete(*last_frame)
     )]
     Truncated {
         /// The file.
@@ -131,6 +145,42 @@ pub enum MvnxError {
         /// Why.
         source: ManipulabilityError,
     },
+}
+
+/// `after frame N`, or `before the first frame`.
+struct After(Option<usize>);
+
+impl std::fmt::Display for After {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(frame) => write!(f, "after frame {frame}"),
+            None => f.write_str("before the first frame"),
+        }
+    }
+}
+
+/// `inside frame N`, or `before </mvnx>`.
+struct Inside(Option<usize>);
+
+impl std::fmt::Display for Inside {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(frame) => write!(f, "inside frame {frame}"),
+            None => f.write_str("before </mvnx>"),
+        }
+    }
+}
+
+/// `last complete frame N`, or `no complete frame`.
+struct LastComplete(Option<usize>);
+
+impl std::fmt::Display for LastComplete {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(frame) => write!(f, "last complete frame {frame}"),
+            None => f.write_str("no complete frame"),
+        }
+    }
 }
 
 /// Reads an action-label file and checks it against the task: known codes of the task,
@@ -248,8 +298,11 @@ pub fn read_recording<R: BufRead>(
     let mut field: Option<&'static str> = None;
     let mut orientation: Vec<f64> = Vec::new();
     let mut position: Vec<f64> = Vec::new();
+    // Values counted in the current frame (every normal frame, decoded or not).
+    let mut counts = [0usize; 2]; // orientation, position
     let mut last_frame = None;
     let mut frames = BTreeMap::new();
+    let mut root = false;
     let mut closed = false;
     let required: Vec<usize> = match arms {
         ArmSelection::Right => vec![0, 1, 2, 3],
@@ -269,6 +322,7 @@ pub fn read_recording<R: BufRead>(
                 labels.push(attr(&e, "label").unwrap_or_default());
             }
             Event::Start(e) => match e.name().as_ref() {
+                "mvnx" => root = true,
                 "segments" => in_segments = true,
                 "frame" => {
                     let normal = attr(&e, "type").is_none_or(|t| t == "normal");
@@ -282,6 +336,7 @@ pub fn read_recording<R: BufRead>(
                         frame = Some((index, wanted.contains(&index)));
                         orientation.clear();
                         position.clear();
+                        counts = [0, 0];
                     }
                 }
                 "orientation" => field = Some("orientation"),
@@ -289,6 +344,9 @@ pub fn read_recording<R: BufRead>(
                 _ => {}
             },
             Event::Text(t) => {
+                if let (Some(name), Some(_)) = (field, frame) {
+                    counts[usize::from(name == "position")] += t.split_ascii_whitespace().count();
+                }
                 if let (Some(name), Some((index, true))) = (field, frame) {
                     let target = if name == "orientation" {
                         &mut orientation
@@ -330,12 +388,31 @@ pub fn read_recording<R: BufRead>(
                 "orientation" | "position" => field = None,
                 "frame" => {
                     if let Some((index, decode)) = frame.take() {
+                        let s = slots.ok_or_else(|| MvnxError::BadFrame {
+                            path: path.into(),
+                            frame: index,
+                            message: "frames before the segment list".into(),
+                        })?;
+                        let n = labels.len();
+                        for (k, (name, per)) in [("orientation", 4), ("position", 3)]
+                            .into_iter()
+                            .enumerate()
+                        {
+                            if counts[k] != per * n {
+                                return Err(MvnxError::BadFrame {
+                                    path: path.into(),
+                                    frame: index,
+                                    message: format!(
+                                        "{name} has {} values, but the {n} segments need {} \
+                                         ({per} per segment): the frame does not match the \
+                                         segment list",
+                                        counts[k],
+                                        per * n
+                                    ),
+                                });
+                            }
+                        }
                         if decode {
-                            let s = slots.ok_or_else(|| MvnxError::BadFrame {
-                                path: path.into(),
-                                frame: index,
-                                message: "frames before the segment list".into(),
-                            })?;
                             frames.insert(
                                 index,
                                 body_frame(path, index, &s, &required, &orientation, &position)?,
@@ -351,6 +428,17 @@ pub fn read_recording<R: BufRead>(
             _ => {}
         }
         buf.clear();
+    }
+    if !root {
+        let reason = if reader.buffer_position() == 0 {
+            "the file is empty".to_string()
+        } else {
+            "no <mvnx> root element (is it XML exported by MVN Analyze?)".to_string()
+        };
+        return Err(MvnxError::NotMvnx {
+            path: path.into(),
+            reason,
+        });
     }
     if !closed {
         return Err(MvnxError::Truncated {
@@ -434,9 +522,14 @@ pub fn demonstrations_from_mvnx(
     arms: ArmSelection,
     samples_per_action: usize,
 ) -> Result<Demonstrations, MvnxError> {
+    if samples_per_action == 0 {
+        return Err(MvnxError::Argument(
+            "samples per action must be at least 1, got 0".into(),
+        ));
+    }
     let mut samples = Vec::new();
     for (trial, (path, label_path, labels)) in recordings.iter().enumerate() {
-        let needed = needed_frames(labels, samples_per_action.max(1));
+        let needed = needed_frames(labels, samples_per_action);
         let wanted: BTreeSet<usize> = needed.iter().map(|&(_, f)| f).collect();
         let file = std::fs::File::open(path).map_err(|source| MvnxError::Io {
             path: path.clone(),
@@ -652,7 +745,64 @@ mod tests {
         // Truncated inside frame 100.
         let cut = text.find("index=\"100\"").unwrap() + 40;
         let msg = run("cut.mvnx", &text[..cut]);
-        assert!(msg.contains("cut.mvnx: truncated: the file ends inside frame Some(100) (last complete frame Some(99))"), "{msg}");
+        assert!(msg.ends_with("cut.mvnx: truncated: the file ends inside frame 100 (last complete frame 99); the recording is incomplete, export it again"), "{msg}");
+        // The issue's example: a frame with fewer values than its segments need (every
+        // later coordinate used to shift); frame 37 is not one of the sampled frames.
+        let segments = text.matches("<segment ").count();
+        let frame = text.find("index=\"37\"").unwrap();
+        let at = frame + text[frame..].find("<position>").unwrap() + "<position>".len();
+        let space = at + text[at..].find(' ').unwrap() + 1;
+        let fewer = format!("{}{}", &text[..at], &text[space..]);
+        let msg = run("fewer.mvnx", &fewer);
+        assert!(
+            msg.ends_with(&format!(
+                "fewer.mvnx: frame 37: position has {} values, but the {segments} segments need {} (3 per segment): the frame does not match the segment list",
+                3 * segments - 1,
+                3 * segments
+            )),
+            "{msg}"
+        );
+        // Variant: one orientation value too many in the first frame.
+        let msg = run(
+            "more.mvnx",
+            &text.replacen("<orientation>", "<orientation>1 ", 1),
+        );
+        assert!(
+            msg.ends_with(&format!(
+                "more.mvnx: frame 0: orientation has {} values, but the {segments} segments need {} (4 per segment): the frame does not match the segment list",
+                4 * segments + 1,
+                4 * segments
+            )),
+            "{msg}"
+        );
+        // Empty and non-XML files.
+        let msg = run("empty.mvnx", "");
+        assert!(
+            msg.ends_with("empty.mvnx: not an MVNX recording: the file is empty"),
+            "{msg}"
+        );
+        let msg = run("text.mvnx", "frame,x,y\n1,2,3\n");
+        assert!(
+            msg.ends_with("text.mvnx: not an MVNX recording: no <mvnx> root element (is it XML exported by MVN Analyze?)"),
+            "{msg}"
+        );
+        // Zero samples per action.
+        let err = demonstrations_from_mvnx(
+            &[(
+                dir.path().join("cut.mvnx"),
+                labels_path.clone(),
+                labels.clone(),
+            )],
+            Task::SM,
+            Kind::Velocity,
+            ArmSelection::Right,
+            0,
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "samples per action must be at least 1, got 0"
+        );
         // A missing segment.
         let msg = run(
             "noseg.mvnx",
