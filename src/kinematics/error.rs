@@ -98,6 +98,20 @@ pub enum KinematicsError {
         /// The axis as written.
         axis: [f64; 3],
     },
+    /// A limited joint whose lower position limit is above its upper one, or not a number.
+    #[error(
+        "{file}: joint `{joint}`: position limits lower = {lower} > upper = {upper}: fix the <limit> of the joint (lower <= upper)"
+    )]
+    BadLimits {
+        /// The file.
+        file: PathBuf,
+        /// The joint.
+        joint: String,
+        /// The lower limit as written.
+        lower: f64,
+        /// The upper limit as written.
+        upper: f64,
+    },
     /// A number of the URDF is not finite.
     #[error("{file}: {element} is not a finite number")]
     NotFinite {

@@ -534,6 +534,14 @@ impl Builder<'_> {
                 JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
                 _ => (joint.limit.lower, joint.limit.upper),
             };
+            if lower.is_nan() || upper.is_nan() || lower > upper {
+                return Err(KinematicsError::BadLimits {
+                    file: self.file.to_path_buf(),
+                    joint: joint.name.clone(),
+                    lower,
+                    upper,
+                });
+            }
             let index = self.joints.len();
             self.joints.push(Joint {
                 name: joint.name.clone(),

@@ -2,10 +2,17 @@
 //! kinematics' coordinate order, frozen joints turned into fixed ones at their initial value,
 //! and links attached by fixed joints merged into one rigid body (mass, centre of mass and
 //! inertia combined exactly), with the pose of every original link frame in its body.
+//!
+//! `<mesh>` collision geometry (binary or ASCII STL, Wavefront OBJ) becomes the convex hull
+//! of the mesh's vertices, one collider per mesh on the body carrying the link
+//! ([`Description::hulls`]); [`resolve_mesh_paths`] makes the mesh file names of a URDF read
+//! from a file absolute (`package://` and relative names taken from the URDF's folder).
 
 use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use rapier3d::prelude::{Real, SharedShape, Vector};
 use rapier3d_urdf::urdf_rs;
 
 use super::error::SimError;
@@ -45,6 +52,206 @@ pub(crate) struct Description {
     pub link_frames: HashMap<String, (String, Isometry3<f64>)>,
     /// The root link.
     pub root: String,
+    /// The `<mesh>` collisions, removed from `robot`: convex hulls in their body's frame.
+    pub hulls: Vec<MeshHull>,
+}
+
+/// A `<mesh>` collision as the convex hull of its vertices.
+#[derive(Debug, Clone)]
+pub(crate) struct MeshHull {
+    /// The link of `Description::robot` (the body) that carries it.
+    pub body: String,
+    /// The hull, in the body's frame.
+    pub shape: SharedShape,
+}
+
+/// The largest mesh file read (bytes): a collision mesh is a few thousand triangles.
+const MAX_MESH_BYTES: u64 = 64 << 20;
+
+/// Makes every `<mesh>` file name of `robot` (read from `urdf_file`) a path: `file://P`
+/// becomes `P`; `package://NAME/REST` the first of `D/REST` for `D` the URDF's folder, a
+/// folder `NAME` among its ancestors, or the URDF folder's parent; a relative name is taken
+/// from the URDF's folder.
+pub(crate) fn resolve_mesh_paths(robot: &mut urdf_rs::Robot, urdf_file: &Path) {
+    let folder = urdf_file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let resolve = |name: &str| -> PathBuf {
+        if let Some(path) = name.strip_prefix("file://") {
+            return PathBuf::from(path);
+        }
+        if let Some(rest) = name.strip_prefix("package://") {
+            let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
+            let mut candidates = vec![folder.join(inner)];
+            candidates.extend(
+                folder
+                    .ancestors()
+                    .filter(|a| a.file_name().is_some_and(|n| n == package))
+                    .map(|a| a.join(inner)),
+            );
+            if let Some(parent) = folder.parent() {
+                candidates.push(parent.join(inner));
+            }
+            return candidates
+                .iter()
+                .find(|c| c.is_file())
+                .unwrap_or(&candidates[0])
+                .clone();
+        }
+        folder.join(name)
+    };
+    for link in &mut robot.links {
+        for c in &mut link.collision {
+            if let urdf_rs::Geometry::Mesh { filename, .. } = &mut c.geometry {
+                *filename = resolve(filename).to_string_lossy().into_owned();
+            }
+        }
+    }
+}
+
+/// The vertices of the mesh file at `path` (binary or ASCII STL, Wavefront OBJ).
+pub(crate) fn mesh_vertices(path: &Path) -> Result<Vec<Point3<f64>>, String> {
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if !matches!(extension.as_str(), "stl" | "obj") {
+        return Err(format!(
+            "`.{extension}` meshes are not read (STL and OBJ are): convert it to STL"
+        ));
+    }
+    let size = std::fs::metadata(path)
+        .map_err(|e| format!("cannot read it: {e}"))?
+        .len();
+    if size > MAX_MESH_BYTES {
+        return Err(format!(
+            "{size} bytes, more than the {MAX_MESH_BYTES} read: simplify the collision mesh"
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read it: {e}"))?;
+    let points = if extension == "obj" {
+        obj_vertices(&bytes)?
+    } else {
+        stl_vertices(&bytes)?
+    };
+    if points.is_empty() {
+        return Err("the mesh has no vertices".into());
+    }
+    Ok(points)
+}
+
+fn stl_vertices(bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
+    if bytes.len() >= 84 {
+        let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        if count.checked_mul(50).and_then(|b| b.checked_add(84)) == Some(bytes.len()) {
+            let mut points = Vec::with_capacity(3 * count);
+            for t in 0..count {
+                for v in 0..3 {
+                    let at = 84 + 50 * t + 12 + 12 * v;
+                    let f = |k: usize| {
+                        let b = &bytes[at + 4 * k..at + 4 * k + 4];
+                        f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                    };
+                    points.push(Point3::new(f(0), f(1), f(2)));
+                }
+            }
+            return finite(points, "binary STL triangle");
+        }
+    }
+    let text = std::str::from_utf8(bytes)
+        .ok()
+        .filter(|t| t.trim_start().starts_with("solid"))
+        .ok_or(
+            "neither a binary STL (84 + 50 bytes per triangle) nor an ASCII one (`solid ...`)",
+        )?;
+    let mut points = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("vertex") {
+            points.push(coordinates(words, n + 1)?);
+        }
+    }
+    finite(points, "ASCII STL vertex")
+}
+
+fn obj_vertices(bytes: &[u8]) -> Result<Vec<Point3<f64>>, String> {
+    let text = std::str::from_utf8(bytes).map_err(|_| "an OBJ file is text, this is not")?;
+    let mut points = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("v") {
+            points.push(coordinates(words, n + 1)?);
+        }
+    }
+    finite(points, "OBJ vertex")
+}
+
+fn coordinates<'a>(
+    mut words: impl Iterator<Item = &'a str>,
+    line: usize,
+) -> Result<Point3<f64>, String> {
+    let mut c = [0.0; 3];
+    for v in &mut c {
+        *v = words
+            .next()
+            .and_then(|w| w.parse().ok())
+            .ok_or(format!("line {line}: a vertex needs three numbers"))?;
+    }
+    Ok(Point3::from(c))
+}
+
+fn finite(points: Vec<Point3<f64>>, what: &str) -> Result<Vec<Point3<f64>>, String> {
+    match points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        Some(i) => Err(format!("{what} {} is not finite", i / 3 + 1)),
+        None => Ok(points),
+    }
+}
+
+/// The radius of a wheel whose collision is a `<mesh>`: the largest distance of its
+/// vertices (scaled, placed by the collision's origin) from `axis` through the link origin,
+/// the axis of the wheel's joint in the link frame. `None` when no collision is a mesh.
+pub(crate) fn mesh_wheel_radius(
+    link: &urdf_rs::Link,
+    axis: &Vector3<f64>,
+) -> Result<Option<f64>, SimError> {
+    let mut probe = link.clone();
+    let axis = axis.try_normalize(1e-12).unwrap_or(Vector3::z());
+    let radius = take_meshes(&mut probe)?
+        .iter()
+        .flat_map(|(_, points)| points.iter())
+        .map(|p| (p.coords - axis * p.coords.dot(&axis)).norm())
+        .fold(None, |r: Option<f64>, d| Some(r.map_or(d, |r| r.max(d))));
+    Ok(radius)
+}
+
+/// Loads the `<mesh>` collisions of `link` and removes them from it: their vertices,
+/// scaled and placed by the collision's origin, in the link's frame.
+fn take_meshes(link: &mut urdf_rs::Link) -> Result<Vec<(PathBuf, Vec<Point3<f64>>)>, SimError> {
+    let mut meshes = Vec::new();
+    let mut kept = Vec::with_capacity(link.collision.len());
+    for c in std::mem::take(&mut link.collision) {
+        let urdf_rs::Geometry::Mesh { filename, scale } = &c.geometry else {
+            kept.push(c);
+            continue;
+        };
+        let path = PathBuf::from(filename);
+        let err = |message: String| SimError::Mesh {
+            link: link.name.clone(),
+            path: path.clone(),
+            message,
+        };
+        let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::new(s[0], s[1], s[2]));
+        let origin = origin_to_iso(&c.origin);
+        let points = mesh_vertices(&path).map_err(err)?;
+        let placed = points
+            .iter()
+            .map(|p| origin * Point3::from(p.coords.component_mul(&scale)))
+            .collect();
+        meshes.push((path, placed));
+    }
+    link.collision = kept;
+    Ok(meshes)
 }
 
 /// Pose of a URDF `<origin>`: translation `xyz`, rotation `Rz(yaw) Ry(pitch) Rx(roll)`.
@@ -271,6 +478,13 @@ impl Description {
             } else {
                 f64::INFINITY
             };
+            let (lower, upper) = (urdf.limit.lower, urdf.limit.upper);
+            if !continuous && (lower.is_nan() || upper.is_nan() || lower > upper) {
+                return Err(SimError::Robot(format!(
+                    "joint `{}`: position limits lower = {} > upper = {}: fix the <limit> of the joint (lower <= upper)",
+                    urdf.name, urdf.limit.lower, urdf.limit.upper
+                )));
+            }
             let is_frozen = frozen.contains(&urdf.name);
             joints.push(ActuatedJoint {
                 name: urdf.name.clone(),
@@ -299,8 +513,12 @@ impl Description {
                 joint.joint_type = urdf_rs::JointType::Fixed;
             }
         }
+        let mut meshes = Vec::new();
         for link in &mut prepared.links {
             Inertia::of(link).write(link);
+            for (path, points) in take_meshes(link)? {
+                meshes.push((link.name.clone(), path, points));
+            }
         }
         let mut link_frames: HashMap<String, (String, Isometry3<f64>)> = robot
             .links
@@ -353,11 +571,37 @@ impl Description {
                 }
             }
         }
+        let mut hulls = Vec::with_capacity(meshes.len());
+        for (link, path, points) in meshes {
+            let (body, pose) = &link_frames[&link];
+            let in_body: Vec<Vector> = points
+                .iter()
+                .map(|p| {
+                    let q = pose * p;
+                    Vector::new(q.x as Real, q.y as Real, q.z as Real)
+                })
+                .collect();
+            let flat = || SimError::Mesh {
+                link: link.clone(),
+                path: path.clone(),
+                message: "its convex hull has no volume (the vertices are flat or fewer than four)"
+                    .into(),
+            };
+            let shape = SharedShape::convex_hull(&in_body).ok_or_else(flat)?;
+            if shape.mass_properties(1.0).mass() <= 1e-12 {
+                return Err(flat());
+            }
+            hulls.push(MeshHull {
+                body: body.clone(),
+                shape,
+            });
+        }
         Ok(Self {
             robot: prepared,
             joints,
             link_frames,
             root,
+            hulls,
         })
     }
 
@@ -396,5 +640,177 @@ impl Description {
             }
         }
         poses
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A binary STL of the axis-aligned box [0, a] x [0, b] x [0, c] (12 triangles).
+    fn box_stl(a: f32, b: f32, c: f32) -> Vec<u8> {
+        let v = |i: usize| {
+            [
+                if i & 1 == 1 { a } else { 0.0 },
+                if i & 2 == 2 { b } else { 0.0 },
+                if i & 4 == 4 { c } else { 0.0 },
+            ]
+        };
+        let faces = [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+            [2, 3, 7],
+            [2, 7, 6],
+            [0, 2, 6],
+            [0, 6, 4],
+            [1, 5, 7],
+            [1, 7, 3],
+        ];
+        let mut out = vec![0u8; 80];
+        out.extend((faces.len() as u32).to_le_bytes());
+        for f in faces {
+            out.extend([0u8; 12]);
+            for i in f {
+                for x in v(i) {
+                    out.extend(x.to_le_bytes());
+                }
+            }
+            out.extend([0u8; 2]);
+        }
+        out
+    }
+
+    fn robot(mesh: &str) -> urdf_rs::Robot {
+        urdf_rs::read_from_string(&format!(
+            r#"<robot name="m">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="tool">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><origin xyz="0 0 1"/><geometry><mesh filename="{mesh}" scale="2 1 1"/></geometry></collision>
+  </link>
+  <joint name="fix" type="fixed"><parent link="base"/><child link="tool"/><origin xyz="0.5 0 0"/></joint>
+</robot>"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn mesh_collisions_become_convex_hulls_in_their_body_frame() {
+        let dir = tempfile::tempdir().unwrap();
+        let meshes = dir.path().join("meshes");
+        std::fs::create_dir(&meshes).unwrap();
+        std::fs::write(meshes.join("box.stl"), box_stl(0.1, 0.2, 0.3)).unwrap();
+        // The same box as ASCII STL and as OBJ.
+        std::fs::write(
+            meshes.join("box.obj"),
+            "v 0 0 0\nv 0.1 0 0\nv 0 0.2 0\nv 0.1 0.2 0\nv 0 0 0.3\nv 0.1 0 0.3\nv 0 0.2 0.3\nv 0.1 0.2 0.3\nf 1 2 3\n",
+        )
+        .unwrap();
+        let urdf = dir.path().join("robot.urdf");
+        for name in [
+            "meshes/box.stl",
+            "package://robot/meshes/box.stl",
+            "meshes/box.obj",
+        ] {
+            let mut r = robot(name);
+            resolve_mesh_paths(&mut r, &urdf);
+            let d = Description::new(&r, &HashSet::new(), &[], true).unwrap();
+            // `tool` is merged into `base`; no mesh is left for rapier3d-urdf.
+            assert!(
+                d.robot.links.iter().all(|l| l.collision.is_empty()),
+                "{name}"
+            );
+            assert_eq!(d.hulls.len(), 1, "{name}");
+            assert_eq!(d.hulls[0].body, "base");
+            let aabb = d.hulls[0].shape.compute_local_aabb();
+            // x scaled by 2 and shifted by the joint (0.5), z by the collision origin (1).
+            let (lo, hi) = (aabb.mins, aabb.maxs);
+            for (got, want) in [
+                (lo.x, 0.5),
+                (lo.y, 0.0),
+                (lo.z, 1.0),
+                (hi.x, 0.7),
+                (hi.y, 0.2),
+                (hi.z, 1.3),
+            ] {
+                assert!(
+                    (f64::from(got) - want).abs() < 1e-5,
+                    "{name}: {lo:?} {hi:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_missing_or_bad_mesh_is_an_error_naming_the_link_and_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let urdf = dir.path().join("robot.urdf");
+        let error = |name: &str| {
+            let mut r = robot(name);
+            resolve_mesh_paths(&mut r, &urdf);
+            Description::new(&r, &HashSet::new(), &[], true)
+                .unwrap_err()
+                .to_string()
+        };
+        let folder = dir.path().display();
+        // The issue's example: a mesh collision used to be dropped without a word.
+        assert_eq!(
+            error("meshes/gone.stl"),
+            format!(
+                "link `tool`: collision mesh {folder}/meshes/gone.stl: cannot read it: No such file or directory (os error 2)"
+            )
+        );
+        // Variants: a file that is no STL, a format not read, a flat mesh.
+        std::fs::write(dir.path().join("junk.stl"), "not a mesh").unwrap();
+        assert_eq!(
+            error("junk.stl"),
+            format!(
+                "link `tool`: collision mesh {folder}/junk.stl: neither a binary STL (84 + 50 bytes per triangle) nor an ASCII one (`solid ...`)"
+            )
+        );
+        assert_eq!(
+            error("package://robot/part.dae"),
+            format!(
+                "link `tool`: collision mesh {folder}/part.dae: `.dae` meshes are not read (STL and OBJ are): convert it to STL"
+            )
+        );
+        std::fs::write(
+            dir.path().join("flat.obj"),
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n",
+        )
+        .unwrap();
+        assert_eq!(
+            error("flat.obj"),
+            format!(
+                "link `tool`: collision mesh {folder}/flat.obj: its convex hull has no volume (the vertices are flat or fewer than four)"
+            )
+        );
+        std::fs::write(dir.path().join("bad.obj"), "v 0 0\n").unwrap();
+        assert_eq!(
+            error("bad.obj"),
+            format!(
+                "link `tool`: collision mesh {folder}/bad.obj: line 1: a vertex needs three numbers"
+            )
+        );
+    }
+
+    #[test]
+    fn a_joint_with_lower_above_upper_is_refused() {
+        let r = urdf_rs::read_from_string(
+            r#"<robot name="l"><link name="a"/><link name="b"/>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+            <axis xyz="0 0 1"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>"#,
+        )
+        .unwrap();
+        assert_eq!(
+            Description::new(&r, &HashSet::new(), &[0.0], true)
+                .unwrap_err()
+                .to_string(),
+            "invalid robot description: joint `j`: position limits lower = 1 > upper = -1: fix the <limit> of the joint (lower <= upper)"
+        );
     }
 }

@@ -66,6 +66,17 @@ pub enum SimError {
         /// What went wrong.
         message: String,
     },
+    /// A `<mesh>` collision of a link cannot be loaded (missing, unreadable, an unsupported
+    /// format, or no volume).
+    #[error("link `{link}`: collision mesh {}: {message}", path.display())]
+    Mesh {
+        /// The link whose `<collision>` names the mesh.
+        link: String,
+        /// The mesh file, resolved.
+        path: PathBuf,
+        /// What is wrong, and what to do.
+        message: String,
+    },
     /// The URDF's structure is not usable (no single root, a loop, a missing link, ...).
     #[error("invalid robot description: {0}")]
     Robot(String),

@@ -17,7 +17,9 @@ use crate::kinematics::{
 
 use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
 use super::config::{Actuation, BasePose, SimConfig};
-use super::description::{Description, actuated_joint_names};
+use super::description::{
+    Description, actuated_joint_names, mesh_wheel_radius, resolve_mesh_paths,
+};
 use super::error::{Failure, SimError};
 use super::failure::{Snapshot, check};
 use super::props::{insert_box, insert_ground, insert_load};
@@ -101,20 +103,35 @@ fn read_urdf(path: &Path) -> Result<urdf_rs::Robot, SimError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    urdf_rs::read_from_string(&text).map_err(|e| SimError::Urdf {
+    let mut robot = urdf_rs::read_from_string(&text).map_err(|e| SimError::Urdf {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })
+    })?;
+    resolve_mesh_paths(&mut robot, path);
+    Ok(robot)
 }
 
-/// Radius of the wheel collision of `link`: its URDF cylinder or sphere.
-fn wheel_radius_from_urdf(link: &urdf_rs::Link) -> Option<f64> {
-    link.collision.iter().find_map(|c| match c.geometry {
+/// Radius of the wheel collision of `link`: its URDF cylinder or sphere, else the extent
+/// of its collision mesh about the axis of the joint that carries it.
+fn wheel_radius_from_urdf(
+    urdf: &urdf_rs::Robot,
+    link: &urdf_rs::Link,
+) -> Result<Option<f64>, SimError> {
+    let primitive = link.collision.iter().find_map(|c| match c.geometry {
         urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
             Some(radius)
         }
         _ => None,
-    })
+    });
+    if primitive.is_some() {
+        return Ok(primitive);
+    }
+    let axis = urdf
+        .joints
+        .iter()
+        .find(|j| j.child.link == link.name)
+        .map_or(Vector3::z(), |j| Vector3::from(j.axis.xyz.0));
+    mesh_wheel_radius(link, &axis)
 }
 
 impl World {
@@ -178,19 +195,17 @@ impl World {
         let foot_link = |name: &str| urdf.links.iter().find(|l| l.name == name);
         let wheel_radius = match config.links.wheel_radius {
             Some(r) => r,
-            None => config
-                .links
-                .feet
-                .first()
-                .and_then(|f| foot_link(f))
-                .and_then(wheel_radius_from_urdf)
-                .ok_or_else(|| SimError::InvalidConfig {
-                    key: "links.wheel_radius".to_string(),
-                    message: format!(
-                        "wheel link `{}` has no cylinder or sphere collision to take the radius from; give it",
-                        config.links.feet[0]
-                    ),
-                })?,
+            None => match foot_link(&config.links.feet[0]) {
+                Some(link) => wheel_radius_from_urdf(urdf, link)?,
+                None => None,
+            }
+            .ok_or_else(|| SimError::InvalidConfig {
+                key: "links.wheel_radius".to_string(),
+                message: format!(
+                    "wheel link `{}` has no cylinder, sphere or mesh collision to take the radius from; give it",
+                    config.links.feet[0]
+                ),
+            })?,
         };
         // The wheels touch the ground through the simulator's ball colliders only.
         let mut robot = urdf.clone();
@@ -331,6 +346,23 @@ impl World {
                 offset: *offset,
             })
         };
+        for hull in &description.hulls {
+            let body = *robot
+                .bodies
+                .get(&hull.body)
+                .ok_or_else(|| SimError::Robot(format!("link `{}` has no body", hull.body)))?;
+            physics.insert_collider(
+                ColliderBuilder::new(hull.shape.clone())
+                    .density(0.0)
+                    .friction(config.ground_friction as Real)
+                    .collision_groups(InteractionGroups::new(
+                        ROBOT_GROUP,
+                        WORLD_GROUP,
+                        InteractionTestMode::And,
+                    )),
+                Some(body),
+            );
+        }
         let mut feet = Vec::with_capacity(config.links.feet.len());
         for foot in &config.links.feet {
             let f = frame(foot)?;
