@@ -34,8 +34,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     write("comparison.md", table.to_markdown())?;
     let figure_path = args.out.join("comparison.svg");
     match ErrorTracesFigure::new(&runs) {
-        Ok(figure) => save_figure(&figure, &figure_path)?,
-        Err(e) => eprintln!("no figure: {e}"),
+        Ok(figure) => {
+            for run in figure.left_out() {
+                eprintln!(
+                    "warning: {} leaves out {run} (the table lists it)",
+                    figure_path.display()
+                );
+            }
+            save_figure(&figure, &figure_path)?
+        }
+        Err(e) => eprintln!("warning: no figure: {e}"),
     }
     println!("wrote {}/comparison.{{csv,md,svg}}", args.out.display());
     Ok(ExitCode::SUCCESS)

@@ -5,6 +5,7 @@
 mod control_loop;
 mod desired;
 mod error;
+mod outputs;
 mod robot;
 mod run;
 pub mod slurm;
@@ -13,5 +14,6 @@ pub mod sweep;
 pub use control_loop::{ControlLoop, ControlStep, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};
 pub use error::ExperimentError;
+pub use outputs::RUN_OUTPUTS;
 pub use robot::{Evaluation, FEET, RobotKinematics};
 pub use run::{Prepared, Recording, RunOptions, RunReport, Simulated, prepare, record, run};

@@ -231,9 +231,10 @@ impl Prepared {
 /// `trace.csv`, `summary.json`. A failure inside the control loop (fall, NaN, joint
 /// limit) ends the run early: what was simulated is written, marked `failed` with the
 /// error and the control step, and returned as a report. Errors before the loop are
-/// returned as errors.
+/// returned as errors. The outputs of an earlier run in `options.out` are removed first.
 pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
     let out = &options.out;
+    super::outputs::clear_stale_outputs(out)?;
     write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
     let cache_dir = options
         .cache_dir

@@ -261,18 +261,33 @@ pub fn series_color(k: usize) -> RGBColor {
 pub struct ErrorTracesFigure<'a> {
     runs: Vec<(&'a RunRecord, &'a Trace)>,
     t_range: (f64, f64),
+    left_out: Vec<String>,
 }
 
 impl<'a> ErrorTracesFigure<'a> {
-    /// The figure of the runs that have a non-empty trace; an error when none has.
+    /// The figure of the runs that have a non-empty trace (see [`Self::left_out`] for the
+    /// others); an error naming every run when none has.
     pub fn new(runs: &'a [RunRecord]) -> Result<ErrorTracesFigure<'a>, PlotError> {
+        let mut left_out = Vec::new();
         let runs: Vec<(&RunRecord, &Trace)> = runs
             .iter()
-            .filter_map(|r| r.trace.as_ref().map(|t| (r, t)))
-            .filter(|(_, t)| !t.is_empty())
+            .filter_map(|r| {
+                let path = r.dir.join(TRACE_FILE);
+                match &r.trace {
+                    None => left_out.push(format!("run {}: no {}", r.name, path.display())),
+                    Some(t) if t.is_empty() => {
+                        left_out.push(format!("run {}: {} has no rows", r.name, path.display()))
+                    }
+                    Some(t) => return Some((r, t)),
+                }
+                None
+            })
             .collect();
         if runs.is_empty() {
-            return Err(PlotError::Data("no run has a trace to draw".to_string()));
+            return Err(PlotError::Data(format!(
+                "no run has a trace to draw ({})",
+                left_out.join("; ")
+            )));
         }
         for (run, t) in &runs {
             for name in ERROR_COLUMNS {
@@ -293,7 +308,13 @@ impl<'a> ErrorTracesFigure<'a> {
         Ok(ErrorTracesFigure {
             runs,
             t_range: (t_min, t_max),
+            left_out,
         })
+    }
+
+    /// The runs left out of the figure, each with why (`run NAME: no DIR/trace.csv`).
+    pub fn left_out(&self) -> &[String] {
+        &self.left_out
     }
 }
 

@@ -1,0 +1,39 @@
+//! The files a run writes into its output folder, and their removal before a run starts:
+//! a folder never mixes the outputs of two runs (an old `summary.json` marked completed
+//! next to the `scenario.yaml` of a run that then failed before its control loop).
+
+use std::path::Path;
+
+use super::error::ExperimentError;
+
+/// The files a run writes (`model.yaml` only when it learns a model), and the figure
+/// `mantra plot` draws from them by default.
+pub const RUN_OUTPUTS: [&str; 6] = [
+    "scenario.yaml",
+    "model.yaml",
+    "profile.csv",
+    "trace.csv",
+    "summary.json",
+    "figure6.svg",
+];
+
+/// Removes from `out` every file of [`RUN_OUTPUTS`] an earlier run left there; other files
+/// are kept.
+pub(crate) fn clear_stale_outputs(out: &Path) -> Result<(), ExperimentError> {
+    for name in RUN_OUTPUTS {
+        let path = out.join(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(ExperimentError::Output {
+                    message: format!(
+                        "cannot remove this output of an earlier run ({e}): remove it, or give another output folder"
+                    ),
+                    path,
+                });
+            }
+        }
+    }
+    Ok(())
+}

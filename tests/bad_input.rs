@@ -1,0 +1,258 @@
+//! Regression tests of the bad-input campaign (issue 15), through the command line and the
+//! library: every bad input gives an error naming the file and the line, key, row, frame
+//! or joint; no run folder mixes the outputs of two runs.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use mantra::kinematics::{BaseKind, Model};
+
+fn repository() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn mantra(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// `scenarios/sm_prescrewing.yaml` (1 s long) with an absolute URDF path, in `dir`.
+fn short_scenario(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(repository().join("scenarios/sm_prescrewing.yaml"))
+        .unwrap()
+        .replace(
+            "urdf: ../robots/centauro/centauro.urdf",
+            &format!(
+                "urdf: {}",
+                repository().join("robots/centauro/centauro.urdf").display()
+            ),
+        )
+        .replace("duration: 3.0", "duration: 1.0")
+        .replace("switch_time: 1.0", "switch_time: 0.5");
+    let path = dir.join("sm.yaml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_missing_file_is_reported_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("none.yaml");
+    let (code, _, err) = mantra(&["run", s(&missing)]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: cannot read the scenario: No such file or directory (os error 2)\n",
+            missing.display()
+        )
+    );
+    // Variant: a missing recording of `demos from-mvnx`.
+    let labels = dir.path().join("labels.csv");
+    std::fs::write(&labels, "start_frame,end_frame,action\n0,10,Ca\n").unwrap();
+    let rec = dir.path().join("none.mvnx");
+    let out = dir.path().join("d.csv");
+    let (code, _, err) = mantra(&[
+        "demos",
+        "from-mvnx",
+        s(&rec),
+        "--labels",
+        s(&labels),
+        "--task",
+        "SM",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: No such file or directory (os error 2)\n",
+            rec.display()
+        )
+    );
+    // Zero samples per action is refused like `demos synth` does.
+    let (code, _, err) = mantra(&[
+        "demos",
+        "from-mvnx",
+        s(&rec),
+        "--labels",
+        s(&labels),
+        "--task",
+        "SM",
+        "--samples-per-action",
+        "0",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(code, 1);
+    assert_eq!(err, "error: samples per action must be at least 1, got 0\n");
+    assert!(!out.exists());
+}
+
+#[test]
+fn set_values_that_are_not_finite_are_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_scenario(dir.path());
+    let (code, _, err) = mantra(&["run", s(&file), "--set", "control.duration=.nan"]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: --set `control.duration=.nan`: key `control.duration`: must be a finite number, got .nan\n",
+            file.display()
+        )
+    );
+    let (code, _, err) = mantra(&["run", s(&file), "--set", "control.gains.com=-.inf"]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: --set `control.gains.com=-.inf`: key `control.gains.com`: must be a finite number, got -.inf\n",
+            file.display()
+        )
+    );
+}
+
+#[test]
+fn a_failed_run_leaves_no_outputs_of_the_run_before_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_scenario(dir.path());
+    let out = dir.path().join("out");
+    let (code, _, err) = mantra(&["run", s(&file), "--out", s(&out)]);
+    assert_eq!(code, 0, "{err}");
+    for name in ["summary.json", "trace.csv", "profile.csv", "scenario.yaml"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+    let (code, _, _) = mantra(&["plot", s(&out)]);
+    assert_eq!(code, 0);
+    assert!(out.join("figure6.svg").is_file());
+    // The issue's example: an unknown posture fails before the control loop.
+    let (code, _, err) = mantra(&[
+        "run",
+        s(&file),
+        "--out",
+        s(&out),
+        "--set",
+        "robot.posture=crouch",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("crouch"), "{err}");
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["scenario.yaml"], "{left:?}");
+    assert!(
+        std::fs::read_to_string(out.join("scenario.yaml"))
+            .unwrap()
+            .contains("posture: crouch")
+    );
+    // Variant: demonstrations that cannot be read fail after the scenario, before the loop;
+    // a file of the user's own in the folder is kept.
+    let (code, _, err) = mantra(&["run", s(&file), "--out", s(&out)]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let junk = dir.path().join("junk.csv");
+    std::fs::write(&junk, "not,demonstrations\n").unwrap();
+    let (code, _, _) = mantra(&[
+        "run",
+        s(&file),
+        "--out",
+        s(&out),
+        "--set",
+        "demonstrations.synthetic=null",
+        "--set",
+        &format!("demonstrations.file={}", junk.display()),
+    ]);
+    assert_eq!(code, 1);
+    let mut left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["notes.txt", "scenario.yaml"], "{left:?}");
+}
+
+#[test]
+fn compare_names_the_runs_it_leaves_out_of_the_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_scenario(dir.path());
+    let a = dir.path().join("runs/a");
+    let (code, _, err) = mantra(&["run", s(&file), "--out", s(&a)]);
+    assert_eq!(code, 0, "{err}");
+    let b = dir.path().join("runs/b");
+    std::fs::create_dir_all(&b).unwrap();
+    std::fs::copy(a.join("summary.json"), b.join("summary.json")).unwrap();
+    let cmp = dir.path().join("cmp");
+    // The issue's example: a run without `trace.csv` was silently left out.
+    let (code, stdout, err) = mantra(&["compare", s(&a), s(&b), "--out", s(&cmp)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.lines().any(|l| l.starts_with("b ")), "{stdout}");
+    assert_eq!(
+        err,
+        format!(
+            "warning: {} leaves out run b: no {} (the table lists it)\n",
+            cmp.join("comparison.svg").display(),
+            b.join("trace.csv").display()
+        )
+    );
+    // Variant: no run has a trace; the table is still written.
+    let (code, _, err) = mantra(&["compare", s(&b), "--out", s(&cmp)]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        err,
+        format!(
+            "warning: no figure: no run has a trace to draw (run b: no {})\n",
+            b.join("trace.csv").display()
+        )
+    );
+}
+
+#[test]
+fn a_joint_whose_lower_limit_is_above_its_upper_one_is_refused() {
+    let urdf = |limit: &str| {
+        format!(
+            r#"<robot name="l"><link name="a"/><link name="b"/>
+            <joint name="elbow" type="revolute"><parent link="a"/><child link="b"/>
+            <axis xyz="0 0 1"/>{limit}</joint></robot>"#
+        )
+    };
+    let error = |text: &str| {
+        Model::from_urdf_str(text, Path::new("arm.urdf"), BaseKind::Fixed)
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(
+        error(&urdf(
+            r#"<limit lower="0.5" upper="-0.5" effort="1" velocity="1"/>"#
+        )),
+        "arm.urdf: joint `elbow`: position limits lower = 0.5 > upper = -0.5: fix the <limit> of the joint (lower <= upper)"
+    );
+    // Variant: a prismatic joint and a limit that is not a number.
+    let prismatic = urdf(r#"<limit lower="nan" upper="1" effort="1" velocity="1"/>"#)
+        .replace("revolute", "prismatic");
+    assert_eq!(
+        error(&prismatic),
+        "arm.urdf: joint `elbow`: position limits lower = NaN > upper = 1: fix the <limit> of the joint (lower <= upper)"
+    );
+    assert!(
+        Model::from_urdf_str(
+            &urdf(r#"<limit lower="0" upper="0" effort="1" velocity="1"/>"#),
+            Path::new("arm.urdf"),
+            BaseKind::Fixed
+        )
+        .is_ok()
+    );
+}
