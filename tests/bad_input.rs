@@ -256,3 +256,135 @@ fn a_joint_whose_lower_limit_is_above_its_upper_one_is_refused() {
         .is_ok()
     );
 }
+
+#[test]
+fn a_sweep_larger_than_the_limit_is_refused_before_it_is_expanded() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = repository().join("scenarios/sm_prescrewing.yaml");
+    let sweep = dir.path().join("big.yaml");
+    // The issue's example: 10^6 runs used to be expanded and validated in memory.
+    let values: Vec<String> = (0..1000)
+        .map(|i| format!("{}", 0.5 + i as f64 * 1e-4))
+        .collect();
+    std::fs::write(
+        &sweep,
+        format!(
+            "base: {}\ngrid:\n  control.switch_time: [{}]\n  control.gains.position: [{}]\n",
+            base.display(),
+            values.join(", "),
+            values.join(", ")
+        ),
+    )
+    .unwrap();
+    let started = std::time::Instant::now();
+    let (code, _, err) = mantra(&["sweep", s(&sweep), "--out", s(&dir.path().join("o"))]);
+    assert!(started.elapsed().as_secs_f64() < 10.0);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: the sweep has 1000000 runs, more than the limit of 10000: make the grid \
+             smaller, or pass `--max-runs 1000000` to run them all\n",
+            sweep.display()
+        )
+    );
+    // Variant: a small limit given with `--max-runs`, and a product that overflows.
+    let small = dir.path().join("small.yaml");
+    std::fs::write(
+        &small,
+        format!(
+            "base: {}\ngrid:\n  control.switch_time: [0.5, 1.0]\nrepetitions: 2\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = mantra(&[
+        "sweep",
+        s(&small),
+        "--max-runs",
+        "3",
+        "--slurm",
+        "--dry-run",
+    ]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {}: the sweep has 4 runs, more than the limit of 3: make the grid smaller, \
+             or pass `--max-runs 4` to run them all\n",
+            small.display()
+        )
+    );
+    let huge = dir.path().join("huge.yaml");
+    std::fs::write(
+        &huge,
+        format!(
+            "base: {}\ngrid:\n  control.switch_time: [0.5, 1.0]\nrepetitions: {}\n",
+            base.display(),
+            usize::MAX
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = mantra(&["sweep", s(&huge)]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains(&format!(
+            "the sweep has more than {} runs, more than the limit of 10000",
+            usize::MAX
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn sweep_wait_gives_up_after_its_timeout_and_says_how_to_go_on() {
+    use mantra::experiment::slurm::{self, Submitted, WaitLimit};
+    let dir = tempfile::tempdir().unwrap();
+    // A queue whose jobs never end.
+    let squeue = dir.path().join("squeue");
+    std::fs::write(&squeue, "#!/bin/sh\necho '41 RUNNING'\necho '42 PENDING'\n").unwrap();
+    let mut perms = std::fs::metadata(&squeue).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o755);
+    std::fs::set_permissions(&squeue, perms).unwrap();
+    let submitted = Submitted {
+        array: "41".into(),
+        collect: "42".into(),
+    };
+    let limit = WaitLimit {
+        timeout: slurm::parse_timeout("1s").unwrap(),
+        text: "1s".into(),
+        out: PathBuf::from("/scratch/sweep"),
+    };
+    let started = std::time::Instant::now();
+    let err = slurm::wait(
+        &submitted,
+        Some(dir.path().as_os_str()),
+        std::time::Duration::from_millis(100),
+        Some(&limit),
+        |_| {},
+    )
+    .unwrap_err();
+    let waited = started.elapsed().as_secs_f64();
+    assert!((1.0..3.0).contains(&waited), "{waited}");
+    assert_eq!(
+        err.to_string(),
+        "gave up waiting after 1s (--timeout): jobs 41 and 42 are still queued or running and \
+         go on; follow them with `squeue -j 41,42`, cancel them with `scancel 41 42`, then \
+         `mantra sweep collect /scratch/sweep` merges what they wrote"
+    );
+    // The durations `--timeout` takes, and one it refuses.
+    assert_eq!(slurm::parse_timeout("45m").unwrap().as_secs(), 2700);
+    assert_eq!(
+        slurm::parse_timeout("1-02:00:00").unwrap().as_secs(),
+        93_600
+    );
+    assert_eq!(
+        slurm::parse_timeout("0s").unwrap_err().to_string(),
+        "--timeout `0s`: expected a duration such as 90s, 45m, 2h or 1d, or HH:MM:SS or \
+         D-HH:MM:SS, more than zero"
+    );
+    // `--timeout` needs `--wait`.
+    let (code, _, err) = mantra(&["sweep", "x.yaml", "--slurm", "--timeout", "1h"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--wait"), "{err}");
+}

@@ -7,9 +7,10 @@ use std::time::Duration;
 
 use anyhow::Context;
 
-use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, find_program};
+use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, WaitLimit, find_program};
 use crate::experiment::sweep::{
-    RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep, write_manifest,
+    DEFAULT_MAX_RUNS, RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep,
+    write_manifest,
 };
 use crate::experiment::{self, RunOptions};
 use crate::scenario::Scenario;
@@ -59,6 +60,14 @@ pub struct Args {
     /// 1 unless every task and every run completed).
     #[arg(long, requires = "slurm", conflicts_with = "dry_run")]
     pub wait: bool,
+    /// With `--wait`: give up waiting after DURATION (90s, 45m, 2h, 1d, HH:MM:SS or
+    /// D-HH:MM:SS), exit code 1; the jobs go on.
+    #[arg(long, value_name = "DURATION", requires = "wait")]
+    pub timeout: Option<String>,
+    /// Allow a sweep of up to N runs (default 10000); a larger sweep is refused before
+    /// it is expanded.
+    #[arg(long, value_name = "N")]
+    pub max_runs: Option<usize>,
 }
 
 /// Sub-commands of `mantra sweep`.
@@ -91,6 +100,11 @@ fn run_one(base: &Path, cache: &Path, spec: &RunSpec, dir: &Path) -> Result<Summ
 fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode> {
     let path_var = std::env::var_os("PATH");
     let time = args.time.as_deref().map(SlurmTime::parse).transpose()?;
+    let timeout = args
+        .timeout
+        .as_deref()
+        .map(slurm::parse_timeout)
+        .transpose()?;
     if !args.dry_run {
         find_program("sbatch", path_var.as_deref())?;
     }
@@ -150,10 +164,16 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
     if !args.wait {
         return Ok(ExitCode::SUCCESS);
     }
+    let limit = timeout.map(|timeout| WaitLimit {
+        timeout,
+        text: args.timeout.clone().unwrap_or_default(),
+        out: job.out.clone(),
+    });
     let states = slurm::wait(
         &submitted,
         path_var.as_deref(),
         Duration::from_secs(1),
+        limit.as_ref(),
         |line| eprintln!("{line}"),
     )?;
     for s in &states {
@@ -221,7 +241,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .sweep
         .clone()
         .context("a sweep file is needed: mantra sweep SWEEP.yaml")?;
-    let sweep = Sweep::load(&path)?;
+    let sweep = Sweep::load_with_limit(&path, args.max_runs.unwrap_or(DEFAULT_MAX_RUNS))?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let out = args.out.clone().unwrap_or_else(|| {
         let stem = path

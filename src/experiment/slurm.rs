@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use crate::experiment::sweep::SUMMARY_CSV;
+use crate::experiment::sweep::{DEFAULT_MAX_RUNS, SUMMARY_CSV};
 use crate::trace::write_atomic;
 
 /// The folder of the scripts and the logs, inside the sweep's output folder.
@@ -48,6 +48,29 @@ pub enum SlurmError {
          more than zero in all (for example 01:30:00)"
     )]
     Time(String),
+    /// A `--timeout` that is not a duration.
+    #[error(
+        "--timeout `{0}`: expected a duration such as 90s, 45m, 2h or 1d, or HH:MM:SS or \
+         D-HH:MM:SS, more than zero"
+    )]
+    Timeout(String),
+    /// `--wait` gave up after its `--timeout`; the jobs go on.
+    #[error(
+        "gave up waiting after {waited} (--timeout): jobs {array} and {collect} are still queued \
+         or running and go on; follow them with `squeue -j {array},{collect}`, cancel them with \
+         `scancel {array} {collect}`, then `mantra sweep collect {}` merges what they wrote",
+        out.display()
+    )]
+    WaitTimedOut {
+        /// How long it waited, as given.
+        waited: String,
+        /// The array job.
+        array: String,
+        /// The collect job.
+        collect: String,
+        /// The sweep's output folder.
+        out: PathBuf,
+    },
     /// A number of shards that is zero, above the number of runs or above [`MAX_SHARDS`].
     #[error("--shards {shards}: expected 1 to {max} for a sweep of {runs} runs")]
     Shards {
@@ -162,6 +185,42 @@ impl SlurmTime {
         }
         Ok(time)
     }
+}
+
+impl SlurmTime {
+    /// The time limit as a duration.
+    pub fn duration(&self) -> Duration {
+        Duration::from_secs(
+            ((u64::from(self.days) * 24 + u64::from(self.hours)) * 60 + u64::from(self.minutes))
+                * 60
+                + u64::from(self.seconds),
+        )
+    }
+}
+
+/// Parses the `--timeout` of `--wait`: `N` followed by `s`, `m`, `h` or `d` (`90s`, `45m`,
+/// `2h`, `1d`), or a Slurm time `HH:MM:SS` / `D-HH:MM:SS`; more than zero.
+pub fn parse_timeout(text: &str) -> Result<Duration, SlurmError> {
+    let bad = || SlurmError::Timeout(text.to_string());
+    if let Ok(time) = SlurmTime::parse(text) {
+        return Ok(time.duration());
+    }
+    let unit = match text.chars().last() {
+        Some('s') => 1,
+        Some('m') => 60,
+        Some('h') => 3600,
+        Some('d') => 86_400,
+        _ => return Err(bad()),
+    };
+    let number = &text[..text.len() - 1];
+    if number.is_empty() || number.len() > 9 || !number.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(bad());
+    }
+    let n: u64 = number.parse().map_err(|_| bad())?;
+    if n == 0 {
+        return Err(bad());
+    }
+    Ok(Duration::from_secs(n * unit))
 }
 
 impl fmt::Display for SlurmTime {
@@ -375,7 +434,12 @@ impl SlurmJob {
              \n\
              exec {mantra} sweep {sweep_q} \\\n\
              \x20   --shard \"$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT\" \\\n\
-             \x20   --out {out_q} --resume -j {cpus}\n",
+             \x20   --out {out_q} --resume -j {cpus}{max_runs}\n",
+            max_runs = if self.runs > DEFAULT_MAX_RUNS {
+                format!(" --max-runs {}", self.runs)
+            } else {
+                String::new()
+            },
             sweep = self.sweep.display(),
             runs = self.runs,
             collect = self.collect_script_path().display(),
@@ -659,15 +723,28 @@ pub fn parse_sacct_jobs(text: &str) -> Vec<JobState> {
         .collect()
 }
 
+/// How long [`wait`] waits at most: the duration and how the user wrote it.
+#[derive(Debug, Clone)]
+pub struct WaitLimit {
+    /// The longest wait.
+    pub timeout: Duration,
+    /// As given (`2h`), for the message.
+    pub text: String,
+    /// The sweep's output folder, for the message of how to collect later.
+    pub out: PathBuf,
+}
+
 /// Waits until both jobs have left the queue (polling `squeue` every `first_poll`,
 /// growing by half each time up to 30 s; 5 failures of `squeue` in a row are an error),
 /// calling `progress` with each new queue line,
 /// then returns their final states from `scontrol` (or `sacct`; empty when neither knows
-/// them any more).
+/// them any more). With a `limit`, gives up after its timeout with
+/// [`SlurmError::WaitTimedOut`] (the jobs are left to run).
 pub fn wait(
     submitted: &Submitted,
     path_var: Option<&OsStr>,
     first_poll: Duration,
+    limit: Option<&WaitLimit>,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<JobState>, SlurmError> {
     let squeue = find_program("squeue", path_var)?;
@@ -678,6 +755,16 @@ pub fn wait(
     let started = Instant::now();
     let mut failures = 0;
     loop {
+        if let Some(limit) = limit
+            && started.elapsed() >= limit.timeout
+        {
+            return Err(SlurmError::WaitTimedOut {
+                waited: limit.text.clone(),
+                array: submitted.array.clone(),
+                collect: submitted.collect.clone(),
+                out: limit.out.clone(),
+            });
+        }
         let queue = match run_command(&squeue, &args) {
             Ok(text) => text,
             // Jobs already purged from the controller's memory are done.
@@ -706,7 +793,8 @@ pub fn wait(
             ));
             last = queue;
         }
-        std::thread::sleep(delay);
+        let left = limit.map_or(delay, |l| l.timeout.saturating_sub(started.elapsed()));
+        std::thread::sleep(delay.min(left));
         delay = (delay * 3 / 2).min(Duration::from_secs(30));
     }
     let scontrol = find_program("scontrol", path_var).ok();

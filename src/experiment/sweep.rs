@@ -34,6 +34,9 @@ use crate::scenario::{self, Scenario};
 use crate::trace::summary::{RunStatus, Summary};
 use crate::trace::write_atomic;
 
+/// The most runs a sweep may have unless the user raises the limit (`--max-runs N`): every
+/// run's scenario is built and validated before anything runs.
+pub const DEFAULT_MAX_RUNS: usize = 10_000;
 /// The default key changed by repetitions.
 pub const DEFAULT_SEED_KEY: &str = "demonstrations.synthetic.seed";
 /// The merged summary of a sweep.
@@ -95,6 +98,22 @@ pub enum SweepError {
         /// The scenario error.
         message: String,
     },
+    /// The sweep has more runs than allowed; counted before anything is expanded.
+    #[error(
+        "{}: the sweep has {} runs, more than the limit of {limit}: make the grid smaller, or \
+         pass `--max-runs {}` to run them all",
+        path.display(),
+        RunCount(*runs),
+        RunCount(*runs)
+    )]
+    TooLarge {
+        /// The sweep file.
+        path: PathBuf,
+        /// Its number of runs (`None`: more than `usize::MAX`).
+        runs: Option<usize>,
+        /// The limit in force.
+        limit: usize,
+    },
     /// A `--shard I/N` that is malformed or out of range.
     #[error("shard `{0}`: expected I/N with 0 <= I < N (for example 0/4)")]
     Shard(String),
@@ -106,6 +125,18 @@ pub enum SweepError {
         /// What is missing.
         message: String,
     },
+}
+
+/// A run count for messages: the number, or `more than usize::MAX`.
+struct RunCount(Option<usize>);
+
+impl std::fmt::Display for RunCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(n) => write!(f, "{n}"),
+            None => write!(f, "more than {}", usize::MAX),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -258,9 +289,16 @@ fn name_part(text: &str) -> String {
 }
 
 impl Sweep {
-    /// Reads and expands a sweep file; every key is checked against the scenario schema
-    /// and every run's scenario is validated before anything runs.
+    /// Reads and expands a sweep file of at most [`DEFAULT_MAX_RUNS`] runs (see
+    /// [`Sweep::load_with_limit`]).
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
+        Sweep::load_with_limit(path, DEFAULT_MAX_RUNS)
+    }
+
+    /// Reads and expands a sweep file; every key is checked against the scenario schema
+    /// and every run's scenario is validated before anything runs. The runs are counted
+    /// first: a sweep of more than `max_runs` runs is refused before any is expanded.
+    pub fn load_with_limit(path: &Path, max_runs: usize) -> Result<Sweep, SweepError> {
         let text = std::fs::read_to_string(path).map_err(|e| SweepError::Io {
             path: path.to_path_buf(),
             message: format!("cannot read the sweep: {e}"),
@@ -285,6 +323,19 @@ impl Sweep {
             path: path.to_path_buf(),
             message,
         };
+        let count = file
+            .grid
+            .values()
+            .map(Vec::len)
+            .chain([file.variants.as_ref().map_or(1, Vec::len), file.repetitions])
+            .try_fold(1usize, usize::checked_mul);
+        if count.is_none_or(|n| n > max_runs) {
+            return Err(SweepError::TooLarge {
+                path: path.to_path_buf(),
+                runs: count,
+                limit: max_runs,
+            });
+        }
         for (key, v) in &file.set {
             scenario::set_key(&mut value, key, v.clone()).map_err(|e| key_err("set", key, e))?;
         }
