@@ -303,7 +303,13 @@ impl Sweep {
             path: path.to_path_buf(),
             message: format!("cannot read the sweep: {e}"),
         })?;
-        let file: SweepFile = serde_saphyr::from_str(&text).map_err(|e| SweepError::Parse {
+        Sweep::from_yaml(&text, path, max_runs)
+    }
+
+    /// Expands sweep text like [`Sweep::load_with_limit`]; `path` names the sweep file in
+    /// errors, and its folder is where the base scenario's path starts.
+    pub fn from_yaml(text: &str, path: &Path, max_runs: usize) -> Result<Sweep, SweepError> {
+        let file: SweepFile = serde_saphyr::from_str(text).map_err(|e| SweepError::Parse {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;

@@ -122,15 +122,24 @@ impl Scenario {
         path: &Path,
         overrides: &[String],
     ) -> Result<Scenario, ScenarioError> {
-        let text = read_text(path)?;
+        Scenario::from_yaml_with_overrides(&read_text(path)?, path, overrides)
+    }
+
+    /// Scenario text with `overrides` applied, like [`Scenario::load_with_overrides`];
+    /// `path` names the file in errors and is the base of relative paths (its folder).
+    pub fn from_yaml_with_overrides(
+        text: &str,
+        path: &Path,
+        overrides: &[String],
+    ) -> Result<Scenario, ScenarioError> {
         if overrides.is_empty() {
-            return Scenario::from_yaml(&text, path);
+            return Scenario::from_yaml(text, path);
         }
-        let lines = key_lines(&text, path)?;
+        let lines = key_lines(text, path)?;
         // The file alone must fit the schema: its errors then carry their lines.
-        serde_saphyr::from_str::<Scenario>(&text)
+        serde_saphyr::from_str::<Scenario>(text)
             .map_err(|err| ScenarioError::from_yaml(path, &lines, &err))?;
-        let mut value: serde_json::Value = serde_saphyr::from_str(&text)
+        let mut value: serde_json::Value = serde_saphyr::from_str(text)
             .map_err(|err| ScenarioError::from_yaml(path, &lines, &err))?;
         let mut origins = KeyOrigins {
             lines,
