@@ -227,7 +227,10 @@ pub(crate) fn mesh_wheel_radius(
 
 /// Loads the `<mesh>` collisions of `link` and removes them from it: their vertices,
 /// scaled and placed by the collision's origin, in the link's frame.
-fn take_meshes(link: &mut urdf_rs::Link) -> Result<Vec<(PathBuf, Vec<Point3<f64>>)>, SimError> {
+/// A mesh file and its vertices.
+type MeshPoints = (PathBuf, Vec<Point3<f64>>);
+
+fn take_meshes(link: &mut urdf_rs::Link) -> Result<Vec<MeshPoints>, SimError> {
     let mut meshes = Vec::new();
     let mut kept = Vec::with_capacity(link.collision.len());
     for c in std::mem::take(&mut link.collision) {
