@@ -75,11 +75,11 @@ fn check_passes_on_itself_fails_on_a_change_and_update_rewrites() {
     write_run(&other, "switching", 2.1);
     let (code, out, _) = mantra(&["check", s(&run), "--against", s(&golden)]);
     assert_eq!(code, 0, "{out}");
-    assert!(out.starts_with("ok: 19 columns x 101 rows"), "{out}");
+    assert!(out.starts_with("ok: 25 columns x 101 rows"), "{out}");
     let (code, out, _) = mantra(&["check", s(&other), "--against", s(&golden)]);
     assert_eq!(code, 1, "{out}");
     // com_err = 0.004 (1 - exp(-r t)) moves by less than atol: only two columns fail.
-    assert!(out.contains("FAILED: 2 of 19 columns"), "{out}");
+    assert!(out.contains("FAILED: 2 of 25 columns"), "{out}");
     // manip_dist = exp(-r t): the largest deviation of exp(-2.1 t) - exp(-2 t) is at
     // t = ln(2.1/2)/0.1 = 0.488 s, the closest sample 0.48 s.
     assert!(

@@ -189,7 +189,9 @@ fn bad_inputs_fail_with_messages_naming_file_and_element() {
     let (ok, _, err) = inspect(&[u, "--posture", "crouch"]);
     assert!(!ok);
     assert!(
-        err.contains("postures.yaml: no posture named `crouch` (the file defines: home)"),
+        err.contains(
+            "postures.yaml: no posture named `crouch` (the file defines: home, straight_legs)"
+        ),
         "{err}"
     );
 

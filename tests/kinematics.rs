@@ -802,7 +802,7 @@ fn bad_configurations_and_postures_are_refused() {
     assert_eq!(
         msg,
         format!(
-            "{}: no posture named `crouch` (the file defines: home)",
+            "{}: no posture named `crouch` (the file defines: home, straight_legs)",
             postures.file().display()
         )
     );

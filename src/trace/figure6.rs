@@ -264,7 +264,8 @@ mod tests {
                 }),
             ];
             cells.extend(
-                (0..17).map(|c| crate::trace::Cell::Number(if c >= 5 { 0.2 } else { 0.1 })),
+                (0..crate::trace::table::STANDARD_COLUMNS.len() - 2)
+                    .map(|c| crate::trace::Cell::Number(if c >= 5 { 0.2 } else { 0.1 })),
             );
             trace.push_row(&cells).unwrap();
         }
