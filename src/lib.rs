@@ -8,15 +8,18 @@
 //! Modules follow the architecture: [`spd`] (the SPD manifold), [`kinematics`] (the
 //! controller's own model), [`sim`] (the Rapier world), [`learning`] (GMM/GMR), [`human`]
 //! (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
-//! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons) and
-//! [`cli`] (the command line).
+//! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons),
+//! [`io`] (atomic file output), [`plot`] (figures and the bundled font) and [`cli`] (the
+//! command line).
 
 pub mod cli;
 pub mod control;
 pub mod experiment;
 pub mod human;
+pub mod io;
 pub mod kinematics;
 pub mod learning;
+pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod spd;

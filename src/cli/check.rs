@@ -8,7 +8,8 @@ use anyhow::Context;
 use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
 use crate::trace::golden::GoldenSettings;
 use crate::trace::regression::{Tolerance, check_traces};
-use crate::trace::{Trace, write_atomic};
+use crate::io::write_atomic;
+use crate::trace::Trace;
 
 /// Arguments of `mantra check`.
 #[derive(Debug, clap::Args)]

@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::trace::compare::{ComparisonTable, ErrorTracesFigure, load_runs};
-use crate::trace::plotting::save_figure;
-use crate::trace::write_atomic;
+use crate::plot::save_figure;
+use crate::io::write_atomic;
 
 /// Arguments of `mantra compare`.
 #[derive(Debug, clap::Args)]

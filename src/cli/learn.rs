@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::human::{Action, Demonstrations};
-use crate::learning::{Gmm, GmmSettings, TrainingData};
+use crate::learning::{Gmm, GmmSettings};
 
 /// Arguments of `mantra learn`.
 #[derive(Debug, clap::Args)]
@@ -31,7 +31,8 @@ pub struct Args {
 /// Runs `mantra learn`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let demos = Demonstrations::read(&args.demos)?;
-    let data = TrainingData::from_demonstrations(&demos, args.actions.as_deref())
+    let data = demos
+        .training_data(args.actions.as_deref())
         .with_context(|| format!("preparing the training data of {}", args.demos.display()))?;
     let settings = GmmSettings {
         iterations: args.iterations,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use crate::trace::Trace;
 use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
 use crate::trace::figure6::Figure6;
-use crate::trace::plotting::save_figure;
+use crate::plot::save_figure;
 use crate::trace::summary::Summary;
 
 /// Arguments of `mantra plot`.

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Matrix6, U3};
 
 use super::error::ExperimentError;
 use crate::human::{self, Demonstrations};
-use crate::learning::{Gmm, GmmSettings, Profile, ProfilePoint, TrainingData};
+use crate::learning::{Gmm, GmmSettings, Profile, ProfilePoint};
 use crate::scenario::{Desired, Scenario, Task};
 
 /// The desired profile and, when learned, the model text.
@@ -92,11 +92,13 @@ fn learned_model(
         .iter()
         .filter_map(|a| human::Action::ALL.into_iter().find(|x| x.code() == a))
         .collect();
-    let data = TrainingData::from_demonstrations(&demos, Some(&chosen)).map_err(learn_error)?;
+    let data = demos.training_data(Some(&chosen)).map_err(|e| ExperimentError::Learning {
+        message: e.to_string(),
+    })?;
     let gmm = Gmm::fit(&data, &settings).map_err(learn_error)?;
     let text = gmm.to_yaml().map_err(learn_error)?;
     // The cache is an optimization: a failure to write it does not stop the run.
-    let _ = crate::trace::write_atomic(&cache_file, text.as_bytes());
+    let _ = crate::io::write_atomic(&cache_file, text.as_bytes());
     Ok((gmm, text, false))
 }
 

@@ -13,7 +13,7 @@ use crate::scenario::{Actuation, Scenario};
 use crate::sim::{self, BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{Failure, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
-use crate::trace::write_atomic;
+use crate::io::write_atomic;
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]

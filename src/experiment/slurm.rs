@@ -23,7 +23,7 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use crate::experiment::sweep::{DEFAULT_MAX_RUNS, SUMMARY_CSV};
-use crate::trace::write_atomic;
+use crate::io::write_atomic;
 
 /// The folder of the scripts and the logs, inside the sweep's output folder.
 pub const SLURM_DIR: &str = "slurm";

@@ -32,7 +32,7 @@ use serde::Deserialize;
 
 use crate::scenario::{self, Scenario};
 use crate::trace::summary::{RunStatus, Summary};
-use crate::trace::write_atomic;
+use crate::io::write_atomic;
 
 /// The most runs a sweep may have unless the user raises the limit (`--max-runs N`): every
 /// run's scenario is built and validated before anything runs.

@@ -578,9 +578,9 @@ impl Demonstrations {
         out
     }
 
-    /// Writes the file atomically (see [`crate::trace::write_atomic`]).
+    /// Writes the file atomically (see [`crate::io::write_atomic`]).
     pub fn write(&self, path: &Path) -> Result<(), DemonstrationsError> {
-        crate::trace::write_atomic(path, self.to_csv().as_bytes()).map_err(|source| {
+        crate::io::write_atomic(path, self.to_csv().as_bytes()).map_err(|source| {
             DemonstrationsError::Io {
                 path: path.display().to_string(),
                 source,

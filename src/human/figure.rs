@@ -3,14 +3,14 @@
 //! error bars and the action boundaries labelled with their codes, then a row for det
 //! and one for cond (mean and a one-standard-deviation band).
 //!
-//! Text uses the bundled DejaVu Sans font ([`crate::trace::plotting`]), so no system font
+//! Text uses the bundled DejaVu Sans font ([`crate::plot`]), so no system font
 //! is needed.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::analysis::Analysis;
-use crate::trace::plotting::{Figure, PlotError};
+use crate::plot::{Figure, PlotError};
 
 /// The analysis figure of one demonstration set.
 pub struct AnalysisFigure<'a> {

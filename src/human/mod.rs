@@ -12,6 +12,7 @@ pub mod motion;
 pub mod mvnx;
 pub mod synthetic;
 pub mod task;
+pub mod training;
 
 pub use arm::{ArmData, ArmJoints, ArmModel, Side, forward_kinematics};
 pub use arm_triangle::{ArmError, ArmPoints, ArmTriangle, inverse_kinematics};

@@ -1,12 +1,9 @@
-//! Training data: demonstrations as sequences of time-stamped SPD matrices, and their
-//! construction from a demonstration file with a choice of actions (method.md section 5,
-//! last paragraph).
+//! Training data: demonstrations as sequences of time-stamped SPD matrices (method.md
+//! section 5.1). A demonstration file becomes training data through
+//! `human::Demonstrations::training_data`.
 
 use nalgebra::allocator::Allocator;
-use nalgebra::{DefaultAllocator, DimDiff, DimSub, OMatrix, U1, U3};
-
-use super::LearnError;
-use crate::human::{Action, Demonstrations};
+use nalgebra::{DefaultAllocator, DimDiff, DimSub, OMatrix, U1};
 
 /// One data point `(t_n, M_n)`: a normalized time and an SPD matrix.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,49 +69,5 @@ where
             (Some(path), Some(line)) => format!("{path}: line {line} ({here})"),
             _ => here,
         }
-    }
-}
-
-impl TrainingData<U3> {
-    /// The training set of a demonstration file: with `actions = Some(list)` only the
-    /// samples of those actions, kept in the task's order, with time renormalized to [0, 1]
-    /// over the subset ([`Demonstrations::select_actions`], method.md section 5); with
-    /// `None` every sample as it is. One demonstration per trial, in file order; the file
-    /// lines are kept for error messages.
-    pub fn from_demonstrations(
-        demos: &Demonstrations,
-        actions: Option<&[Action]>,
-    ) -> Result<Self, LearnError> {
-        let selected = match actions {
-            Some(list) => demos.select_actions(list)?,
-            None => demos.clone(),
-        };
-        let chosen: Vec<String> = selected
-            .actions()
-            .iter()
-            .map(|a| a.code().to_string())
-            .collect();
-        let trials = selected.trials();
-        let mut demonstrations = vec![Vec::new(); trials.len()];
-        let mut lines = vec![Vec::new(); trials.len()];
-        for (i, s) in selected.samples.iter().enumerate() {
-            let k = trials.iter().position(|&t| t == s.trial).unwrap_or(0);
-            demonstrations[k].push(TimedSample { t: s.t, m: s.m });
-            let line = selected
-                .origin
-                .as_ref()
-                .and_then(|o| o.lines.get(i).copied());
-            lines[k].push(line.unwrap_or(0));
-        }
-        let source = selected
-            .origin
-            .as_ref()
-            .map(|o| o.path.display().to_string());
-        Ok(TrainingData {
-            demonstrations,
-            actions: chosen,
-            source: source.clone(),
-            lines: if source.is_some() { lines } else { Vec::new() },
-        })
     }
 }

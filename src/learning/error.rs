@@ -8,9 +8,6 @@ pub enum LearnError {
     /// No demonstration, or no sample at all.
     #[error("no training data: {0}")]
     NoData(String),
-    /// The demonstration file could not be used (its reader's error names file and line).
-    #[error(transparent)]
-    Demonstrations(#[from] crate::human::DemonstrationsError),
     /// A sample's time is not finite.
     #[error("{location}: time {t} is not finite")]
     BadTime {

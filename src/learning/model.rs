@@ -173,10 +173,10 @@ where
         })
     }
 
-    /// Writes the model to `path` atomically ([`crate::trace::write_atomic`]).
+    /// Writes the model to `path` atomically ([`crate::io::write_atomic`]).
     pub fn save(&self, path: &Path) -> Result<(), LearnError> {
         let text = self.to_yaml()?;
-        crate::trace::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ModelFile {
+        crate::io::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ModelFile {
             path: path.display().to_string(),
             reason: e.to_string(),
         })

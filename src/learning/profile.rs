@@ -213,10 +213,10 @@ impl Profile {
         Ok(Profile { points })
     }
 
-    /// Writes the profile CSV atomically ([`crate::trace::write_atomic`]).
+    /// Writes the profile CSV atomically ([`crate::io::write_atomic`]).
     pub fn save(&self, path: &Path) -> Result<(), LearnError> {
         let text = self.to_csv()?;
-        crate::trace::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ProfileFile {
+        crate::io::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ProfileFile {
             path: path.display().to_string(),
             row: 0,
             reason: e.to_string(),

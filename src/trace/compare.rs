@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::error::TraceError;
-use super::plotting::{FONT_FAMILY, Figure, PlotError};
+use crate::plot::{FONT_FAMILY, Figure, PlotError};
 use super::summary::{RunStatus, Summary};
 use super::table::{ERROR_COLUMNS, Trace};
 

@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::compare::format_significant;
-use super::plotting::{FONT_FAMILY, Figure, PlotError};
+use crate::plot::{FONT_FAMILY, Figure, PlotError};
 use super::table::{Priority, Trace};
 
 /// The three coordinate planes, with their axis indices.
@@ -273,7 +273,7 @@ mod tests {
         assert_eq!(f.rows, vec![0, 2, 4, 6, 8, 10]);
         assert_eq!(f.switch_time, Some(0.4));
         assert!(Figure6::new(&trace, 1, None, "x".into()).is_err());
-        let svg = crate::trace::plotting::render_svg(&f).unwrap();
+        let svg = crate::plot::render_svg(&f).unwrap();
         assert!(svg.contains("manipulability distance"));
     }
 }

@@ -2,20 +2,16 @@
 //!
 //! - [`Trace`]: the per-step table `mantra run` writes as `trace.csv`;
 //! - [`Summary`]: `summary.json`, with [`ErrorStats`] of every error column;
-//! - [`write_atomic`]: how every output file is written;
-//! - [`plotting`]: the bundled font shared by every figure.
+//! - [`compare`], [`golden`], [`regression`]: runs side by side and checks against stored traces.
 
-pub mod atomic;
 pub mod compare;
 pub mod error;
 pub mod figure6;
 pub mod golden;
-pub mod plotting;
 pub mod regression;
 pub mod summary;
 pub mod table;
 
-pub use atomic::write_atomic;
 pub use error::TraceError;
 pub use summary::{ErrorStats, Failure, RunInfo, RunStatus, Summary};
 pub use table::{

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::TraceError;
 use super::table::{ERROR_COLUMNS, Trace};
-use super::write_atomic;
+use crate::io::write_atomic;
 
 /// Statistics of one error column over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3};
 
 use super::error::TraceError;
-use super::write_atomic;
+use crate::io::write_atomic;
 
 pub use crate::control::Priority;
 

@@ -1,5 +1,5 @@
-//! The font every mantra figure uses, shipped with the crate so that no system font is
-//! needed: DejaVu Sans (`assets/fonts/DejaVuSans.ttf`, Bitstream Vera license with
+//! Figures: the [`Figure`] trait, SVG and PNG rendering, [`save_figure`], and the font every
+//! mantra figure uses, shipped with the crate so that no system font is needed: DejaVu Sans (`assets/fonts/DejaVuSans.ttf`, Bitstream Vera license with
 //! public-domain DejaVu changes, `assets/fonts/LICENSE-DejaVu.txt`), rendered through
 //! plotters' `ab_glyph` backend.
 
@@ -10,8 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::error::TraceError;
-use super::write_atomic;
+use crate::io::write_atomic;
 
 /// The bundled DejaVu Sans font file.
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -59,9 +58,6 @@ pub enum PlotError {
     /// The data cannot be drawn (no rows, missing columns, ...).
     #[error("{0}")]
     Data(String),
-    /// A trace column is missing.
-    #[error(transparent)]
-    Trace(#[from] TraceError),
     /// The figure file could not be written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -79,11 +75,6 @@ impl PlotError {
     /// Wraps a plotters error.
     pub fn draw<E: std::fmt::Display>(error: E) -> PlotError {
         PlotError::Draw(error.to_string())
-    }
-
-    /// Wraps a trace error.
-    pub fn trace(error: TraceError) -> PlotError {
-        PlotError::Trace(error)
     }
 }
 
