@@ -4,7 +4,6 @@ use nalgebra::{DMatrix, DVector};
 
 use super::limits::{Saturation, VelocityBounds};
 use super::priority::{RecursiveTaskPriority, Task, literal_composition};
-use crate::scenario::{Composition, HierarchyKind};
 
 /// The secondary task that has priority at a control step (method.md section 6); traces
 /// record it in their `priority` column.
@@ -36,6 +35,40 @@ impl Priority {
     }
 }
 
+/// The hierarchy of the two secondary tasks (method.md section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HierarchyKind {
+    /// Manipulability above position for the whole run (eq. 11).
+    ManipulabilityFirst,
+    /// Position above manipulability for the whole run (eq. 12).
+    PositionFirst,
+    /// Manipulability first before `switch_time`, position first afterwards.
+    Switching,
+}
+
+impl HierarchyKind {
+    /// The name used in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            HierarchyKind::ManipulabilityFirst => "manipulability_first",
+            HierarchyKind::PositionFirst => "position_first",
+            HierarchyKind::Switching => "switching",
+        }
+    }
+}
+
+/// How the priorities are composed (method.md sections 6 and 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Composition {
+    /// Recursive task priority: each task projected into the null space of all above.
+    #[default]
+    Recursive,
+    /// The paper's eqs. 10-12 as written.
+    Literal,
+}
+
 /// The hierarchy of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Hierarchy {
@@ -51,7 +84,7 @@ pub enum Hierarchy {
 }
 
 impl Hierarchy {
-    /// The hierarchy of a scenario's `control.hierarchy` and `control.switch_time`.
+    /// The hierarchy of a kind and its switch time (used by [`Hierarchy::Switching`] only).
     pub fn new(kind: HierarchyKind, switch_time: f64) -> Hierarchy {
         match kind {
             HierarchyKind::ManipulabilityFirst => Hierarchy::ManipulabilityFirst,

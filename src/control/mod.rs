@@ -12,7 +12,7 @@ mod priority;
 mod reference;
 mod tasks;
 
-pub use hierarchy::{Command, Controller, Hierarchy, Priority};
+pub use hierarchy::{Command, Composition, Controller, Hierarchy, HierarchyKind, Priority};
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};

@@ -12,7 +12,8 @@ use crate::control::{
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
-use crate::scenario::{HierarchyKind, Scenario, Target};
+use crate::control::HierarchyKind;
+use crate::scenario::{Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;
 use crate::trace::table::StepRecord;

@@ -9,7 +9,7 @@ use super::control_loop::{ControlLoop, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
 use crate::kinematics::{BaseKind, Model, Postures};
-use crate::scenario::{Actuation, Scenario};
+use crate::scenario::Scenario;
 use crate::sim::{self, BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{Failure, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
@@ -64,27 +64,9 @@ fn sim_config(s: &Scenario, base: Option<BasePose>) -> SimConfig {
         ground_friction: s.world.ground_friction,
         physics_step: s.physics.step,
         control_period: s.control.period,
-        actuation: match s.physics.actuation {
-            Actuation::Kinematic => sim::Actuation::Kinematic,
-            Actuation::Motors => sim::Actuation::Motors,
-        },
-        load: s.world.load.as_ref().map(|l| sim::LoadConfig {
-            mass: l.mass,
-            size: l.size,
-            ..sim::LoadConfig::default()
-        }),
-        props: s
-            .world
-            .props
-            .iter()
-            .map(|p| sim::BoxProp {
-                name: p.name.clone(),
-                position: p.position,
-                yaw: 0.0,
-                size: p.size,
-                friction: 0.8,
-            })
-            .collect(),
+        actuation: s.physics.actuation,
+        load: s.world.load.clone(),
+        props: s.world.props.clone(),
         ..SimConfig::default()
     };
     if let Some(n) = s.physics.solver_iterations {

@@ -20,11 +20,13 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
+use crate::control::HierarchyKind;
+
 pub use error::ScenarioError;
 pub use schema::{
-    Actuation, Composition, ControlConfig, DemonstrationsConfig, Desired, Gains, HierarchyKind,
-    LearningConfig, LoadConfig, MAX_CONTROL_STEPS, OutputConfig, PhysicsConfig, PropConfig,
-    RobotConfig, Scenario, SyntheticConfig, Target, Task, WorldConfig,
+    ControlConfig, DemonstrationsConfig, Desired, Gains, LearningConfig, MAX_CONTROL_STEPS,
+    OutputConfig, PhysicsConfig, RobotConfig, Scenario, SyntheticConfig, Target, Task,
+    WorldConfig,
 };
 
 use keys::KeyLines;

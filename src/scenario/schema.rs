@@ -11,6 +11,9 @@ use std::path::PathBuf;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
+use crate::control::{Composition, HierarchyKind};
+use crate::sim::{Actuation, BoxProp, LoadConfig};
+
 /// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).
 pub const MAX_CONTROL_STEPS: u64 = 100_000;
 
@@ -151,7 +154,7 @@ pub struct WorldConfig {
     /// The load gripped between the two hands (C5), or none.
     pub load: Option<LoadConfig>,
     /// Static boxes (tables, shelves).
-    pub props: Vec<PropConfig>,
+    pub props: Vec<BoxProp>,
 }
 
 impl Default for WorldConfig {
@@ -164,33 +167,6 @@ impl Default for WorldConfig {
             props: Vec::new(),
         }
     }
-}
-
-/// A box load held between the hands by fixed joints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LoadConfig {
-    /// Mass in kg.
-    pub mass: f64,
-    /// Box size (x, y, z) in m.
-    #[serde(default = "default_load_size")]
-    pub size: [f64; 3],
-}
-
-fn default_load_size() -> [f64; 3] {
-    [0.30, 0.30, 0.20]
-}
-
-/// A static box prop.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PropConfig {
-    /// A name for the prop.
-    pub name: String,
-    /// Centre of the box in the world frame, m.
-    pub position: [f64; 3],
-    /// Box size (x, y, z), m.
-    pub size: [f64; 3],
 }
 
 /// `demonstrations:` where they come from and which actions are learned.
@@ -268,40 +244,6 @@ impl Default for LearningConfig {
             em_iterations: 10,
         }
     }
-}
-
-/// The hierarchy of the two secondary tasks (method.md section 6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum HierarchyKind {
-    /// Manipulability above position for the whole run (eq. 11).
-    ManipulabilityFirst,
-    /// Position above manipulability for the whole run (eq. 12).
-    PositionFirst,
-    /// Manipulability first before `switch_time`, position first afterwards.
-    Switching,
-}
-
-impl HierarchyKind {
-    /// The name used in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            HierarchyKind::ManipulabilityFirst => "manipulability_first",
-            HierarchyKind::PositionFirst => "position_first",
-            HierarchyKind::Switching => "switching",
-        }
-    }
-}
-
-/// How the priorities are composed (method.md sections 6 and 8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Composition {
-    /// Recursive task priority: each task projected into the null space of all above.
-    #[default]
-    Recursive,
-    /// The paper's eqs. 10-12 as written.
-    Literal,
 }
 
 /// `control.gains:` proportional gains, 1/s.
@@ -450,17 +392,6 @@ pub enum Desired {
     Constant([[f64; 3]; 3]),
     /// A profile CSV as `mantra reproduce` writes, relative to the scenario file.
     Profile(PathBuf),
-}
-
-/// Joint actuation in the simulator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Actuation {
-    /// Joints follow the commanded velocities exactly.
-    #[default]
-    Kinematic,
-    /// Joint motors track the integrated command within the effort limits.
-    Motors,
 }
 
 /// `physics:` simulator settings.

@@ -1,6 +1,7 @@
 use std::path::PathBuf;
 
 use super::*;
+use crate::control::{Composition, HierarchyKind};
 
 /// A scenario folder with a tiny URDF that has the two hand links.
 struct Fixture {

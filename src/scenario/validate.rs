@@ -93,12 +93,15 @@ pub(super) fn validate(
         for v in load.size {
             c.positive("world.load.size", v)?;
         }
+        c.non_negative("world.load.friction", load.friction)?;
     }
     for (i, prop) in s.world.props.iter().enumerate() {
         c.finite(&format!("world.props.{i}.position"), &prop.position)?;
+        c.finite(&format!("world.props.{i}.yaw"), &[prop.yaw])?;
         for v in prop.size {
             c.positive(&format!("world.props.{i}.size"), v)?;
         }
+        c.non_negative(&format!("world.props.{i}.friction"), prop.friction)?;
     }
     if s.task == Task::C5 && s.world.load.is_none() {
         return Err(c.err("world.load", "task c5 carries a load: give `world.load`"));

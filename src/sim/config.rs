@@ -56,24 +56,38 @@ impl Default for MotorGains {
 
 /// The box carried between the two hands (paper task C5): a uniform box of the given mass and
 /// size, centred between the hands, its axes those of the base (yaw only), attached to both
-/// hands by fixed joints at start (a tight grasp).
+/// hands by fixed joints at start (a tight grasp). In a scenario file (`world.load`) the mass
+/// is required, the size and the friction have the defaults below.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(deny_unknown_fields)]
 pub struct LoadConfig {
-    /// Mass in kg (> 0).
+    /// Mass in kg (> 0; 5 kg in [`LoadConfig::default`], the paper's C5).
     pub mass: f64,
-    /// Full edge lengths along the load's x, y, z axes in m (each > 0).
+    /// Full edge lengths along the load's x, y, z axes in m (each > 0; default 0.30 x 0.30 x
+    /// 0.20 m).
+    #[serde(default = "default_load_size")]
     pub size: [f64; 3],
-    /// Friction coefficient of the load's surface against the ground and the props.
+    /// Coulomb friction coefficient of the load's surface against the ground and the props
+    /// (default 0.8).
+    #[serde(default = "default_surface_friction")]
     pub friction: f64,
+}
+
+fn default_load_size() -> [f64; 3] {
+    [0.30, 0.30, 0.20]
+}
+
+/// The friction coefficient of the load's and the props' surfaces unless a file gives one.
+fn default_surface_friction() -> f64 {
+    0.8
 }
 
 impl Default for LoadConfig {
     fn default() -> Self {
         Self {
             mass: 5.0,
-            size: [0.30, 0.30, 0.20],
-            friction: 0.8,
+            size: default_load_size(),
+            friction: default_surface_friction(),
         }
     }
 }
@@ -87,18 +101,14 @@ pub struct BoxProp {
     pub name: String,
     /// Centre of the box in world coordinates, m.
     pub position: [f64; 3],
-    /// Rotation about the world z axis, rad.
+    /// Rotation about the world z axis, rad (default 0).
     #[serde(default)]
     pub yaw: f64,
     /// Full edge lengths, m (each > 0).
     pub size: [f64; 3],
-    /// Friction coefficient of its surface.
-    #[serde(default = "default_prop_friction")]
+    /// Coulomb friction coefficient of its surface (default 0.8).
+    #[serde(default = "default_surface_friction")]
     pub friction: f64,
-}
-
-fn default_prop_friction() -> f64 {
-    0.8
 }
 
 /// Limits beyond which the base is considered fallen and the run stops.
