@@ -37,17 +37,14 @@ fn sweep_speedup(c: &mut Criterion) {
                 };
                 let cache = out.join(".cache");
                 run_sweep(&sweep, &options, |spec, run_dir| {
-                    let s = Scenario::from_value(spec.scenario.clone(), &sweep.base)
-                        .map_err(|e| e.to_string())?;
+                    let s = Scenario::from_value(spec.scenario.clone(), &sweep.base)?;
                     let o = RunOptions {
                         out: run_dir.to_path_buf(),
                         joints: false,
                         progress: false,
                         cache_dir: Some(cache.clone()),
                     };
-                    experiment::run(&s, &o)
-                        .map(|r| r.summary)
-                        .map_err(|e| e.to_string())
+                    experiment::run(&s, &o).map(|r| r.summary)
                 })
                 .unwrap()
             })

@@ -12,7 +12,7 @@ use crate::experiment::sweep::{
     DEFAULT_MAX_RUNS, RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep,
     write_manifest,
 };
-use crate::experiment::{self, RunOptions};
+use crate::experiment::{self, ExperimentError, RunOptions};
 use crate::scenario::Scenario;
 use crate::trace::summary::{RunStatus, Summary};
 
@@ -82,17 +82,20 @@ pub enum SweepCommand {
 }
 
 /// One real run of a sweep: the scenario from its value, `experiment::run` into `dir`.
-fn run_one(base: &Path, cache: &Path, spec: &RunSpec, dir: &Path) -> Result<Summary, String> {
-    let scenario = Scenario::from_value(spec.scenario.clone(), base).map_err(|e| e.to_string())?;
+fn run_one(
+    base: &Path,
+    cache: &Path,
+    spec: &RunSpec,
+    dir: &Path,
+) -> Result<Summary, ExperimentError> {
+    let scenario = Scenario::from_value(spec.scenario.clone(), base)?;
     let options = RunOptions {
         out: dir.to_path_buf(),
         joints: false,
         progress: false,
         cache_dir: Some(cache.to_path_buf()),
     };
-    experiment::run(&scenario, &options)
-        .map(|report| report.summary)
-        .map_err(|e| e.to_string())
+    experiment::run(&scenario, &options).map(|report| report.summary)
 }
 
 /// `mantra sweep --slurm`: the scripts, then (unless `--dry-run`) the submission and

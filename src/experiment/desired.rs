@@ -43,9 +43,7 @@ fn human_task(task: Task) -> human::Task {
 fn demonstrations(s: &Scenario) -> Result<(Demonstrations, String), ExperimentError> {
     let d = &s.demonstrations;
     if let Some(file) = &d.file {
-        let demos = Demonstrations::read(file).map_err(|e| ExperimentError::Demonstrations {
-            message: e.to_string(),
-        })?;
+        let demos = Demonstrations::read(file)?;
         return Ok((demos.clone(), demos.to_csv()));
     }
     let syn = d.synthetic.clone().unwrap_or_default();
@@ -55,11 +53,7 @@ fn demonstrations(s: &Scenario) -> Result<(Demonstrations, String), ExperimentEr
         trials: syn.trials,
         seed: syn.seed,
     };
-    let demos = human::synthetic::demonstrate(&participant, syn.samples).map_err(|e| {
-        ExperimentError::Demonstrations {
-            message: e.to_string(),
-        }
-    })?;
+    let demos = human::synthetic::demonstrate(&participant, syn.samples)?;
     let csv = demos.to_csv();
     Ok((demos, csv))
 }
@@ -85,27 +79,21 @@ fn learned_model(
     let cache_file: PathBuf =
         cache_dir.join(format!("model-{:016x}.yaml", fnv1a(key_text.as_bytes())));
     if let Ok(gmm) = Gmm::<U3>::load(&cache_file) {
-        let text = gmm.to_yaml().map_err(learn_error)?;
+        let text = gmm.to_yaml()?;
         return Ok((gmm, text, true));
     }
     let chosen: Vec<human::Action> = actions
         .iter()
         .filter_map(|a| human::Action::ALL.into_iter().find(|x| x.code() == a))
         .collect();
-    let data = demos.training_data(Some(&chosen)).map_err(|e| ExperimentError::Learning {
-        message: e.to_string(),
-    })?;
-    let gmm = Gmm::fit(&data, &settings).map_err(learn_error)?;
-    let text = gmm.to_yaml().map_err(learn_error)?;
+    let data = demos
+        .training_data(Some(&chosen))
+        .map_err(ExperimentError::TrainingData)?;
+    let gmm = Gmm::fit(&data, &settings)?;
+    let text = gmm.to_yaml()?;
     // The cache is an optimization: a failure to write it does not stop the run.
     let _ = crate::io::write_atomic(&cache_file, text.as_bytes());
     Ok((gmm, text, false))
-}
-
-fn learn_error(e: crate::learning::LearnError) -> ExperimentError {
-    ExperimentError::Learning {
-        message: e.to_string(),
-    }
 }
 
 /// The desired profile of a scenario, sampled at `samples` equally spaced normalized
@@ -118,7 +106,7 @@ pub fn desired_profile(
     match &s.desired {
         Desired::Learned => {
             let (gmm, text, cached) = learned_model(s, cache_dir)?;
-            let profile = Profile::from_gmm(&gmm, samples.max(2)).map_err(learn_error)?;
+            let profile = Profile::from_gmm(&gmm, samples.max(2))?;
             Ok(DesiredProfile {
                 profile,
                 model_yaml: Some(text),
@@ -141,7 +129,7 @@ pub fn desired_profile(
             })
         }
         Desired::Profile(path) => Ok(DesiredProfile {
-            profile: Profile::load(path).map_err(learn_error)?,
+            profile: Profile::load(path)?,
             model_yaml: None,
             cached: false,
         }),

@@ -25,14 +25,7 @@ pub(crate) fn clear_stale_outputs(out: &Path) -> Result<(), ExperimentError> {
         match std::fs::remove_file(&path) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => {
-                return Err(ExperimentError::Output {
-                    message: format!(
-                        "cannot remove this output of an earlier run ({e}): remove it, or give another output folder"
-                    ),
-                    path,
-                });
-            }
+            Err(source) => return Err(ExperimentError::StaleOutput { path, source }),
         }
     }
     Ok(())

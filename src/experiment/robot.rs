@@ -65,28 +65,23 @@ impl RobotKinematics {
         hands: &[String],
         groups: &[String],
     ) -> Result<RobotKinematics, ExperimentError> {
-        let kin = |e: kinematics::KinematicsError| ExperimentError::Kinematics {
-            message: e.to_string(),
-        };
         let feet = FEET
             .iter()
             .map(|f| model.link_id(f))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(kin)?;
+            ?;
         let hand_ids = hands
             .iter()
             .map(|h| model.link_id(h))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(kin)?;
+            ?;
         let groups = groups
             .iter()
             .map(|g| {
-                group(g).ok_or_else(|| ExperimentError::Kinematics {
-                    message: format!("unknown joint group `{g}`"),
-                })
+                group(g).ok_or_else(|| ExperimentError::UnknownJointGroup(g.clone()))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let columns = kinematics::joint_groups_columns(&model, &groups).map_err(kin)?;
+        let columns = kinematics::joint_groups_columns(&model, &groups)?;
         let nv = model.nv();
         let data = Data::new(&model);
         let evaluation = Evaluation {
@@ -125,9 +120,6 @@ impl RobotKinematics {
     /// Evaluates every quantity at the configuration the simulator reports (forward
     /// kinematics once, then every Jacobian from it).
     pub fn evaluate(&mut self, state: &RobotState) -> Result<&Evaluation, ExperimentError> {
-        let kin = |e: kinematics::KinematicsError| ExperimentError::Kinematics {
-            message: e.to_string(),
-        };
         let q = &mut self.configuration;
         q.base_position = state.base_pose.translation.vector;
         q.base_orientation = state.base_pose.rotation;
@@ -136,7 +128,7 @@ impl RobotKinematics {
         } else {
             q.joints = state.q.clone();
         }
-        forward_kinematics(&self.model, &mut self.data, q).map_err(kin)?;
+        forward_kinematics(&self.model, &mut self.data, q)?;
         let e = &mut self.evaluation;
         let origin = Vector3::zeros();
         for (f, id) in self.feet.iter().enumerate() {
@@ -194,8 +186,8 @@ impl RobotKinematics {
                     &self.force_j,
                     &mut e.manipulability_jacobian,
                 )
-                .map_err(kin)?;
-                kinematics::force_manipulability(&velocity).map_err(kin)?
+                ?;
+                kinematics::force_manipulability(&velocity)?
             }
         };
         Ok(&self.evaluation)

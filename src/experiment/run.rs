@@ -42,16 +42,10 @@ pub struct RunReport {
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), ExperimentError> {
-    write_atomic(path, bytes).map_err(|e| ExperimentError::Output {
+    write_atomic(path, bytes).map_err(|source| ExperimentError::Output {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source,
     })
-}
-
-fn sim_error(e: sim::SimError) -> ExperimentError {
-    ExperimentError::Simulation {
-        message: e.to_string(),
-    }
 }
 
 /// The simulator configuration of a scenario, the base starting at `base` when the posture
@@ -117,20 +111,17 @@ pub struct Simulated {
 /// models cached in `cache_dir`), the world and the [`ControlLoop`]. `mantra run` and the
 /// control-step benchmark start from here.
 pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared, ExperimentError> {
-    let kin = |e: crate::kinematics::KinematicsError| ExperimentError::Kinematics {
-        message: e.to_string(),
-    };
-    let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating).map_err(kin)?;
+    let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating)?;
     let postures_file = s
         .robot
         .urdf
         .parent()
         .unwrap_or(Path::new("."))
         .join("postures.yaml");
-    let postures = Postures::read(&postures_file).map_err(kin)?;
+    let postures = Postures::read(&postures_file)?;
     let q0 = postures
         .configuration(&model, &s.robot.posture)
-        .map_err(kin)?;
+        ?;
     let base = postures.has_base(&s.robot.posture).then(|| {
         let p = q0.base_position;
         let r = q0.base_orientation.quaternion();
@@ -146,7 +137,7 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
     let desired = desired_profile(s, steps + 1, cache_dir)?;
 
     let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s, base))
-        .map_err(sim_error)?;
+        ?;
     let control = ControlLoop::new(
         s,
         model,
@@ -227,19 +218,14 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     if let Some(text) = &desired.model_yaml {
         write(&out.join("model.yaml"), text.as_bytes())?;
     }
-    let profile_csv = desired
-        .profile
-        .to_csv()
-        .map_err(|e| ExperimentError::Learning {
-            message: e.to_string(),
-        })?;
+    let profile_csv = desired.profile.to_csv()?;
     write(&out.join("profile.csv"), profile_csv.as_bytes())?;
     let cached_model = desired.cached;
 
-    let mut trace = Trace::standard(&prepared.control.extra_columns()).map_err(|e| {
-        ExperimentError::Output {
+    let mut trace = Trace::standard(&prepared.control.extra_columns()).map_err(|source| {
+        ExperimentError::Trace {
             path: out.join("trace.csv"),
-            message: e.to_string(),
+            source,
         }
     })?;
     let steps = prepared.steps as u64;
@@ -281,9 +267,9 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         simulated_time,
         simulated.failure,
     )
-    .map_err(|e| ExperimentError::Output {
+    .map_err(|source| ExperimentError::Trace {
         path: out.join("summary.json"),
-        message: e.to_string(),
+        source,
     })?
     .with_time_split(simulated.physics_time);
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;

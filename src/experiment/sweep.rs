@@ -30,6 +30,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Deserialize;
 
+use super::error::ExperimentError;
 use crate::scenario::{self, Scenario};
 use crate::trace::summary::{RunStatus, Summary};
 use crate::io::write_atomic;
@@ -69,7 +70,7 @@ pub enum SweepError {
         message: String,
     },
     /// A key of the sweep is not a scenario key, or its value does not fit.
-    #[error("{}: {section} key `{key}`: {message}", path.display())]
+    #[error("{}: {section} key `{key}`: {source}", path.display())]
     Key {
         /// The sweep file.
         path: PathBuf,
@@ -77,8 +78,8 @@ pub enum SweepError {
         section: String,
         /// The dotted key.
         key: String,
-        /// The scenario module's message.
-        message: String,
+        /// The scenario module's error.
+        source: scenario::ScenarioError,
     },
     /// The grid or the variants leave nothing to run.
     #[error("{}: empty grid: {message}", path.display())]
@@ -89,14 +90,14 @@ pub enum SweepError {
         message: String,
     },
     /// A run's scenario does not validate (an out-of-range value).
-    #[error("{}: run {name}: {message}", path.display())]
+    #[error("{}: run {name}: {source}", path.display())]
     Invalid {
         /// The sweep file.
         path: PathBuf,
         /// The run's name.
         name: String,
         /// The scenario error.
-        message: String,
+        source: scenario::ScenarioError,
     },
     /// The sweep has more runs than allowed; counted before anything is expanded.
     #[error(
@@ -323,7 +324,7 @@ impl Sweep {
             path: path.to_path_buf(),
             section: section.to_string(),
             key: key.to_string(),
-            message: e.to_string(),
+            source: e,
         };
         let empty = |message: String| SweepError::Empty {
             path: path.to_path_buf(),
@@ -462,7 +463,7 @@ impl Sweep {
             Scenario::from_value(run.scenario.clone(), &base).map_err(|e| SweepError::Invalid {
                 path: path.to_path_buf(),
                 name: run.name.clone(),
-                message: e.to_string(),
+                source: e,
             })?;
         }
         Ok(Sweep {
@@ -515,7 +516,7 @@ pub fn run_sweep<F>(
     run_one: F,
 ) -> Result<Vec<RunOutcome>, SweepError>
 where
-    F: Fn(&RunSpec, &Path) -> Result<Summary, String> + Sync,
+    F: Fn(&RunSpec, &Path) -> Result<Summary, ExperimentError> + Sync,
 {
     write_manifest(sweep, &options.out)?;
     let selected: Vec<&RunSpec> = sweep
@@ -560,16 +561,20 @@ where
                 let params: serde_json::Map<String, serde_json::Value> =
                     spec.params.iter().cloned().collect();
                 let prepared = std::fs::create_dir_all(&dir)
-                    .map_err(|e| format!("{}: {e}", dir.display()))
+                    .map_err(|source| ExperimentError::Output {
+                        path: dir.clone(),
+                        source,
+                    })
                     .and_then(|_| {
                         let _ = std::fs::remove_file(dir.join(ERROR_FILE));
+                        let path = dir.join(PARAMS_FILE);
                         write_atomic(
-                            &dir.join(PARAMS_FILE),
+                            &path,
                             serde_json::to_string_pretty(&params)
                                 .expect("JSON values serialize")
                                 .as_bytes(),
                         )
-                        .map_err(|e| format!("{}: {e}", dir.join(PARAMS_FILE).display()))
+                        .map_err(|source| ExperimentError::Output { path, source })
                     });
                 // The summary is (re)written here, last, so that its presence marks a
                 // run whose outputs are complete.
@@ -578,7 +583,7 @@ where
                     .and_then(|summary| {
                         summary
                             .write(&summary_path)
-                            .map_err(|e| e.to_string())
+                            .map_err(ExperimentError::SummaryFile)
                             .map(|_| summary)
                     });
                 let outcome = match result {
@@ -589,6 +594,7 @@ where
                         resumed: false,
                     },
                     Err(error) => {
+                        let error = error.to_string();
                         let _ = write_atomic(&dir.join(ERROR_FILE), error.as_bytes());
                         RunOutcome {
                             spec: (*spec).clone(),
@@ -923,13 +929,13 @@ mod tests {
 
     /// A stand-in for `experiment::run`: a summary whose final manip_dist is the switch
     /// time times the seed, failing for switch time 1.5.
-    fn fake_run(spec: &RunSpec, dir: &Path) -> Result<Summary, String> {
+    fn fake_run(spec: &RunSpec, dir: &Path) -> Result<Summary, ExperimentError> {
         let switch = spec.scenario["control"]["switch_time"].as_f64().unwrap();
         let seed = spec.scenario["demonstrations"]["synthetic"]["seed"]
             .as_u64()
             .unwrap();
         if switch == 1.5 {
-            return Err("step 3: the robot fell".into());
+            return Err(ExperimentError::UnknownJointGroup("wings".into()));
         }
         let mut trace = Trace::new(&[
             "t",
@@ -1085,12 +1091,12 @@ mod tests {
         assert!(lines[4].contains(",2,4,6,4,6,"), "{}", lines[4]);
         assert!(
             lines[5]
-                .starts_with("4,004_switch_time-1.5_seed-1,failed,step 3: the robot fell,1.5,1,,")
+                .starts_with("4,004_switch_time-1.5_seed-1,failed,kinematics: unknown joint group `wings`,1.5,1,,")
         );
         assert_eq!(
             std::fs::read_to_string(full.join("004_switch_time-1.5_seed-1").join(ERROR_FILE))
                 .unwrap(),
-            "step 3: the robot fell"
+            "kinematics: unknown joint group `wings`"
         );
         // Resume: completed runs are skipped (their outputs are kept), failed ones rerun.
         std::fs::remove_file(full.join("000_switch_time-0.5_seed-1/ran")).unwrap();

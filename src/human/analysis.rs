@@ -4,6 +4,8 @@
 //! of the covariance's m_zz diagonal element, method.md section 2), and the mean and
 //! standard deviation (unbiased) of det and cond across trials.
 
+use std::path::PathBuf;
+
 use nalgebra::{DMatrix, Matrix3};
 use rayon::prelude::*;
 
@@ -61,18 +63,18 @@ pub enum AnalysisError {
     #[error(transparent)]
     Demonstrations(#[from] DemonstrationsError),
     /// Fewer than two trials: no covariance.
-    #[error("{path}: {trials} trial(s); the statistics across trials need at least 2")]
+    #[error("{}: {trials} trial(s); the statistics across trials need at least 2", path.display())]
     TooFewTrials {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// Trials found.
         trials: usize,
     },
     /// An SPD operation failed on one group of samples.
-    #[error("{path}: action {action}, sample {sample}: {source}")]
+    #[error("{}: action {action}, sample {sample}: {source}", path.display())]
     Spd {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The action.
         action: Action,
         /// The subsample index.
@@ -120,8 +122,8 @@ pub fn analyze(demos: &Demonstrations) -> Result<Analysis, AnalysisError> {
     let path = demos
         .origin
         .as_ref()
-        .map(|o| o.path.display().to_string())
-        .unwrap_or_else(|| "<demonstrations in memory>".into());
+        .map(|o| o.path.clone())
+        .unwrap_or_else(|| PathBuf::from("<demonstrations in memory>"));
     if alignment.trials.len() < 2 {
         return Err(AnalysisError::TooFewTrials {
             path,

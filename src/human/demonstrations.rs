@@ -160,26 +160,26 @@ pub const COLUMNS: [&str; 9] = [
 #[derive(Debug, thiserror::Error)]
 pub enum DemonstrationsError {
     /// The file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{}: {source}", path.display())]
     Io {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The cause.
         source: std::io::Error,
     },
     /// A required header comment (`# kind: ...`) is absent.
-    #[error("{path}: missing header comment `# {key}: ...`")]
+    #[error("{}: missing header comment `# {key}: ...`", path.display())]
     MissingHeader {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// kind, arms, frame or task.
         key: &'static str,
     },
     /// A header comment has a value mantra does not know.
-    #[error("{path}: line {line}: `# {key}: {value}` is not one of {expected}")]
+    #[error("{}: line {line}: `# {key}: {value}` is not one of {expected}", path.display())]
     BadHeader {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The key.
@@ -190,28 +190,28 @@ pub enum DemonstrationsError {
         expected: String,
     },
     /// The header row lacks a column.
-    #[error("{path}: missing column `{column}` (the header row must name {})", COLUMNS.join(", "))]
+    #[error("{}: missing column `{column}` (the header row must name {})", path.display(), COLUMNS.join(", "))]
     MissingColumn {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The column.
         column: &'static str,
     },
     /// A row the CSV reader rejects (wrong number of fields, invalid UTF-8).
-    #[error("{path}: line {line}: {message}")]
+    #[error("{}: line {line}: {message}", path.display())]
     Csv {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// What the CSV reader said.
         message: String,
     },
     /// A field that should be a number is not one (or is not finite).
-    #[error("{path}: line {line}: {column} = {value:?} is not a finite number")]
+    #[error("{}: line {line}: {column} = {value:?} is not a finite number", path.display())]
     NotNumeric {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The column.
@@ -220,20 +220,20 @@ pub enum DemonstrationsError {
         value: String,
     },
     /// An action code that mantra does not know.
-    #[error("{path}: line {line}: {source}")]
+    #[error("{}: line {line}: {source}", path.display())]
     UnknownAction {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The unknown code.
         source: CodeError,
     },
     /// An action that the task does not have.
-    #[error("{path}: line {line}: action {action} is not part of task {task}")]
+    #[error("{}: line {line}: action {action} is not part of task {task}", path.display())]
     ActionNotInTask {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The action.
@@ -242,10 +242,10 @@ pub enum DemonstrationsError {
         task: Task,
     },
     /// A row out of order within its trial (action order or time going backwards).
-    #[error("{path}: line {line}: trial {trial}: {message}")]
+    #[error("{}: line {line}: trial {trial}: {message}", path.display())]
     OutOfOrder {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The trial.
@@ -254,39 +254,39 @@ pub enum DemonstrationsError {
         message: String,
     },
     /// A time outside [0, 1].
-    #[error("{path}: line {line}: t = {t} is outside [0, 1]")]
+    #[error("{}: line {line}: t = {t} is outside [0, 1]", path.display())]
     TimeOutOfRange {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// The time.
         t: f64,
     },
     /// A sample that is not symmetric positive definite.
-    #[error("{path}: line {line}: the ellipsoid is not positive definite ({detail})")]
+    #[error("{}: line {line}: the ellipsoid is not positive definite ({detail})", path.display())]
     NotSpd {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The line.
         line: usize,
         /// Why.
         detail: String,
     },
     /// The file has a header but no sample.
-    #[error("{path}: no samples")]
+    #[error("{}: no samples", path.display())]
     Empty {
         /// The file.
-        path: String,
+        path: PathBuf,
     },
     /// Trials that do not line up sample by sample, where alignment is needed.
     #[error(
-        "{path}: line {line}: trial {trial} has {found} samples of action {action}, \
-         trial {first_trial} has {expected}: trials must have equal length per action"
+        "{}: line {line}: trial {trial} has {found} samples of action {action}, \
+         trial {first_trial} has {expected}: trials must have equal length per action", path.display()
     )]
     UnequalTrials {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The first line of the offending trial's action (0 when built in memory).
         line: usize,
         /// The offending trial.
@@ -301,10 +301,10 @@ pub enum DemonstrationsError {
         found: usize,
     },
     /// A requested action absent from the demonstrations.
-    #[error("{path}: action {action} requested but no sample of it in the demonstrations")]
+    #[error("{}: action {action} requested but no sample of it in the demonstrations", path.display())]
     ActionAbsent {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// The action.
         action: Action,
     },
@@ -346,10 +346,10 @@ impl Demonstrations {
     }
 
     /// The file name used in error messages.
-    fn path_label(&self) -> String {
+    fn path_label(&self) -> PathBuf {
         match &self.origin {
-            Some(o) => o.path.display().to_string(),
-            None => "<demonstrations in memory>".to_string(),
+            Some(o) => o.path.clone(),
+            None => PathBuf::from("<demonstrations in memory>"),
         }
     }
 
@@ -363,7 +363,7 @@ impl Demonstrations {
     /// Reads and validates a demonstration file.
     pub fn read(path: &Path) -> Result<Self, DemonstrationsError> {
         let text = std::fs::read_to_string(path).map_err(|source| DemonstrationsError::Io {
-            path: path.display().to_string(),
+            path: path.to_path_buf(),
             source,
         })?;
         Self::parse(&text, path)
@@ -371,7 +371,7 @@ impl Demonstrations {
 
     /// Parses and validates the text of a demonstration file; `path` names it in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Self, DemonstrationsError> {
-        let p = path.display().to_string();
+        let p = path.to_path_buf();
         let mut kind = None;
         let mut arms = None;
         let mut frame = None;
@@ -582,7 +582,7 @@ impl Demonstrations {
     pub fn write(&self, path: &Path) -> Result<(), DemonstrationsError> {
         crate::io::write_atomic(path, self.to_csv().as_bytes()).map_err(|source| {
             DemonstrationsError::Io {
-                path: path.display().to_string(),
+                path: path.to_path_buf(),
                 source,
             }
         })

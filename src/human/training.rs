@@ -40,7 +40,7 @@ impl Demonstrations {
         let source = selected
             .origin
             .as_ref()
-            .map(|o| o.path.display().to_string());
+            .map(|o| o.path.clone());
         Ok(TrainingData {
             demonstrations,
             actions: chosen,

@@ -2,6 +2,8 @@
 //! section 5.1). A demonstration file becomes training data through
 //! `human::Demonstrations::training_data`.
 
+use std::path::PathBuf;
+
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, DimDiff, DimSub, OMatrix, U1};
 
@@ -29,7 +31,7 @@ where
     /// The actions the samples belong to, in the task's order (recorded in the model).
     pub actions: Vec<String>,
     /// The file the samples were read from, if any (for error messages).
-    pub source: Option<String>,
+    pub source: Option<PathBuf>,
     /// `lines[d][i]`: the file line of sample i of demonstration d (empty when unknown).
     pub lines: Vec<Vec<usize>>,
 }
@@ -66,7 +68,7 @@ where
             &self.source,
             self.lines.get(demo).and_then(|l| l.get(sample)),
         ) {
-            (Some(path), Some(line)) => format!("{path}: line {line} ({here})"),
+            (Some(path), Some(line)) => format!("{}: line {line} ({here})", path.display()),
             _ => here,
         }
     }

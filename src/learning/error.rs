@@ -1,5 +1,7 @@
 //! The error of learning, regression and of the model and profile files.
 
+use std::path::PathBuf;
+
 use crate::spd::SpdError;
 
 /// Why learning, regression or reading a model / profile refused its input.
@@ -69,18 +71,18 @@ pub enum LearnError {
         source: SpdError,
     },
     /// A model file (YAML) that cannot be read or is inconsistent.
-    #[error("{path}: {reason}")]
+    #[error("{}: {reason}", path.display())]
     ModelFile {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// What is wrong (with line and column for YAML syntax errors).
         reason: String,
     },
     /// A profile file (CSV) that cannot be read or is inconsistent.
-    #[error("{path}: row {row}: {reason}")]
+    #[error("{}: row {row}: {reason}", path.display())]
     ProfileFile {
         /// The file.
-        path: String,
+        path: PathBuf,
         /// One-based line of the file (the header is line 1).
         row: usize,
         /// What is wrong.

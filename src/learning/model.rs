@@ -108,7 +108,7 @@ where
     /// positive-definite covariances and priors that sum to one.
     pub fn from_yaml(text: &str, path: &str) -> Result<Self, LearnError> {
         let bad = |reason: String| LearnError::ModelFile {
-            path: path.to_string(),
+            path: path.into(),
             reason,
         };
         let file: ModelFile = serde_saphyr::from_str(text).map_err(|e| bad(e.to_string()))?;
@@ -177,7 +177,7 @@ where
     pub fn save(&self, path: &Path) -> Result<(), LearnError> {
         let text = self.to_yaml()?;
         crate::io::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ModelFile {
-            path: path.display().to_string(),
+            path: path.to_path_buf(),
             reason: e.to_string(),
         })
     }
@@ -185,7 +185,7 @@ where
     /// Reads and validates a model file.
     pub fn load(path: &Path) -> Result<Self, LearnError> {
         let text = std::fs::read_to_string(path).map_err(|e| LearnError::ModelFile {
-            path: path.display().to_string(),
+            path: path.to_path_buf(),
             reason: e.to_string(),
         })?;
         Self::from_yaml(&text, &path.display().to_string())

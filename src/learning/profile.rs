@@ -149,7 +149,7 @@ impl Profile {
     /// header, numbers, times in [0, 1] increasing, SPD ellipsoids.
     pub fn from_csv(text: &str, path: &str) -> Result<Self, LearnError> {
         let bad = |row: usize, reason: String| LearnError::ProfileFile {
-            path: path.to_string(),
+            path: path.into(),
             row,
             reason,
         };
@@ -217,7 +217,7 @@ impl Profile {
     pub fn save(&self, path: &Path) -> Result<(), LearnError> {
         let text = self.to_csv()?;
         crate::io::write_atomic(path, text.as_bytes()).map_err(|e| LearnError::ProfileFile {
-            path: path.display().to_string(),
+            path: path.to_path_buf(),
             row: 0,
             reason: e.to_string(),
         })
@@ -226,7 +226,7 @@ impl Profile {
     /// Reads a profile CSV file.
     pub fn load(path: &Path) -> Result<Self, LearnError> {
         let text = std::fs::read_to_string(path).map_err(|e| LearnError::ProfileFile {
-            path: path.display().to_string(),
+            path: path.to_path_buf(),
             row: 0,
             reason: e.to_string(),
         })?;
