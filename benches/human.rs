@@ -5,7 +5,7 @@ use std::collections::BTreeSet;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mantra::human::Task;
+use mantra::human::DemonstratedTask;
 use mantra::human::analysis::analyze;
 use mantra::human::demonstrations::Demonstrations;
 use mantra::human::motion::ArmSelection;
@@ -17,7 +17,7 @@ fn analysis(c: &mut Criterion) {
     let mut all: Option<Demonstrations> = None;
     for k in 0..13u64 {
         let p = Participant {
-            task: Task::SM,
+            task: DemonstratedTask::SM,
             stature: 1.55 + 0.03 * k as f64,
             trials: 15,
             seed: 100 + k,
@@ -40,7 +40,7 @@ fn analysis(c: &mut Criterion) {
 fn mvnx(c: &mut Criterion) {
     // A 10-minute recording: the synthetic trial repeated until 36000 frames, as one file.
     let p = Participant {
-        task: Task::C5,
+        task: DemonstratedTask::C5,
         stature: 1.75,
         trials: 1,
         seed: 1,

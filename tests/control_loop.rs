@@ -12,8 +12,7 @@ use mantra::learning::{Profile, ProfilePoint};
 use mantra::scenario::{self, Scenario};
 use mantra::sim::RobotState;
 use mantra::trace::Trace;
-use mantra::trace::golden::GoldenSettings;
-use mantra::trace::regression::check_traces;
+use mantra::trace::golden::{GoldenSettings, check_traces};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

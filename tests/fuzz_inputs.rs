@@ -7,7 +7,7 @@ mod entry_points;
 
 use std::path::{Path, PathBuf};
 
-use mantra::human::Task;
+use mantra::human::DemonstratedTask;
 use mantra::human::mvnx::synthetic_mvnx;
 use mantra::human::synthetic::{FRAME_RATE, Participant, demonstrate, trials};
 use proptest::prelude::*;
@@ -23,7 +23,7 @@ fn read(path: &str) -> Vec<u8> {
 /// The first `frames` frames of a synthetic MVNX recording, closed properly.
 fn small_mvnx(frames: usize) -> Vec<u8> {
     let p = Participant {
-        task: Task::SM,
+        task: DemonstratedTask::SM,
         stature: 1.75,
         trials: 1,
         seed: 2,
@@ -36,7 +36,7 @@ fn small_mvnx(frames: usize) -> Vec<u8> {
 
 fn small_demonstrations() -> Vec<u8> {
     let p = Participant {
-        task: Task::SM,
+        task: DemonstratedTask::SM,
         stature: 1.75,
         trials: 2,
         seed: 2,

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 
 use mantra::experiment::{self, RunOptions};
 use mantra::scenario::{self, Scenario};
-use mantra::trace::golden::GoldenSettings;
-use mantra::trace::regression::check_traces;
+use mantra::trace::golden::{GoldenSettings, check_traces};
 use mantra::trace::{Summary, Trace};
 
 fn root() -> PathBuf {

@@ -3,12 +3,12 @@
 //! C5 (force, both arms, neck frame), 15 trials, 20 samples per action, seed 541.
 
 use mantra::human::Action;
-use mantra::human::Task;
+use mantra::human::DemonstratedTask;
 use mantra::human::analysis::{Analysis, SampleStats, analyze};
 use mantra::human::synthetic::{Participant, demonstrate};
 use nalgebra::Matrix3;
 
-fn analysis(task: Task) -> Analysis {
+fn analysis(task: DemonstratedTask) -> Analysis {
     let p = Participant {
         task,
         stature: 1.75,
@@ -42,7 +42,7 @@ fn spread(v: &[f64]) -> f64 {
 
 #[test]
 fn sm_reaching_and_releasing_are_narrow_vertically_with_the_largest_variance() {
-    let a = analysis(Task::SM);
+    let a = analysis(DemonstratedTask::SM);
     let others = [Action::Pi, Action::Ca, Action::Pl, Action::Fm, Action::Sc];
     // Vertical share of the ellipsoid, m_zz / trace, averaged along each action.
     let vertical_share = |act| mean_of(&a.action_stats(act), |s| s.mean[(2, 2)] / s.mean.trace());
@@ -98,7 +98,7 @@ fn sm_reaching_and_releasing_are_narrow_vertically_with_the_largest_variance() {
 
 #[test]
 fn sm_fine_manipulation_and_screwing_are_short_along_the_hand_axis() {
-    let a = analysis(Task::SM);
+    let a = analysis(DemonstratedTask::SM);
     for act in [Action::Fm, Action::Sc] {
         for s in a.action_stats(act) {
             let m = &s.mean;
@@ -121,7 +121,7 @@ fn sm_fine_manipulation_and_screwing_are_short_along_the_hand_axis() {
 
 #[test]
 fn sm_carrying_is_the_most_isotropic_action() {
-    let a = analysis(Task::SM);
+    let a = analysis(DemonstratedTask::SM);
     let cond = |act| mean_of(&a.action_stats(act), |s| s.cond_mean);
     for o in [
         Action::Re,
@@ -142,7 +142,7 @@ fn sm_carrying_is_the_most_isotropic_action() {
 
 #[test]
 fn sm_det_and_cond_change_most_during_reaching_and_releasing() {
-    let a = analysis(Task::SM);
+    let a = analysis(DemonstratedTask::SM);
     let log_spread = |act, f: fn(&SampleStats) -> f64| {
         let v: Vec<f64> = a.action_stats(act).iter().map(|s| f(s).ln()).collect();
         spread(&v)
@@ -170,7 +170,7 @@ fn sm_det_and_cond_change_most_during_reaching_and_releasing() {
 
 #[test]
 fn c5_force_ellipsoid_is_vertical_while_carrying_and_nearly_isotropic_when_picking_and_placing() {
-    let a = analysis(Task::C5);
+    let a = analysis(DemonstratedTask::C5);
     for s in a.action_stats(Action::Ca) {
         let (lmin, lmax, _, vmax) = eigen(&s.mean);
         assert!(vmax[2].abs() > 0.9, "Ca {}: main axis {vmax:?}", s.sample);

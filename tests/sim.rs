@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use mantra::kinematics::{BaseKind, Configuration, Data, Model, forward_kinematics, link_pose};
-use mantra::sim::{Actuation, Failure, LoadConfig, SimConfig, SimError, World};
+use mantra::sim::{Actuation, LoadConfig, PhysicsFailure, SimConfig, SimError, World};
 use nalgebra::Vector3;
 
 fn robot_dir() -> PathBuf {
@@ -260,7 +260,7 @@ fn a_fall_stops_the_run_naming_the_step() {
     let error = (0..300)
         .find_map(|_| world.step().err())
         .expect("the robot must fall");
-    let SimError::Failed(Failure::Fall { step, time, .. }) = error.clone() else {
+    let SimError::Failed(PhysicsFailure::Fall { step, time, .. }) = error.clone() else {
         panic!("expected a fall, got {error}");
     };
     assert_eq!(step, world.physics_steps());

@@ -9,8 +9,8 @@ use anyhow::Context;
 use crate::human::analysis::{analyze, summary_table};
 use crate::human::demonstrations::Demonstrations;
 use crate::human::figure::AnalysisFigure;
-use crate::plot::save_figure;
 use crate::io::write_atomic;
+use crate::plot::save_figure;
 
 /// Arguments of `mantra analyze`.
 #[derive(Debug, clap::Args)]

@@ -5,11 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
-use crate::trace::golden::GoldenSettings;
-use crate::trace::regression::{Tolerance, check_traces};
 use crate::io::write_atomic;
 use crate::trace::Trace;
+use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
+use crate::trace::golden::{GoldenSettings, Tolerance, check_traces};
 
 /// Arguments of `mantra check`.
 #[derive(Debug, clap::Args)]

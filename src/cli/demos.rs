@@ -5,11 +5,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use crate::human::demonstrations::Kind;
+use crate::human::demonstrations::EllipsoidKind;
 use crate::human::motion::ArmSelection;
 use crate::human::mvnx::{demonstrations_from_mvnx, read_labels};
-use crate::human::synthetic::{Output, Participant, demonstrate_with};
-use crate::human::task::Task;
+use crate::human::synthetic::{EllipsoidChoice, Participant, demonstrate_with};
+use crate::human::task::DemonstratedTask;
 
 /// Arguments of `mantra demos`.
 #[derive(Debug, clap::Args)]
@@ -40,7 +40,7 @@ pub struct FromMvnxArgs {
     pub labels: Vec<PathBuf>,
     /// Task: SL, SM, SH, C5, C10.
     #[arg(long)]
-    pub task: Task,
+    pub task: DemonstratedTask,
     /// Arm(s): right, left or both (default: right for screwing, both for carrying).
     #[arg(long)]
     pub arm: Option<ArmArg>,
@@ -60,7 +60,7 @@ pub struct FromMvnxArgs {
 pub struct SynthArgs {
     /// Task: SL, SM, SH (screwing) or C5, C10 (carrying).
     #[arg(long)]
-    pub task: Task,
+    pub task: DemonstratedTask,
     /// Number of trials.
     #[arg(long, default_value_t = 15)]
     pub trials: usize,
@@ -115,12 +115,16 @@ impl From<ArmArg> for ArmSelection {
 }
 
 /// The task's default ellipsoid output with the `--kind` and `--arm` choices applied.
-fn output_for(task: Task, kind: Option<KindArg>, arm: Option<ArmArg>) -> Output {
-    let mut output = Output::for_task(task);
+fn output_for(
+    task: DemonstratedTask,
+    kind: Option<KindArg>,
+    arm: Option<ArmArg>,
+) -> EllipsoidChoice {
+    let mut output = EllipsoidChoice::for_task(task);
     if let Some(k) = kind {
         output.kind = match k {
-            KindArg::Velocity => Kind::Velocity,
-            KindArg::Force => Kind::Force,
+            KindArg::Velocity => EllipsoidKind::Velocity,
+            KindArg::Force => EllipsoidKind::Force,
         };
     }
     if let Some(arm) = arm {

@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use crate::plot::save_figure;
 use crate::trace::Trace;
 use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
-use crate::trace::figure6::Figure6;
-use crate::plot::save_figure;
 use crate::trace::summary::Summary;
+use crate::trace::transfer_figure::TransferFigure;
 
 /// Arguments of `mantra plot`.
 #[derive(Debug, clap::Args)]
@@ -37,7 +37,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         (args.run.display().to_string(), None)
     };
-    let figure = Figure6::new(&trace, args.ellipses, switch_time, title)?;
+    let figure = TransferFigure::new(&trace, args.ellipses, switch_time, title)?;
     let output = args.output.unwrap_or_else(|| args.run.join("figure6.svg"));
     save_figure(&figure, &output)?;
     println!("wrote {}", output.display());

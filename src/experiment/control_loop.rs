@@ -6,13 +6,13 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 
 use super::error::ExperimentError;
 use super::robot::{Evaluation, RobotKinematics};
+use crate::control::HierarchyKind;
 use crate::control::{
     self, BalanceReference, Command, Controller, Hierarchy, OrientationHold, Task, VelocityBounds,
     joint_velocity_bounds, minimum_jerk,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
-use crate::control::HierarchyKind;
 use crate::scenario::{Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;

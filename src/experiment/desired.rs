@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Matrix6, U3};
 use super::error::ExperimentError;
 use crate::human::{self, Demonstrations};
 use crate::learning::{Gmm, GmmSettings, Profile, ProfilePoint};
-use crate::scenario::{Desired, Scenario, Task};
+use crate::scenario::{Desired, Scenario, TransferTask};
 
 /// The desired profile and, when learned, the model text.
 pub struct DesiredProfile {
@@ -32,10 +32,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-fn human_task(task: Task) -> human::Task {
+fn human_task(task: TransferTask) -> human::DemonstratedTask {
     match task {
-        Task::Sm => human::Task::SM,
-        Task::C5 => human::Task::C5,
+        TransferTask::Sm => human::DemonstratedTask::SM,
+        TransferTask::C5 => human::DemonstratedTask::C5,
     }
 }
 

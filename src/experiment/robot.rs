@@ -8,7 +8,7 @@ use crate::kinematics::{
     self, Configuration, Data, JointGroup, LinkId, Model, center_of_mass, com_jacobian,
     forward_kinematics, link_pose, point_jacobian,
 };
-use crate::scenario::Task;
+use crate::scenario::TransferTask;
 use crate::sim::RobotState;
 
 /// Names of the foot (wheel) links, in the simulator's foot order.
@@ -19,7 +19,7 @@ pub const FEET: [&str; 4] = ["wheel_1", "wheel_2", "wheel_3", "wheel_4"];
 pub struct RobotKinematics {
     model: Model,
     data: Data,
-    task: Task,
+    task: TransferTask,
     feet: Vec<LinkId>,
     hands: Vec<LinkId>,
     columns: Vec<usize>,
@@ -61,25 +61,21 @@ impl RobotKinematics {
     /// groups.
     pub fn new(
         model: Model,
-        task: Task,
+        task: TransferTask,
         hands: &[String],
         groups: &[String],
     ) -> Result<RobotKinematics, ExperimentError> {
         let feet = FEET
             .iter()
             .map(|f| model.link_id(f))
-            .collect::<Result<Vec<_>, _>>()
-            ?;
+            .collect::<Result<Vec<_>, _>>()?;
         let hand_ids = hands
             .iter()
             .map(|h| model.link_id(h))
-            .collect::<Result<Vec<_>, _>>()
-            ?;
+            .collect::<Result<Vec<_>, _>>()?;
         let groups = groups
             .iter()
-            .map(|g| {
-                group(g).ok_or_else(|| ExperimentError::UnknownJointGroup(g.clone()))
-            })
+            .map(|g| group(g).ok_or_else(|| ExperimentError::UnknownJointGroup(g.clone())))
             .collect::<Result<Vec<_>, _>>()?;
         let columns = kinematics::joint_groups_columns(&model, &groups)?;
         let nv = model.nv();
@@ -156,7 +152,7 @@ impl RobotKinematics {
         e.com = center_of_mass(&self.data);
         com_jacobian(&self.model, &self.data, &mut e.com_jacobian);
         e.manipulability = match self.task {
-            Task::Sm => {
+            TransferTask::Sm => {
                 kinematics::manipulability_jacobian(
                     &self.model,
                     self.hands[0],
@@ -166,7 +162,7 @@ impl RobotKinematics {
                 );
                 kinematics::velocity_manipulability(&e.hand_jacobians[0], &self.columns)
             }
-            Task::C5 => {
+            TransferTask::C5 => {
                 let velocity = kinematics::dual_velocity_manipulability(
                     &e.hand_jacobians[1],
                     &e.hand_jacobians[0],
@@ -185,8 +181,7 @@ impl RobotKinematics {
                     &velocity,
                     &self.force_j,
                     &mut e.manipulability_jacobian,
-                )
-                ?;
+                )?;
                 kinematics::force_manipulability(&velocity)?
             }
         };

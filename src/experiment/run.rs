@@ -8,12 +8,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::control_loop::{ControlLoop, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
+use crate::io::write_atomic;
 use crate::kinematics::{BaseKind, Model, Postures};
 use crate::scenario::Scenario;
-use crate::sim::{self, BasePose, RobotState, SimConfig, World};
-use crate::trace::summary::{Failure, RunInfo, Summary};
+use crate::sim::{BasePose, RobotState, SimConfig, World};
+use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
-use crate::io::write_atomic;
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -99,7 +99,7 @@ pub struct Prepared {
 #[derive(Debug, Clone)]
 pub struct Simulated {
     /// The failure that ended it early, with its control step.
-    pub failure: Option<Failure>,
+    pub failure: Option<EarlyStop>,
     /// The time of the last traced state, s.
     pub last_traced: f64,
     /// Wall time spent in physics steps, s.
@@ -119,9 +119,7 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
         .unwrap_or(Path::new("."))
         .join("postures.yaml");
     let postures = Postures::read(&postures_file)?;
-    let q0 = postures
-        .configuration(&model, &s.robot.posture)
-        ?;
+    let q0 = postures.configuration(&model, &s.robot.posture)?;
     let base = postures.has_base(&s.robot.posture).then(|| {
         let p = q0.base_position;
         let r = q0.base_orientation.quaternion();
@@ -136,8 +134,7 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
     let steps = (s.control.duration / period).round() as usize;
     let desired = desired_profile(s, steps + 1, cache_dir)?;
 
-    let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s, base))
-        ?;
+    let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s, base))?;
     let control = ControlLoop::new(
         s,
         model,
@@ -187,7 +184,7 @@ impl Prepared {
             }
             Ok(())
         };
-        let failure = run().err().map(|(k, e)| Failure {
+        let failure = run().err().map(|(k, e)| EarlyStop {
             error: e.to_string(),
             step: Some(k),
         });
@@ -289,7 +286,7 @@ pub struct Recording {
     /// The time and the state of every control step, as the run's loop read them.
     pub states: Vec<(f64, RobotState)>,
     /// The failure that ended the run early.
-    pub failure: Option<Failure>,
+    pub failure: Option<EarlyStop>,
 }
 
 /// Runs scenario `s` through the same [`prepare`] and [`Prepared::simulate`] as [`run`]

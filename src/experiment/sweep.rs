@@ -31,9 +31,9 @@ use rayon::prelude::*;
 use serde::Deserialize;
 
 use super::error::ExperimentError;
+use crate::io::write_atomic;
 use crate::scenario::{self, Scenario};
 use crate::trace::summary::{RunStatus, Summary};
-use crate::io::write_atomic;
 
 /// The most runs a sweep may have unless the user raises the limit (`--max-runs N`): every
 /// run's scenario is built and validated before anything runs.
@@ -959,7 +959,10 @@ mod tests {
             hierarchy: "switching".into(),
             switch_time: switch,
         };
-        Summary::from_trace(info, &trace, 1.0, 2.0, None).map_err(|e| e.to_string())
+        Summary::from_trace(info, &trace, 1.0, 2.0, None).map_err(|source| ExperimentError::Trace {
+            path: dir.join("summary.json"),
+            source,
+        })
     }
 
     fn options(out: &Path, shard: Option<Shard>, resume: bool) -> SweepOptions {
@@ -1089,10 +1092,9 @@ mod tests {
             lines[4]
         );
         assert!(lines[4].contains(",2,4,6,4,6,"), "{}", lines[4]);
-        assert!(
-            lines[5]
-                .starts_with("4,004_switch_time-1.5_seed-1,failed,kinematics: unknown joint group `wings`,1.5,1,,")
-        );
+        assert!(lines[5].starts_with(
+            "4,004_switch_time-1.5_seed-1,failed,kinematics: unknown joint group `wings`,1.5,1,,"
+        ));
         assert_eq!(
             std::fs::read_to_string(full.join("004_switch_time-1.5_seed-1").join(ERROR_FILE))
                 .unwrap(),

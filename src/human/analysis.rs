@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use nalgebra::{DMatrix, Matrix3};
 use rayon::prelude::*;
 
-use super::demonstrations::{Arms, Demonstrations, DemonstrationsError, Frame, Kind};
-use super::task::{Action, Task};
+use super::demonstrations::{Arms, Demonstrations, DemonstrationsError, EllipsoidKind, Frame};
+use super::task::{Action, DemonstratedTask};
 use crate::spd::{self, SpdError};
 
 /// Index of m_zz in the Mandel vector `[m11, m22, m33, s m12, s m23, s m13]`.
@@ -43,13 +43,13 @@ pub struct SampleStats {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
     /// Velocity or force ellipsoids.
-    pub kind: Kind,
+    pub kind: EllipsoidKind,
     /// Single or dual arm.
     pub arms: Arms,
     /// Their frame.
     pub frame: Frame,
     /// The task.
-    pub task: Task,
+    pub task: DemonstratedTask,
     /// Number of trials.
     pub trials: usize,
     /// One entry per action and subsample index, in task order.
@@ -367,7 +367,13 @@ mod tests {
                 });
             }
         }
-        let d = Demonstrations::new(Kind::Force, Arms::Dual, Frame::Neck, Task::C5, samples);
+        let d = Demonstrations::new(
+            EllipsoidKind::Force,
+            Arms::Dual,
+            Frame::Neck,
+            DemonstratedTask::C5,
+            samples,
+        );
         let a = analyze(&d).unwrap();
         assert_eq!(a.stats.len(), 2);
         let s = &a.stats[0];
@@ -399,7 +405,13 @@ mod tests {
             t: 0.0,
             m: Matrix3::identity(),
         }];
-        let d = Demonstrations::new(Kind::Force, Arms::Dual, Frame::Neck, Task::C5, samples);
+        let d = Demonstrations::new(
+            EllipsoidKind::Force,
+            Arms::Dual,
+            Frame::Neck,
+            DemonstratedTask::C5,
+            samples,
+        );
         let text = d.to_csv();
         let read = Demonstrations::parse(&text, Path::new("one.csv")).unwrap();
         assert_eq!(

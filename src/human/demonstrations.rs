@@ -32,11 +32,11 @@ use std::str::FromStr;
 
 use nalgebra::Matrix3;
 
-use super::task::{Action, CodeError, Task};
+use super::task::{Action, CodeError, DemonstratedTask};
 
 /// Which ellipsoid the samples are (method.md section 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Kind {
+pub enum EllipsoidKind {
     /// Velocity manipulability `M = J J^T`.
     Velocity,
     /// Force manipulability `M_F = M^-1`.
@@ -85,7 +85,7 @@ macro_rules! header_enum {
     };
 }
 
-header_enum!(Kind, "kind", Velocity => "velocity", Force => "force");
+header_enum!(EllipsoidKind, "kind", Velocity => "velocity", Force => "force");
 header_enum!(Arms, "arms", Single => "single", Dual => "dual");
 header_enum!(Frame, "frame", Shoulder => "shoulder", Neck => "neck");
 
@@ -116,13 +116,13 @@ pub struct Origin {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Demonstrations {
     /// Velocity or force ellipsoids.
-    pub kind: Kind,
+    pub kind: EllipsoidKind,
     /// Single or dual arm.
     pub arms: Arms,
     /// The frame of the ellipsoids.
     pub frame: Frame,
     /// The task demonstrated.
-    pub task: Task,
+    pub task: DemonstratedTask,
     /// Further `# key: value` header lines (seed, stature, source, ...), in file order.
     pub provenance: Vec<(String, String)>,
     /// The samples, in file order.
@@ -239,7 +239,7 @@ pub enum DemonstrationsError {
         /// The action.
         action: Action,
         /// The task.
-        task: Task,
+        task: DemonstratedTask,
     },
     /// A row out of order within its trial (action order or time going backwards).
     #[error("{}: line {line}: trial {trial}: {message}", path.display())]
@@ -333,7 +333,13 @@ fn spd_check(m: &Matrix3<f64>) -> Result<(), String> {
 
 impl Demonstrations {
     /// Demonstrations built in memory, without provenance.
-    pub fn new(kind: Kind, arms: Arms, frame: Frame, task: Task, samples: Vec<Sample>) -> Self {
+    pub fn new(
+        kind: EllipsoidKind,
+        arms: Arms,
+        frame: Frame,
+        task: DemonstratedTask,
+        samples: Vec<Sample>,
+    ) -> Self {
         Demonstrations {
             kind,
             arms,
@@ -397,13 +403,13 @@ impl Demonstrations {
                 expected,
             };
             match key {
-                "kind" => kind = Some(value.parse::<Kind>().map_err(|e| bad("kind", e))?),
+                "kind" => kind = Some(value.parse::<EllipsoidKind>().map_err(|e| bad("kind", e))?),
                 "arms" => arms = Some(value.parse::<Arms>().map_err(|e| bad("arms", e))?),
                 "frame" => frame = Some(value.parse::<Frame>().map_err(|e| bad("frame", e))?),
                 "task" => {
                     task = Some(
                         value
-                            .parse::<Task>()
+                            .parse::<DemonstratedTask>()
                             .map_err(|_| bad("task", "SL | SM | SH | C5 | C10".to_string()))?,
                     )
                 }
@@ -747,7 +753,13 @@ mod tests {
                 });
             }
         }
-        let mut d = Demonstrations::new(Kind::Force, Arms::Dual, Frame::Neck, Task::C5, samples);
+        let mut d = Demonstrations::new(
+            EllipsoidKind::Force,
+            Arms::Dual,
+            Frame::Neck,
+            DemonstratedTask::C5,
+            samples,
+        );
         d.provenance.push(("seed".into(), "541".into()));
         d
     }

@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Rotation3, SMatrix};
 
 use super::arm::{ArmData, ArmModel, Side, forward_kinematics};
 use super::arm_triangle::{ArmError, ArmPoints, inverse_kinematics};
-use super::demonstrations::Kind;
+use super::demonstrations::EllipsoidKind;
 use super::jacobian::{grasp_matrix, hand_jacobian, position_rows};
 
 /// Velocity manipulability of a position Jacobian: `M = J J^T`.
@@ -106,24 +106,24 @@ pub fn measured_arm(side: Side, points: &ArmPoints, grasp_ratio: f64) -> ArmMode
 }
 
 /// Single-arm ellipsoid of measured points in the (shoulder) frame: `M = J J^T`, or its
-/// inverse for `Kind::Force`.
+/// inverse for `EllipsoidKind::Force`.
 pub fn single_arm_ellipsoid(
-    kind: Kind,
+    kind: EllipsoidKind,
     model: &ArmModel,
     frame: &Rotation3<f64>,
     points: &ArmPoints,
 ) -> Result<Matrix3<f64>, ManipulabilityError> {
     let m = velocity_manipulability(&arm_position_jacobian(model, frame, points)?);
     match kind {
-        Kind::Velocity => Ok(m),
-        Kind::Force => force_manipulability(&m),
+        EllipsoidKind::Velocity => Ok(m),
+        EllipsoidKind::Force => force_manipulability(&m),
     }
 }
 
 /// Dual-arm ellipsoid of measured points in the (neck) frame: `M_d`, or `M_dF = M_d^-1`
-/// for `Kind::Force`.
+/// for `EllipsoidKind::Force`.
 pub fn dual_arm_ellipsoid(
-    kind: Kind,
+    kind: EllipsoidKind,
     models: [&ArmModel; 2],
     frame: &Rotation3<f64>,
     points: [&ArmPoints; 2],
@@ -132,8 +132,8 @@ pub fn dual_arm_ellipsoid(
     let jl = arm_position_jacobian(models[1], frame, points[1])?;
     let m = dual_arm_manipulability(&jr, &jl);
     match kind {
-        Kind::Velocity => Ok(m),
-        Kind::Force => force_manipulability(&m),
+        EllipsoidKind::Velocity => Ok(m),
+        EllipsoidKind::Force => force_manipulability(&m),
     }
 }
 
@@ -189,7 +189,7 @@ mod tests {
         let q = ArmJoints::from([-0.6, 0.2, 0.3, 1.2, 0.1, 0.2, -0.1]);
         let base = points_of(&m, &q, Vector3::new(0.3, -0.2, 1.4));
         let id = Rotation3::identity();
-        let m0 = single_arm_ellipsoid(Kind::Velocity, &m, &id, &base).unwrap();
+        let m0 = single_arm_ellipsoid(EllipsoidKind::Velocity, &m, &id, &base).unwrap();
         // The same arm joint angles: M = J J^T of the FK Jacobian.
         let mut d = ArmData::default();
         forward_kinematics(&m, &mut d, &q);
@@ -203,7 +203,7 @@ mod tests {
             wrist: yaw * base.wrist,
             hand_rotation: yaw * base.hand_rotation,
         };
-        let m1 = single_arm_ellipsoid(Kind::Velocity, &m, &yaw, &turned).unwrap();
+        let m1 = single_arm_ellipsoid(EllipsoidKind::Velocity, &m, &yaw, &turned).unwrap();
         assert!((m1 - m0).amax() < 1e-12);
         let measured = measured_arm(Side::Right, &base, 0.09 / 0.33);
         assert!((measured.upper_arm - 0.33).abs() < 1e-12);
@@ -219,9 +219,9 @@ mod tests {
         let pr = points_of(&mr, &qr, Vector3::new(0.0, -0.22, 1.4));
         let pl = points_of(&ml, &ql, Vector3::new(0.0, 0.22, 1.4));
         let id = Rotation3::identity();
-        let mf = dual_arm_ellipsoid(Kind::Force, [&mr, &ml], &id, [&pr, &pl]).unwrap();
-        let vr = single_arm_ellipsoid(Kind::Velocity, &mr, &id, &pr).unwrap();
-        let vl = single_arm_ellipsoid(Kind::Velocity, &ml, &id, &pl).unwrap();
+        let mf = dual_arm_ellipsoid(EllipsoidKind::Force, [&mr, &ml], &id, [&pr, &pl]).unwrap();
+        let vr = single_arm_ellipsoid(EllipsoidKind::Velocity, &mr, &id, &pr).unwrap();
+        let vl = single_arm_ellipsoid(EllipsoidKind::Velocity, &ml, &id, &pl).unwrap();
         let md = 0.25 * (vr + vl);
         assert!((mf * md - Matrix3::identity()).amax() < 1e-9);
     }

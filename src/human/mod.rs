@@ -17,5 +17,5 @@ pub mod training;
 pub use arm::{ArmData, ArmJoints, ArmModel, Side, forward_kinematics};
 pub use arm_triangle::{ArmError, ArmPoints, ArmTriangle, inverse_kinematics};
 pub use body::Body;
-pub use demonstrations::{Arms, Demonstrations, DemonstrationsError, Frame, Kind, Sample};
-pub use task::{Action, Task};
+pub use demonstrations::{Arms, Demonstrations, DemonstrationsError, EllipsoidKind, Frame, Sample};
+pub use task::{Action, DemonstratedTask};

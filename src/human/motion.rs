@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::{HAND_RATIO, UPPER_ARM_RATIO};
-use super::demonstrations::{Arms, Kind, Sample, normalized_times};
+use super::demonstrations::{Arms, EllipsoidKind, Sample, normalized_times};
 use super::manipulability::{
     ManipulabilityError, dual_arm_ellipsoid, measured_arm, single_arm_ellipsoid,
 };
@@ -79,7 +79,7 @@ pub fn heading_frame(trunk: &Rotation3<f64>) -> Rotation3<f64> {
 /// The ellipsoid of one frame: single arm in its shoulder frame, or both arms in the neck
 /// frame; segment lengths measured on the frame (so that FK(IK) reproduces it).
 pub fn frame_ellipsoid(
-    kind: Kind,
+    kind: EllipsoidKind,
     arms: ArmSelection,
     frame: &BodyFrame,
 ) -> Result<Matrix3<f64>, ManipulabilityError> {

@@ -23,13 +23,13 @@ use quick_xml::Reader;
 use quick_xml::events::Event;
 
 use super::arm_triangle::ArmPoints;
-use super::demonstrations::{Demonstrations, Frame, Kind};
+use super::demonstrations::{Demonstrations, EllipsoidKind, Frame};
 use super::manipulability::ManipulabilityError;
 use super::motion::{
     ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
 };
 use super::synthetic::Trial;
-use super::task::{Action, Task};
+use super::task::{Action, DemonstratedTask};
 
 /// Segment labels read from an MVNX file.
 pub const SEGMENTS: [&str; 7] = [
@@ -185,7 +185,7 @@ impl std::fmt::Display for LastComplete {
 
 /// Reads an action-label file and checks it against the task: known codes of the task,
 /// `start_frame <= end_frame`, labels in increasing frame order.
-pub fn read_labels(path: &Path, task: Task) -> Result<Vec<Label>, MvnxError> {
+pub fn read_labels(path: &Path, task: DemonstratedTask) -> Result<Vec<Label>, MvnxError> {
     let text = std::fs::read_to_string(path).map_err(|source| MvnxError::Io {
         path: path.into(),
         source,
@@ -517,8 +517,8 @@ fn body_frame(
 /// `arms` (single arm: shoulder frame, both: neck frame).
 pub fn demonstrations_from_mvnx(
     recordings: &[(PathBuf, PathBuf, Vec<Label>)],
-    task: Task,
-    kind: Kind,
+    task: DemonstratedTask,
+    kind: EllipsoidKind,
     arms: ArmSelection,
     samples_per_action: usize,
 ) -> Result<Demonstrations, MvnxError> {
@@ -669,7 +669,7 @@ mod tests {
 
     #[test]
     fn mvnx_of_the_synthetic_participant_gives_its_demonstrations() {
-        for task in [Task::SM, Task::C5] {
+        for task in [DemonstratedTask::SM, DemonstratedTask::C5] {
             let p = Participant {
                 task,
                 stature: 1.68,
@@ -693,7 +693,7 @@ mod tests {
                 let labels = read_labels(&l, task).unwrap();
                 recs.push((m, l, labels));
             }
-            let arms = if task == Task::C5 {
+            let arms = if task == DemonstratedTask::C5 {
                 ArmSelection::Both
             } else {
                 ArmSelection::Right
@@ -720,7 +720,7 @@ mod tests {
     #[test]
     fn damaged_recordings_give_errors_naming_file_and_frame() {
         let p = Participant {
-            task: Task::SM,
+            task: DemonstratedTask::SM,
             stature: 1.75,
             trials: 1,
             seed: 3,
@@ -729,13 +729,13 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let text = synthetic_mvnx(tr, FRAME_RATE);
         let labels_path = write(dir.path(), "l.csv", &synthetic_labels(tr, FRAME_RATE));
-        let labels = read_labels(&labels_path, Task::SM).unwrap();
+        let labels = read_labels(&labels_path, DemonstratedTask::SM).unwrap();
         let run = |name: &str, body: &str| {
             let m = write(dir.path(), name, body);
             demonstrations_from_mvnx(
                 &[(m, labels_path.clone(), labels.clone())],
-                Task::SM,
-                Kind::Velocity,
+                DemonstratedTask::SM,
+                EllipsoidKind::Velocity,
                 ArmSelection::Right,
                 5,
             )
@@ -793,8 +793,8 @@ mod tests {
                 labels_path.clone(),
                 labels.clone(),
             )],
-            Task::SM,
-            Kind::Velocity,
+            DemonstratedTask::SM,
+            EllipsoidKind::Velocity,
             ArmSelection::Right,
             0,
         )
@@ -843,7 +843,9 @@ mod tests {
             "start_frame,end_frame,action\n0,10,Re\n5,20,Pi\n",
         );
         assert_eq!(
-            read_labels(&bad, Task::SM).unwrap_err().to_string(),
+            read_labels(&bad, DemonstratedTask::SM)
+                .unwrap_err()
+                .to_string(),
             format!(
                 "{}: line 3: starts at frame 5, inside the previous label (ends at 10)",
                 bad.display()
@@ -855,7 +857,7 @@ mod tests {
             "start_frame,end_frame,action\n0,10,Sc\n",
         );
         assert!(
-            read_labels(&bad, Task::C5)
+            read_labels(&bad, DemonstratedTask::C5)
                 .unwrap_err()
                 .to_string()
                 .ends_with("line 2: action Sc is not part of task C5")

@@ -32,12 +32,12 @@ use rand_chacha::ChaCha8Rng;
 use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::Body;
-use super::demonstrations::{Arms, Demonstrations, Frame, Kind};
+use super::demonstrations::{Arms, Demonstrations, EllipsoidKind, Frame};
 use super::manipulability::ManipulabilityError;
 use super::motion::{
     ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
 };
-use super::task::{Action, Task};
+use super::task::{Action, DemonstratedTask};
 
 /// Frames per second of the synthetic motion (that of a typical Xsens recording).
 pub const FRAME_RATE: f64 = 60.0;
@@ -46,7 +46,7 @@ pub const FRAME_RATE: f64 = 60.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Participant {
     /// The task demonstrated.
-    pub task: Task,
+    pub task: DemonstratedTask,
     /// Stature (m).
     pub stature: f64,
     /// Number of trials (demonstrations).
@@ -55,27 +55,27 @@ pub struct Participant {
     pub seed: u64,
 }
 
-/// What the demonstrations hold; [`Output::for_task`] gives the paper's choice.
+/// What the demonstrations hold; [`EllipsoidChoice::for_task`] gives the paper's choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Output {
+pub struct EllipsoidChoice {
     /// Velocity or force ellipsoids.
-    pub kind: Kind,
+    pub kind: EllipsoidKind,
     /// Right arm, left arm or both (dual arm, neck frame).
     pub arms: ArmSelection,
 }
 
-impl Output {
+impl EllipsoidChoice {
     /// Screwing tasks: velocity, right arm, shoulder frame; carrying tasks: force, both
     /// arms, neck frame.
-    pub fn for_task(task: Task) -> Self {
+    pub fn for_task(task: DemonstratedTask) -> Self {
         if task.is_carrying() {
-            Output {
-                kind: Kind::Force,
+            EllipsoidChoice {
+                kind: EllipsoidKind::Force,
                 arms: ArmSelection::Both,
             }
         } else {
-            Output {
-                kind: Kind::Velocity,
+            EllipsoidChoice {
+                kind: EllipsoidKind::Velocity,
                 arms: ArmSelection::Right,
             }
         }
@@ -492,15 +492,15 @@ fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
     }
 }
 
-/// The plan of a task, with the heights of [`Task::screwing_height`] and
-/// [`Task::carrying_setup`].
-fn plan(task: Task, body: &Body) -> Plan {
+/// The plan of a task, with the heights of [`DemonstratedTask::screwing_height`] and
+/// [`DemonstratedTask::carrying_setup`].
+fn plan(task: DemonstratedTask, body: &Body) -> Plan {
     match task {
-        Task::SL => screwing_plan(body, 0.60),
-        Task::SM => screwing_plan(body, 1.15),
-        Task::SH => screwing_plan(body, 1.75),
-        Task::C5 => carrying_plan(body, 0.55, 0.20),
-        Task::C10 => carrying_plan(body, 0.55, 1.10),
+        DemonstratedTask::SL => screwing_plan(body, 0.60),
+        DemonstratedTask::SM => screwing_plan(body, 1.15),
+        DemonstratedTask::SH => screwing_plan(body, 1.75),
+        DemonstratedTask::C5 => carrying_plan(body, 0.55, 0.20),
+        DemonstratedTask::C10 => carrying_plan(body, 0.55, 1.10),
     }
 }
 
@@ -616,7 +616,7 @@ impl Trial {
         }
     }
 
-    fn new(task: Task, body: Body, rng: &mut ChaCha8Rng) -> Trial {
+    fn new(task: DemonstratedTask, body: Body, rng: &mut ChaCha8Rng) -> Trial {
         let plan = plan(task, &body);
         let mut keys = vec![Self::resolve(&body, &plan.start, 0.0, 1.0, rng)];
         let mut actions = Vec::new();
@@ -778,7 +778,7 @@ pub fn trials(participant: &Participant) -> Result<Vec<Trial>, SyntheticError> {
 }
 
 /// The participant's demonstrations with the paper's ellipsoid for the task
-/// ([`Output::for_task`]).
+/// ([`EllipsoidChoice::for_task`]).
 pub fn demonstrate(
     participant: &Participant,
     samples_per_action: usize,
@@ -786,7 +786,7 @@ pub fn demonstrate(
     demonstrate_with(
         participant,
         samples_per_action,
-        Output::for_task(participant.task),
+        EllipsoidChoice::for_task(participant.task),
     )
 }
 
@@ -795,7 +795,7 @@ pub fn demonstrate(
 pub fn demonstrate_with(
     participant: &Participant,
     samples_per_action: usize,
-    output: Output,
+    output: EllipsoidChoice,
 ) -> Result<Demonstrations, SyntheticError> {
     if samples_per_action == 0 {
         return Err(SyntheticError::Invalid(

@@ -105,7 +105,7 @@ impl From<Action> for String {
 /// One of the paper's five tasks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
-pub enum Task {
+pub enum DemonstratedTask {
     /// Screwing low, at 0.60 m.
     SL,
     /// Screwing at middle height, 1.15 m.
@@ -123,18 +123,24 @@ const SCREWING_ACTIONS: [Action; 7] = Action::ALL;
 /// The actions of a carrying task, in order.
 const CARRYING_ACTIONS: [Action; 3] = [Action::Pi, Action::Ca, Action::Pl];
 
-impl Task {
+impl DemonstratedTask {
     /// All tasks.
-    pub const ALL: [Task; 5] = [Task::SL, Task::SM, Task::SH, Task::C5, Task::C10];
+    pub const ALL: [DemonstratedTask; 5] = [
+        DemonstratedTask::SL,
+        DemonstratedTask::SM,
+        DemonstratedTask::SH,
+        DemonstratedTask::C5,
+        DemonstratedTask::C10,
+    ];
 
     /// The code (`"SL"`, `"SM"`, `"SH"`, `"C5"`, `"C10"`).
     pub fn code(self) -> &'static str {
         match self {
-            Task::SL => "SL",
-            Task::SM => "SM",
-            Task::SH => "SH",
-            Task::C5 => "C5",
-            Task::C10 => "C10",
+            DemonstratedTask::SL => "SL",
+            DemonstratedTask::SM => "SM",
+            DemonstratedTask::SH => "SH",
+            DemonstratedTask::C5 => "C5",
+            DemonstratedTask::C10 => "C10",
         }
     }
 
@@ -149,24 +155,24 @@ impl Task {
 
     /// True for the dual-arm carrying tasks C5 and C10.
     pub fn is_carrying(self) -> bool {
-        matches!(self, Task::C5 | Task::C10)
+        matches!(self, DemonstratedTask::C5 | DemonstratedTask::C10)
     }
 
     /// Height of the screw above the floor (m) for the screwing tasks.
     pub fn screwing_height(self) -> Option<f64> {
         match self {
-            Task::SL => Some(0.60),
-            Task::SM => Some(1.15),
-            Task::SH => Some(1.75),
-            Task::C5 | Task::C10 => None,
+            DemonstratedTask::SL => Some(0.60),
+            DemonstratedTask::SM => Some(1.15),
+            DemonstratedTask::SH => Some(1.75),
+            DemonstratedTask::C5 | DemonstratedTask::C10 => None,
         }
     }
 
     /// (table height, shelf height, load mass in kg) for the carrying tasks.
     pub fn carrying_setup(self) -> Option<(f64, f64, f64)> {
         match self {
-            Task::C5 => Some((0.55, 0.20, 5.0)),
-            Task::C10 => Some((0.55, 1.10, 10.0)),
+            DemonstratedTask::C5 => Some((0.55, 0.20, 5.0)),
+            DemonstratedTask::C10 => Some((0.55, 1.10, 10.0)),
             _ => None,
         }
     }
@@ -177,34 +183,34 @@ impl Task {
     }
 }
 
-impl fmt::Display for Task {
+impl fmt::Display for DemonstratedTask {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.code())
     }
 }
 
-impl FromStr for Task {
+impl FromStr for DemonstratedTask {
     type Err = CodeError;
 
     /// Parses a task code in any case (`"SM"`, `"sm"`, `"c10"`).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let code = s.trim();
-        Task::ALL
+        DemonstratedTask::ALL
             .into_iter()
             .find(|t| t.code().eq_ignore_ascii_case(code))
             .ok_or_else(|| CodeError::UnknownTask(code.to_string()))
     }
 }
 
-impl TryFrom<String> for Task {
+impl TryFrom<String> for DemonstratedTask {
     type Error = CodeError;
     fn try_from(s: String) -> Result<Self, Self::Error> {
         s.parse()
     }
 }
 
-impl From<Task> for String {
-    fn from(t: Task) -> String {
+impl From<DemonstratedTask> for String {
+    fn from(t: DemonstratedTask) -> String {
         t.code().to_string()
     }
 }
@@ -218,37 +224,49 @@ mod tests {
         for a in Action::ALL {
             assert_eq!(a.code().parse::<Action>().unwrap(), a);
         }
-        for t in Task::ALL {
-            assert_eq!(t.code().parse::<Task>().unwrap(), t);
-            assert_eq!(t.code().to_lowercase().parse::<Task>().unwrap(), t);
+        for t in DemonstratedTask::ALL {
+            assert_eq!(t.code().parse::<DemonstratedTask>().unwrap(), t);
+            assert_eq!(
+                t.code().to_lowercase().parse::<DemonstratedTask>().unwrap(),
+                t
+            );
         }
         assert_eq!(
             "ca".parse::<Action>().unwrap_err().to_string(),
             "unknown action code \"ca\" (expected one of Re, Pi, Ca, Pl, Fm, Sc, Rl)"
         );
         assert_eq!(
-            "S1".parse::<Task>().unwrap_err(),
+            "S1".parse::<DemonstratedTask>().unwrap_err(),
             CodeError::UnknownTask("S1".into())
         );
     }
 
     #[test]
     fn task_sequences_follow_the_paper() {
-        assert_eq!(Task::SM.actions().len(), 7);
-        assert_eq!(Task::C5.actions(), &[Action::Pi, Action::Ca, Action::Pl]);
-        assert_eq!(Task::SH.screwing_height(), Some(1.75));
-        assert_eq!(Task::C10.carrying_setup(), Some((0.55, 1.10, 10.0)));
-        assert_eq!(Task::C5.action_index(Action::Fm), None);
-        assert_eq!(Task::SM.action_index(Action::Fm), Some(4));
+        assert_eq!(DemonstratedTask::SM.actions().len(), 7);
+        assert_eq!(
+            DemonstratedTask::C5.actions(),
+            &[Action::Pi, Action::Ca, Action::Pl]
+        );
+        assert_eq!(DemonstratedTask::SH.screwing_height(), Some(1.75));
+        assert_eq!(
+            DemonstratedTask::C10.carrying_setup(),
+            Some((0.55, 1.10, 10.0))
+        );
+        assert_eq!(DemonstratedTask::C5.action_index(Action::Fm), None);
+        assert_eq!(DemonstratedTask::SM.action_index(Action::Fm), Some(4));
     }
 
     #[test]
     fn serde_uses_the_codes() {
         let v: Vec<Action> = serde_json::from_str(r#"["Ca","Pl","Fm"]"#).unwrap();
         assert_eq!(v, vec![Action::Ca, Action::Pl, Action::Fm]);
-        let t: Task = serde_json::from_str(r#""sm""#).unwrap();
-        assert_eq!(t, Task::SM);
-        assert_eq!(serde_json::to_string(&Task::C5).unwrap(), r#""C5""#);
+        let t: DemonstratedTask = serde_json::from_str(r#""sm""#).unwrap();
+        assert_eq!(t, DemonstratedTask::SM);
+        assert_eq!(
+            serde_json::to_string(&DemonstratedTask::C5).unwrap(),
+            r#""C5""#
+        );
         assert!(serde_json::from_str::<Action>(r#""Xx""#).is_err());
     }
 }

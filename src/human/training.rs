@@ -37,10 +37,7 @@ impl Demonstrations {
                 .and_then(|o| o.lines.get(i).copied());
             lines[k].push(line.unwrap_or(0));
         }
-        let source = selected
-            .origin
-            .as_ref()
-            .map(|o| o.path.clone());
+        let source = selected.origin.as_ref().map(|o| o.path.clone());
         Ok(TrainingData {
             demonstrations,
             actions: chosen,
@@ -54,7 +51,7 @@ impl Demonstrations {
 mod tests {
     use nalgebra::{Matrix3, Vector3};
 
-    use super::super::{Arms, Frame, Kind, Sample, Task};
+    use super::super::{Arms, DemonstratedTask, EllipsoidKind, Frame, Sample};
     use super::*;
     use crate::learning::{Gmm, GmmSettings};
     use crate::spd;
@@ -88,10 +85,10 @@ mod tests {
             }
         }
         let demos = Demonstrations::new(
-            Kind::Velocity,
+            EllipsoidKind::Velocity,
             Arms::Single,
             Frame::Shoulder,
-            Task::SM,
+            DemonstratedTask::SM,
             samples,
         );
         let dir = tempfile::tempdir().unwrap();

@@ -58,6 +58,9 @@ pub enum PlotError {
     /// The data cannot be drawn (no rows, missing columns, ...).
     #[error("{0}")]
     Data(String),
+    /// The data could not be read (the error of the module that holds it).
+    #[error(transparent)]
+    Input(Box<dyn std::error::Error + Send + Sync>),
     /// The figure file could not be written.
     #[error("{}: {source}", path.display())]
     Io {

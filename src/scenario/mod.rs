@@ -25,7 +25,7 @@ use crate::control::HierarchyKind;
 pub use error::ScenarioError;
 pub use schema::{
     ControlConfig, DemonstrationsConfig, Desired, Gains, LearningConfig, MAX_CONTROL_STEPS,
-    OutputConfig, PhysicsConfig, RobotConfig, Scenario, SyntheticConfig, Target, Task,
+    OutputConfig, PhysicsConfig, RobotConfig, Scenario, SyntheticConfig, Target, TransferTask,
     WorldConfig,
 };
 

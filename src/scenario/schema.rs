@@ -24,7 +24,7 @@ pub struct Scenario {
     /// A short name, used in outputs and in the default output directory.
     pub name: String,
     /// The task being transferred: `sm` (pre-screwing at 1.15 m) or `c5` (carrying 5 kg).
-    pub task: Task,
+    pub task: TransferTask,
     /// The robot description and its initial posture.
     #[serde(default)]
     pub robot: RobotConfig,
@@ -54,35 +54,35 @@ pub struct Scenario {
 /// The transfer task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Task {
+pub enum TransferTask {
     /// Pre-screwing at medium height (right arm, velocity manipulability).
     Sm,
     /// Dual-arm carrying of a 5 kg load (force manipulability, hands held).
     C5,
 }
 
-impl Task {
+impl TransferTask {
     /// The name used in files (`sm`, `c5`).
     pub fn as_str(self) -> &'static str {
         match self {
-            Task::Sm => "sm",
-            Task::C5 => "c5",
+            TransferTask::Sm => "sm",
+            TransferTask::C5 => "c5",
         }
     }
 
     /// Default end-effector links: the right hand for SM, right then left hand for C5.
     pub fn default_end_effectors(self) -> Vec<String> {
         match self {
-            Task::Sm => vec!["arm2_8".to_string()],
-            Task::C5 => vec!["arm2_8".to_string(), "arm1_8".to_string()],
+            TransferTask::Sm => vec!["arm2_8".to_string()],
+            TransferTask::C5 => vec!["arm2_8".to_string(), "arm1_8".to_string()],
         }
     }
 
     /// Default actions learned from (method.md section 5): Ca, Pl, Fm for SM; Pi, Ca for C5.
     pub fn default_actions(self) -> Vec<String> {
         let names: &[&str] = match self {
-            Task::Sm => &["Ca", "Pl", "Fm"],
-            Task::C5 => &["Pi", "Ca"],
+            TransferTask::Sm => &["Ca", "Pl", "Fm"],
+            TransferTask::C5 => &["Pi", "Ca"],
         };
         names.iter().map(|s| s.to_string()).collect()
     }
@@ -91,16 +91,16 @@ impl Task {
     /// inside the right hand's workspace, for SM; `hold` for C5.
     pub fn default_target(self) -> Target {
         match self {
-            Task::Sm => Target::Point([0.75, -0.25, 1.15]),
-            Task::C5 => Target::Hold,
+            TransferTask::Sm => Target::Point([0.75, -0.25, 1.15]),
+            TransferTask::C5 => Target::Hold,
         }
     }
 
     /// Default hierarchy: switching for SM, position first for C5.
     pub fn default_hierarchy(self) -> HierarchyKind {
         match self {
-            Task::Sm => HierarchyKind::Switching,
-            Task::C5 => HierarchyKind::PositionFirst,
+            TransferTask::Sm => HierarchyKind::Switching,
+            TransferTask::C5 => HierarchyKind::PositionFirst,
         }
     }
 
@@ -108,14 +108,14 @@ impl Task {
     /// arms for C5.
     pub fn default_ellipsoid_groups(self) -> Vec<String> {
         let names: &[&str] = match self {
-            Task::Sm => &["torso", "right_arm"],
-            Task::C5 => &["torso", "right_arm", "left_arm"],
+            TransferTask::Sm => &["torso", "right_arm"],
+            TransferTask::C5 => &["torso", "right_arm", "left_arm"],
         };
         names.iter().map(|s| s.to_string()).collect()
     }
 }
 
-impl fmt::Display for Task {
+impl fmt::Display for TransferTask {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.as_str())
     }
@@ -187,7 +187,7 @@ pub struct DemonstrationsConfig {
 pub struct SyntheticConfig {
     /// The task demonstrated (default: the scenario's task).
     #[serde(default)]
-    pub task: Option<Task>,
+    pub task: Option<TransferTask>,
     /// Number of trials.
     #[serde(default = "default_trials")]
     pub trials: usize,

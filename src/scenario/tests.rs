@@ -70,7 +70,7 @@ fn a_minimal_scenario_gets_the_task_defaults() {
     assert_eq!(s.desired, Desired::Learned);
     assert_eq!(s.robot.urdf, f.dir.path().join("tiny.urdf"));
     let syn = s.demonstrations.synthetic.as_ref().unwrap();
-    assert_eq!(syn.task, Some(Task::Sm));
+    assert_eq!(syn.task, Some(TransferTask::Sm));
     assert!(matches!(s.target(), Target::Point(p) if p[2] == 1.15));
 }
 
@@ -302,18 +302,26 @@ fn set_key_edits_known_keys_and_refuses_others() {
 fn the_shipped_scenarios_are_valid() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     for (file, task, hierarchy) in [
-        ("sm_prescrewing.yaml", Task::Sm, HierarchyKind::Switching),
+        (
+            "sm_prescrewing.yaml",
+            TransferTask::Sm,
+            HierarchyKind::Switching,
+        ),
         (
             "sm_position_first.yaml",
-            Task::Sm,
+            TransferTask::Sm,
             HierarchyKind::PositionFirst,
         ),
         (
             "sm_manipulability_first.yaml",
-            Task::Sm,
+            TransferTask::Sm,
             HierarchyKind::ManipulabilityFirst,
         ),
-        ("c5_carrying.yaml", Task::C5, HierarchyKind::PositionFirst),
+        (
+            "c5_carrying.yaml",
+            TransferTask::C5,
+            HierarchyKind::PositionFirst,
+        ),
     ] {
         let s = Scenario::load(&dir.join(file)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!((s.task, s.hierarchy()), (task, hierarchy), "{file}");

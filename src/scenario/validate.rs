@@ -4,16 +4,16 @@ use std::path::Path;
 
 use super::KeyOrigins;
 use super::error::ScenarioError;
-use super::schema::{Desired, Scenario, Target, Task};
+use super::schema::{Desired, Scenario, Target, TransferTask};
 
 /// The joint groups an ellipsoid can be built from (the kinematics' group names).
 pub const JOINT_GROUPS: [&str; 5] = ["right_arm", "left_arm", "torso", "legs", "all"];
 
 /// The actions of each task, in the task's order (method.md section 4).
-pub fn task_actions(task: Task) -> &'static [&'static str] {
+pub fn task_actions(task: TransferTask) -> &'static [&'static str] {
     match task {
-        Task::Sm => &["Re", "Pi", "Ca", "Pl", "Fm", "Sc", "Rl"],
-        Task::C5 => &["Pi", "Ca", "Pl"],
+        TransferTask::Sm => &["Re", "Pi", "Ca", "Pl", "Fm", "Sc", "Rl"],
+        TransferTask::C5 => &["Pi", "Ca", "Pl"],
     }
 }
 
@@ -103,7 +103,7 @@ pub(super) fn validate(
         }
         c.non_negative(&format!("world.props.{i}.friction"), prop.friction)?;
     }
-    if s.task == Task::C5 && s.world.load.is_none() {
+    if s.task == TransferTask::C5 && s.world.load.is_none() {
         return Err(c.err("world.load", "task c5 carries a load: give `world.load`"));
     }
 
@@ -233,8 +233,8 @@ pub(super) fn validate(
     }
     let effectors = s.end_effectors();
     let wanted = match s.task {
-        Task::Sm => 1,
-        Task::C5 => 2,
+        TransferTask::Sm => 1,
+        TransferTask::C5 => 2,
     };
     if effectors.len() != wanted {
         return Err(c.err(
@@ -264,7 +264,7 @@ pub(super) fn validate(
         Target::Hold => {}
         Target::Point(p) => {
             c.finite("control.target", &p)?;
-            if s.task == Task::C5 {
+            if s.task == TransferTask::C5 {
                 return Err(c.err(
                     "control.target",
                     "task c5 holds both hands: the target must be `hold`",

@@ -8,7 +8,7 @@ use thiserror::Error;
 /// Why a run stopped. The world keeps everything simulated up to (and including) the
 /// physics step that failed; the caller keeps its own trace.
 #[derive(Debug, Clone, PartialEq, Error)]
-pub enum Failure {
+pub enum PhysicsFailure {
     /// A non-finite number appeared in the state.
     #[error("non-finite {what} at physics step {step} (t = {time:.4} s)")]
     NonFinite {
@@ -146,5 +146,5 @@ pub enum SimError {
     },
     /// The run stopped.
     #[error(transparent)]
-    Failed(#[from] Failure),
+    Failed(#[from] PhysicsFailure),
 }

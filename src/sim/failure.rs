@@ -1,11 +1,11 @@
-//! Failure detection after every physics step: non-finite state, a fallen base, a joint
+//! PhysicsFailure detection after every physics step: non-finite state, a fallen base, a joint
 //! beyond its limit.
 
 use nalgebra::{DVector, Isometry3, Vector3};
 
 use super::config::FallLimits;
 use super::description::ActuatedJoint;
-use super::error::Failure;
+use super::error::PhysicsFailure;
 
 /// Angle between the base z axis and the world z axis, degrees.
 pub(crate) fn tilt_deg(base: &Isometry3<f64>) -> f64 {
@@ -37,7 +37,7 @@ pub(crate) fn check(
     initial_height: f64,
     limits: &FallLimits,
     tolerance: f64,
-) -> Option<Failure> {
+) -> Option<PhysicsFailure> {
     let Snapshot {
         step,
         time,
@@ -49,7 +49,7 @@ pub(crate) fn check(
     let pose_finite = base.translation.vector.iter().all(|x| x.is_finite())
         && base.rotation.coords.iter().all(|x| x.is_finite());
     if !pose_finite || !twist_finite {
-        return Some(Failure::NonFinite {
+        return Some(PhysicsFailure::NonFinite {
             step,
             time,
             what: "base pose or twist".to_string(),
@@ -57,7 +57,7 @@ pub(crate) fn check(
     }
     for (k, joint) in joints.iter().enumerate() {
         if !q[k].is_finite() || !qdot[k].is_finite() {
-            return Some(Failure::NonFinite {
+            return Some(PhysicsFailure::NonFinite {
                 step,
                 time,
                 what: format!("joint {} state", joint.name),
@@ -70,7 +70,7 @@ pub(crate) fn check(
         || height > initial_height + limits.max_height_rise
         || tilt > limits.max_tilt_deg
     {
-        return Some(Failure::Fall {
+        return Some(PhysicsFailure::Fall {
             step,
             time,
             height,
@@ -83,7 +83,7 @@ pub(crate) fn check(
             continue;
         }
         if q[k] < joint.lower - tolerance || q[k] > joint.upper + tolerance {
-            return Some(Failure::JointLimit {
+            return Some(PhysicsFailure::JointLimit {
                 step,
                 time,
                 joint: joint.name.clone(),

@@ -23,6 +23,6 @@ pub mod world;
 pub use config::{
     Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig,
 };
-pub use error::{Failure, SimError};
+pub use error::{PhysicsFailure, SimError};
 pub use state::RobotState;
 pub use world::World;

@@ -20,7 +20,7 @@ use super::config::{Actuation, BasePose, SimConfig};
 use super::description::{
     Description, actuated_joint_names, mesh_wheel_radius, resolve_mesh_paths,
 };
-use super::error::{Failure, SimError};
+use super::error::{PhysicsFailure, SimError};
 use super::failure::{Snapshot, check};
 use super::props::{insert_box, insert_ground, insert_load};
 use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, to_iso, to_pose};
@@ -64,7 +64,7 @@ pub struct World {
     motor_reference: DVector<f64>,
     initial_height: f64,
     physics_steps: u64,
-    failure: Option<Failure>,
+    failure: Option<PhysicsFailure>,
 }
 
 /// The project's kinematic model of the robot, used in kinematic mode to give the floating
@@ -531,7 +531,7 @@ impl World {
     }
 
     /// The failure that stopped the run, if any.
-    pub fn failure(&self) -> Option<&Failure> {
+    pub fn failure(&self) -> Option<&PhysicsFailure> {
         self.failure.as_ref()
     }
 

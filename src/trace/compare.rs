@@ -7,9 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::error::TraceError;
-use crate::plot::{FONT_FAMILY, Figure, PlotError};
 use super::summary::{RunStatus, Summary};
 use super::table::{ERROR_COLUMNS, Trace};
+use crate::plot::{FONT_FAMILY, Figure, PlotError};
 
 /// The file names of a run directory.
 pub const TRACE_FILE: &str = "trace.csv";

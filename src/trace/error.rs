@@ -84,3 +84,10 @@ pub enum TraceError {
     #[error("error statistics: {0}")]
     Statistics(String),
 }
+
+impl From<TraceError> for crate::plot::PlotError {
+    /// A trace column a figure needs is missing or unreadable.
+    fn from(error: TraceError) -> Self {
+        crate::plot::PlotError::Input(Box::new(error))
+    }
+}

@@ -113,7 +113,7 @@ pub struct RunInfo {
 
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
+pub struct EarlyStop {
     /// The error message.
     pub error: String,
     /// The control step at which it happened (0-based), when known.
@@ -176,7 +176,7 @@ impl Summary {
         trace: &Trace,
         wall_time_s: f64,
         simulated_time_s: f64,
-        failure: Option<Failure>,
+        failure: Option<EarlyStop>,
     ) -> Result<Summary, TraceError> {
         let mut stats = [None; 4];
         if !trace.is_empty() {
@@ -395,7 +395,7 @@ mod tests {
 
     #[test]
     fn failed_summary_records_error_and_step() {
-        let failure = Failure {
+        let failure = EarlyStop {
             error: "step 57: the robot fell".into(),
             step: Some(57),
         };

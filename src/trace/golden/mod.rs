@@ -1,4 +1,5 @@
-//! Regression against a stored (golden) trace: column by column, value by value.
+//! Checks of a run against a stored (golden) trace: column by column, value by value, and
+//! the settings of a golden directory ([`settings`]).
 //!
 //! A value `a` of the run matches the golden value `b` when `|a - b| <= atol + rtol |b|`
 //! (the test of `numpy.isclose`); the `priority` column must match exactly. For every
@@ -8,6 +9,10 @@
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
+
+pub mod settings;
+
+pub use settings::{GOLDEN_SETTINGS_FILE, GoldenSettings};
 
 use super::table::{PRIORITY_COLUMN, Trace};
 

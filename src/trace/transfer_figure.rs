@@ -12,8 +12,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::compare::format_significant;
-use crate::plot::{FONT_FAMILY, Figure, PlotError};
 use super::table::{Priority, Trace};
+use crate::plot::{FONT_FAMILY, Figure, PlotError};
 
 /// The three coordinate planes, with their axis indices.
 pub const PROJECTIONS: [(&str, usize, usize); 3] = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
@@ -42,7 +42,7 @@ pub fn switch_time_of(trace: &Trace) -> Option<f64> {
 }
 
 /// The figure of one run (see the module documentation).
-pub struct Figure6<'a> {
+pub struct TransferFigure<'a> {
     trace: &'a Trace,
     /// Rows at which ellipsoids are drawn.
     rows: Vec<usize>,
@@ -50,7 +50,7 @@ pub struct Figure6<'a> {
     title: String,
 }
 
-impl<'a> Figure6<'a> {
+impl<'a> TransferFigure<'a> {
     /// The figure of `trace` with `ellipses` ellipsoid pairs at regular times (at least
     /// 2); `switch_time` marks the switch (by default the first change of priority).
     pub fn new(
@@ -58,7 +58,7 @@ impl<'a> Figure6<'a> {
         ellipses: usize,
         switch_time: Option<f64>,
         title: String,
-    ) -> Result<Figure6<'a>, PlotError> {
+    ) -> Result<TransferFigure<'a>, PlotError> {
         if trace.len() < 2 {
             return Err(PlotError::Data(format!(
                 "a trace of {} rows cannot be plotted (at least 2)",
@@ -79,7 +79,7 @@ impl<'a> Figure6<'a> {
         let n = ellipses.min(trace.len());
         let last = trace.len() - 1;
         let rows = (0..n).map(|k| (k * last + (n - 1) / 2) / (n - 1)).collect();
-        Ok(Figure6 {
+        Ok(TransferFigure {
             trace,
             rows,
             switch_time: switch_time.or_else(|| switch_time_of(trace)),
@@ -119,7 +119,7 @@ impl<'a> Figure6<'a> {
     }
 }
 
-impl Figure for Figure6<'_> {
+impl Figure for TransferFigure<'_> {
     fn size(&self) -> (u32, u32) {
         (1400, 1180)
     }
@@ -269,10 +269,10 @@ mod tests {
             );
             trace.push_row(&cells).unwrap();
         }
-        let f = Figure6::new(&trace, 6, None, "x".into()).unwrap();
+        let f = TransferFigure::new(&trace, 6, None, "x".into()).unwrap();
         assert_eq!(f.rows, vec![0, 2, 4, 6, 8, 10]);
         assert_eq!(f.switch_time, Some(0.4));
-        assert!(Figure6::new(&trace, 1, None, "x".into()).is_err());
+        assert!(TransferFigure::new(&trace, 1, None, "x".into()).is_err());
         let svg = crate::plot::render_svg(&f).unwrap();
         assert!(svg.contains("manipulability distance"));
     }

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::error::TraceError;
-use super::regression::Tolerance;
+use super::Tolerance;
+use crate::trace::error::TraceError;
 
 /// The settings file of a golden directory.
 pub const GOLDEN_SETTINGS_FILE: &str = "golden.yaml";
