@@ -12,6 +12,8 @@
 //! [`io`] (atomic file output), [`plot`] (figures and the bundled font) and [`cli`] (the
 //! command line).
 
+#![warn(missing_docs)]
+
 pub mod cli;
 pub mod control;
 pub mod experiment;

@@ -76,7 +76,7 @@ pub enum Hierarchy {
     ManipulabilityFirst,
     /// Position first throughout.
     PositionFirst,
-    /// Manipulability first for `t < t`, position first afterwards.
+    /// Manipulability first while the time is below `t`, position first from `t` on.
     Switching {
         /// Switching time, s.
         t: f64,

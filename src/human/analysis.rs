@@ -1,5 +1,5 @@
-//! Manipulability statistics per action and subsample index across trials (issue 6,
-//! paper section IV): Frechet mean ellipsoid, covariance tensor in Mandel form in the
+//! Manipulability statistics per action and subsample index across trials (paper
+//! section IV): Frechet mean ellipsoid, covariance tensor in Mandel form in the
 //! tangent space of the mean, the standard deviation along the vertical axis (square root
 //! of the covariance's m_zz diagonal element, method.md section 2), and the mean and
 //! standard deviation (unbiased) of det and cond across trials.

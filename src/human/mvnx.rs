@@ -1,4 +1,4 @@
-//! Xsens MVNX motion capture input (issue 6) and action-label files.
+//! Xsens MVNX motion capture input and action-label files.
 //!
 //! An MVNX file is XML: `<subject frameRate=..>`, its `<segments>` list (`<segment
 //! label=".." id=".."/>`, in the order their data appear in every frame), then
@@ -746,7 +746,7 @@ mod tests {
         let cut = text.find("index=\"100\"").unwrap() + 40;
         let msg = run("cut.mvnx", &text[..cut]);
         assert!(msg.ends_with("cut.mvnx: truncated: the file ends inside frame 100 (last complete frame 99); the recording is incomplete, export it again"), "{msg}");
-        // The issue's example: a frame with fewer values than its segments need (every
+        // A frame with fewer values than its segments need (every
         // later coordinate used to shift); frame 37 is not one of the sampled frames.
         let segments = text.matches("<segment ").count();
         let frame = text.find("index=\"37\"").unwrap();

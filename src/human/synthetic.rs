@@ -1,4 +1,4 @@
-//! The synthetic participant (issue 5): the hands' poses over time for each action of a
+//! The synthetic participant: the hands' poses over time for each action of a
 //! task, from key poses joined by minimum-jerk segments, with trial-to-trial variability,
 //! and from them, through the arm model, the manipulability samples.
 //!

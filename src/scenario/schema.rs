@@ -294,7 +294,8 @@ pub struct ControlConfig {
     /// Target: a point `[x, y, z]` in the world frame, or `hold` (default per task).
     pub target: Option<Target>,
     /// Duration of the minimum-jerk path from the initial hand position to the target, s
-    /// (default: the whole run after the switch for `switching`, otherwise the whole run).
+    /// (default: 0.6 of the time from the path's start, the switch for `switching` and 0
+    /// otherwise, to the end of the run).
     pub reach_time: Option<f64>,
     /// Joint groups whose Jacobian columns build the ellipsoid (default per task).
     pub ellipsoid_joints: Option<Vec<String>>,

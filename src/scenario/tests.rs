@@ -338,7 +338,7 @@ fn the_shipped_scenarios_are_valid() {
 fn non_finite_numbers_are_refused_with_their_line_and_keep_every_other_line() {
     let f = Fixture::new();
     let file = f.path().display().to_string();
-    // The example: a `.nan` used to empty the key-to-line map.
+    // A `.nan` is refused with the line of its key.
     let err = f.error(&GOOD.replace("position: 2.0", "position: .nan"));
     assert_eq!(
         err,
@@ -369,7 +369,7 @@ fn set_overrides_keep_the_file_lines_and_name_themselves() {
             .unwrap_err()
             .to_string()
     };
-    // The example: any `--set` used to drop the file's line numbers.
+    // A `--set` keeps the file's line numbers of the other keys.
     let err = load(
         &GOOD.replace("duration: 2.0", "duration: -2.0"),
         &["learning.states=3"],
@@ -423,7 +423,7 @@ fn set_overrides_keep_the_file_lines_and_name_themselves() {
 fn the_control_step_count_is_capped_by_a_key_that_raises_it() {
     let f = Fixture::new();
     let file = f.path().display().to_string();
-    // The example: `control.duration: 1e9` used to be accepted.
+    // A duration beyond `control.max_steps` is refused.
     let err = f.error(&GOOD.replace("duration: 2.0", "duration: 1e9"));
     assert_eq!(
         err,

@@ -32,7 +32,7 @@ pub enum Actuation {
 ///
 /// The defaults, `stiffness = w^2` and `damping = 2 w` with `w = 316 rad/s` (critical
 /// damping), keep the standing robot within 0.6 mm of its start (largest joint sag 1.3 mrad,
-/// at the knees): at `w = 100 rad/s` (the former 1e4 / 200) the legs sag 13 mrad and the base
+/// at the knees): at `w = 100 rad/s` (stiffness 1e4, damping 200) the legs sag 13 mrad and the base
 /// drops 2.8 mm. The implicit motor stays stable at `w h = 0.63` (h = 2 ms, one substep).
 /// No gravity feed-forward is added: at these gains the sag it would remove is already below
 /// the standing tolerances, and the feet's share of the load is not known in advance.

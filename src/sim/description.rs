@@ -760,7 +760,7 @@ mod tests {
                 .to_string()
         };
         let folder = dir.path().display();
-        // The example: a mesh collision used to be dropped without a word.
+        // A missing mesh file is an error naming the link and the file, never a dropped collision.
         assert_eq!(
             error("meshes/gone.stl"),
             format!(
