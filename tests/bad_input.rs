@@ -1,26 +1,16 @@
-//! Regression tests of the bad-input campaign (issue 15), through the command line and the
-//! library: every bad input gives an error naming the file and the line, key, row, frame
-//! or joint; no run folder mixes the outputs of two runs.
+//! Regression tests of bad inputs, through the command line and the library: every bad
+//! input gives an error naming the file and the line, key, row, frame or joint; no run
+//! folder mixes the outputs of two runs.
 
+mod common;
+
+use common::mantra;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use mantra::kinematics::{BaseKind, Model};
 
 fn repository() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn mantra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn s(p: &Path) -> &str {

@@ -1,8 +1,10 @@
 //! `mantra check`, `mantra compare` and `mantra plot` on run directories written with the
 //! trace API (the golden tests run them on real runs).
 
+mod common;
+
+use common::mantra;
 use std::path::Path;
-use std::process::Command;
 
 use mantra::trace::{Priority, RunInfo, StepRecord, Summary, Trace};
 use nalgebra::Matrix3;
@@ -44,18 +46,6 @@ fn write_run(dir: &Path, hierarchy: &str, rate: f64) {
         .unwrap()
         .write(&dir.join("summary.json"))
         .unwrap();
-}
-
-fn mantra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn s(p: &Path) -> &str {

@@ -2,6 +2,8 @@
 //! project URDF against the reference description, planar arms against closed forms, and
 //! bad inputs against their error messages.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use mantra::kinematics::{
@@ -23,19 +25,6 @@ fn centauro_path() -> PathBuf {
 
 fn centauro(base: BaseKind) -> Model {
     Model::from_urdf_file(&centauro_path(), base).expect("the project URDF loads")
-}
-
-fn reference_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/centauro");
-    if dir.join("centauro.urdf").exists() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "skipped: the reference description {} does not exist",
-            dir.display()
-        );
-        None
-    }
 }
 
 /// A random configuration: joints uniform within their limits (continuous joints in
@@ -533,7 +522,9 @@ fn home_posture_has_the_srdf_figures() {
 
 #[test]
 fn project_urdf_matches_the_reference() {
-    let Some(dir) = reference_dir() else { return };
+    let Some(dir) = common::reference_dir("project_urdf_matches_the_reference") else {
+        return;
+    };
     let reference = Model::from_urdf_file(&dir.join("centauro.urdf"), BaseKind::Floating).unwrap();
     let project = centauro(BaseKind::Floating);
     assert_eq!(project.joint_names(), reference.joint_names());

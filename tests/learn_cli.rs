@@ -1,25 +1,19 @@
 //! `mantra learn` and `mantra reproduce` end to end on a synthetic participant's
 //! demonstrations.
 
-use std::process::Command;
+mod common;
 
+use common::mantra;
 use mantra::learning::{Gmm, Profile};
 use mantra::spd;
 use nalgebra::U3;
-
-fn mantra(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .args(args)
-        .output()
-        .expect("mantra runs")
-}
 
 #[test]
 fn learn_then_reproduce_a_profile() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name).display().to_string();
     let (demos, model, profile) = (path("sm.csv"), path("sm.yaml"), path("sm_profile.csv"));
-    let out = mantra(&[
+    let (code, _, err) = mantra(&[
         "demos",
         "synth",
         "--task",
@@ -33,12 +27,8 @@ fn learn_then_reproduce_a_profile() {
         "-o",
         &demos,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let out = mantra(&[
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = mantra(&[
         "learn",
         &demos,
         "--states",
@@ -50,22 +40,14 @@ fn learn_then_reproduce_a_profile() {
         "-o",
         &model,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(code, 0, "{err}");
     let gmm = Gmm::<U3>::load(std::path::Path::new(&model)).unwrap();
     assert_eq!(gmm.components.len(), 4);
     assert_eq!(gmm.actions, vec!["Ca", "Pl", "Fm"]);
     assert_eq!(gmm.log_likelihood.len(), 5);
     assert_eq!((gmm.demonstrations, gmm.samples), (4, 4 * 3 * 8));
-    let out = mantra(&["reproduce", &model, "--samples", "21", "-o", &profile]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let (code, _, err) = mantra(&["reproduce", &model, "--samples", "21", "-o", &profile]);
+    assert_eq!(code, 0, "{err}");
     let p = Profile::load(std::path::Path::new(&profile)).unwrap();
     assert_eq!(p.points.len(), 21);
     assert_eq!((p.points[0].t, p.points[20].t), (0.0, 1.0));
@@ -73,7 +55,7 @@ fn learn_then_reproduce_a_profile() {
         spd::check_spd(&point.mean).unwrap();
     }
     // More states than samples per demonstration: a clear error, non-zero exit.
-    let out = mantra(&[
+    let (code, _, err) = mantra(&[
         "learn",
         &demos,
         "--states",
@@ -83,8 +65,7 @@ fn learn_then_reproduce_a_profile() {
         "-o",
         &path("x.yaml"),
     ]);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(code, 0);
     assert!(
         err.contains("30 states need at least 30 samples in every demonstration")
             && err.contains("demonstration 0 has 8 samples"),

@@ -1,6 +1,10 @@
 //! The paper's qualitative claims (sec. IV-C, method.md section 4) as assertions on the
 //! statistics of the synthetic participant: SM (velocity, right arm, shoulder frame) and
 //! C5 (force, both arms, neck frame), 15 trials, 20 samples per action, seed 541.
+//!
+//! This is a regression test of the synthetic participant, whose trial-to-trial variability
+//! was built to show these claims: it guards them against changes of the participant, the
+//! arm model and the statistics, and is no evidence for the paper's claims.
 
 use mantra::human::Action;
 use mantra::human::DemonstratedTask;

@@ -3,12 +3,8 @@
 
 mod common;
 
+use common::{mantra, mantra_with_env};
 use std::path::Path;
-use std::process::Command;
-
-fn mantra(args: &[&str]) -> (i32, String, String) {
-    mantra_in_env(args, None)
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -142,23 +138,7 @@ fn bad_sweep_inputs_give_their_errors() {
 
 /// `mantra` with `PATH` set to `path`.
 fn mantra_with_path(args: &[&str], path: &str) -> (i32, String, String) {
-    mantra_in_env(args, Some(path))
-}
-
-/// `mantra` run from the crate folder (with `PATH` replaced when given): exit code, stdout,
-/// stderr.
-fn mantra_in_env(args: &[&str], path: Option<&str>) -> (i32, String, String) {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mantra"));
-    cmd.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
-    if let Some(path) = path {
-        cmd.env("PATH", path);
-    }
-    let out = cmd.output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    mantra_with_env(args, &[("PATH", path)])
 }
 
 fn four_runs(dir: &Path) -> std::path::PathBuf {

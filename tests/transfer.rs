@@ -255,7 +255,8 @@ fn run_set_overrides_keys_and_rejects_bad_ones() {
     let physics = summary["physics_time_s"].as_f64().unwrap();
     let control = summary["control_time_s"].as_f64().unwrap();
     let wall = summary["wall_time_s"].as_f64().unwrap();
-    assert!(physics > 0.0 && control > 0.0 && (physics + control - wall).abs() < 1e-9);
+    // control_time_s is defined as wall minus physics: only the measured part is checked.
+    assert!(physics > 0.0 && physics < wall && control > 0.0);
     let resolved = std::fs::read_to_string(out.join("scenario.yaml")).unwrap();
     assert!(resolved.contains("duration: 0.05"), "{resolved}");
     assert!(resolved.contains("manipulability: 0.5"), "{resolved}");

@@ -1,6 +1,8 @@
 //! The SM scenario on the upstream Centauro description (`shared/reference/centauro`, whose
 //! collisions are all `<mesh>` convex hulls), next to the shipped primitive model.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use mantra::experiment::{self, RunOptions};
@@ -43,17 +45,11 @@ fn sm_on(urdf: &Path, work: &Path) -> f64 {
 
 #[test]
 fn the_sm_scenario_runs_on_the_upstream_mesh_description() {
-    let upstream = repository().join("../shared/reference/centauro");
-    if !upstream.join("centauro.urdf").is_file() {
-        // Not an error even under CI: a clone of the repository need not have the
-        // shared reference folder next to it.
-        println!(
-            "skipped: {} is absent (the upstream Centauro description is not in this checkout's \
-             surroundings; CI's clone may not have it, so this test does not fail there)",
-            upstream.display()
-        );
+    let Some(upstream) =
+        common::reference_dir("the_sm_scenario_runs_on_the_upstream_mesh_description")
+    else {
         return;
-    }
+    };
     // The upstream file next to the postures of the shipped model; its relative mesh names
     // resolve against its folder, where `meshes` points at the upstream meshes.
     let work = tempfile::tempdir().unwrap();

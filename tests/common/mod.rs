@@ -1,4 +1,52 @@
-//! Helpers shared by the integration tests that compare sweep summaries.
+//! Helpers shared by the integration tests: running the `mantra` binary, and comparing sweep
+//! summaries. Each test crate that includes this module uses a part of it.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The public Centauro description in `../shared/reference/centauro` (beside the
+/// repository), when it is there. When it is absent the test that asked is skipped with a
+/// line on standard error saying so, unless `MANTRA_REQUIRE_REFERENCE=1`, under which the
+/// test fails (a clean clone has no `../shared`, so `CI` alone does not require it).
+pub fn reference_dir(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/centauro");
+    if dir.join("centauro.urdf").is_file() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var("MANTRA_REQUIRE_REFERENCE").as_deref() != Ok("1"),
+        "{test}: MANTRA_REQUIRE_REFERENCE=1 but the reference description {} is absent",
+        dir.display()
+    );
+    eprintln!(
+        "{test}: skipped, the reference description {} is absent (set \
+         MANTRA_REQUIRE_REFERENCE=1 to make this a failure)",
+        dir.display()
+    );
+    None
+}
+
+/// `mantra ARGS` run from the crate folder: exit code (-1 when killed), standard output,
+/// standard error.
+pub fn mantra(args: &[&str]) -> (i32, String, String) {
+    mantra_with_env(args, &[])
+}
+
+/// [`mantra`] with environment variables set (for instance `PATH`).
+pub fn mantra_with_env(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mantra"));
+    cmd.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    for (key, value) in env {
+        cmd.env(key, value);
+    }
+    let out = cmd.output().expect("the mantra binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
 
 /// The rows of a `summary.csv` text without its wall-clock columns (`wall_time_s`,
 /// `realtime_factor`): what two sweeps of the same file must agree on, run for run.
