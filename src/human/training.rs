@@ -60,15 +60,7 @@ mod tests {
     fn demonstrations_give_the_chosen_actions_in_task_order_with_renormalized_time() {
         let a = Matrix3::from_diagonal(&Vector3::new(0.2, 0.05, 0.02));
         let b = Matrix3::from_diagonal(&Vector3::new(0.03, 0.12, 0.3));
-        let actions = [
-            Action::Re,
-            Action::Pi,
-            Action::Ca,
-            Action::Pl,
-            Action::Fm,
-            Action::Sc,
-            Action::Rl,
-        ];
+        let actions = Action::ALL;
         let mut samples = Vec::new();
         for trial in 1..=2 {
             for (i, &action) in actions.iter().enumerate() {
