@@ -79,7 +79,7 @@ pub enum SweepError {
         /// The dotted key.
         key: String,
         /// The scenario module's error.
-        source: scenario::ScenarioError,
+        source: Box<scenario::ScenarioError>,
     },
     /// The grid or the variants leave nothing to run.
     #[error("{}: empty grid: {message}", path.display())]
@@ -97,7 +97,7 @@ pub enum SweepError {
         /// The run's name.
         name: String,
         /// The scenario error.
-        source: scenario::ScenarioError,
+        source: Box<scenario::ScenarioError>,
     },
     /// The sweep has more runs than allowed; counted before anything is expanded.
     #[error(
@@ -324,7 +324,7 @@ impl Sweep {
             path: path.to_path_buf(),
             section: section.to_string(),
             key: key.to_string(),
-            source: e,
+            source: Box::new(e),
         };
         let empty = |message: String| SweepError::Empty {
             path: path.to_path_buf(),
@@ -463,7 +463,7 @@ impl Sweep {
             Scenario::from_value(run.scenario.clone(), &base).map_err(|e| SweepError::Invalid {
                 path: path.to_path_buf(),
                 name: run.name.clone(),
-                source: e,
+                source: Box::new(e),
             })?;
         }
         Ok(Sweep {
