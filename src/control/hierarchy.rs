@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::grasp::TaskBox;
 use super::limits::{Saturation, VelocityBounds};
 use super::priority::{RecursiveTaskPriority, Task, literal_composition};
 
@@ -118,8 +119,14 @@ pub struct Controller {
     pub damping_threshold: f64,
     recursive: RecursiveTaskPriority,
     saturation: Saturation,
+    boxed: Task,
+    active: Vec<(usize, f64)>,
     command: Command,
 }
+
+/// A box coordinate counts as outside its bounds when it overshoots by more than this
+/// (m/s or rad/s).
+const BOX_TOLERANCE: f64 = 1e-12;
 
 /// One control step's result.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,6 +148,8 @@ impl Controller {
             damping_threshold,
             recursive: RecursiveTaskPriority::new(),
             saturation: Saturation::default(),
+            boxed: Task::new(DMatrix::zeros(0, 0), DVector::zeros(0)),
+            active: Vec::new(),
             command: Command {
                 nu: DVector::zeros(0),
                 priority: hierarchy.priority(0.0),
@@ -160,30 +169,47 @@ impl Controller {
         manipulability: &Task,
         bounds: &[VelocityBounds],
     ) -> &Command {
+        self.command_in_box(t, balance, position, None, manipulability, bounds)
+    }
+
+    /// [`Controller::command`] with task coordinates kept within a box as well
+    /// (`lower <= A nu <= upper`, [`TaskBox`]) at the position task's level: while some
+    /// coordinate of the command leaves its bounds, the one that overshoots most is added to
+    /// the position task as an equality row at the bound it crossed (`a_i nu = upper_i` or
+    /// `lower_i`) and the hierarchy is solved again, so the tasks below compensate with the
+    /// remaining freedom (an active set, as [`Saturation`] does for joints, inside which it
+    /// runs). Without a box this is [`Controller::command`].
+    pub fn command_in_box(
+        &mut self,
+        t: f64,
+        balance: &Task,
+        position: &Task,
+        task_box: Option<&TaskBox>,
+        manipulability: &Task,
+        bounds: &[VelocityBounds],
+    ) -> &Command {
         let priority = self.hierarchy.priority(t);
-        let (first, second) = match priority {
-            Priority::Manipulability => (manipulability, position),
-            Priority::Position => (position, manipulability),
-        };
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
         let threshold = self.damping_threshold;
+        let composition = self.composition;
         let recursive = &mut self.recursive;
-        match self.composition {
-            Composition::Recursive => {
-                self.saturation
-                    .solve(dim, offset, bounds, |held, nu_held, nu| {
+        let mut solve_levels =
+            |position: &Task, held: &[bool], nu_held: &DVector<f64>, nu: &mut DVector<f64>| {
+                let (first, second) = match priority {
+                    Priority::Manipulability => (manipulability, position),
+                    Priority::Position => (position, manipulability),
+                };
+                match composition {
+                    Composition::Recursive => {
                         nu.copy_from(recursive.solve(
                             &[balance, first, second],
                             held,
                             nu_held,
                             threshold,
                         ));
-                    })
-            }
-            Composition::Literal => {
-                self.saturation
-                    .solve(dim, offset, bounds, |held, nu_held, nu| {
+                    }
+                    Composition::Literal => {
                         let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
                             dim,
                             held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
@@ -196,9 +222,52 @@ impl Controller {
                         };
                         let (b, f, s) = (shift(balance), shift(first), shift(second));
                         nu.copy_from(&(literal_composition(&b, &f, &s, &p0, threshold) + nu_held));
-                    })
-            }
-        }
+                    }
+                }
+            };
+        let boxed = &mut self.boxed;
+        let active = &mut self.active;
+        self.saturation
+            .solve(dim, offset, bounds, |held, nu_held, nu| {
+                solve_levels(position, held, nu_held, nu);
+                let Some(task_box) = task_box else {
+                    return;
+                };
+                active.clear();
+                let rows = position.velocity.len();
+                while active.len() < task_box.lower.len() {
+                    let v = &task_box.jacobian * &*nu;
+                    let worst = (0..v.len())
+                        .filter(|i| !active.iter().any(|(a, _)| a == i))
+                        .filter_map(|i| {
+                            let (lo, hi) = (task_box.lower[i], task_box.upper[i]);
+                            let excess = (v[i] - hi).max(lo - v[i]);
+                            (excess > BOX_TOLERANCE).then(|| (i, excess, v[i].clamp(lo, hi)))
+                        })
+                        .max_by(|a, b| a.1.total_cmp(&b.1));
+                    let Some((i, _, bound)) = worst else {
+                        break;
+                    };
+                    active.push((i, bound));
+                    boxed.reset(rows + active.len(), dim);
+                    boxed
+                        .jacobian
+                        .rows_mut(0, rows)
+                        .copy_from(&position.jacobian);
+                    boxed
+                        .velocity
+                        .rows_mut(0, rows)
+                        .copy_from(&position.velocity);
+                    for (r, &(i, bound)) in active.iter().enumerate() {
+                        boxed
+                            .jacobian
+                            .row_mut(rows + r)
+                            .copy_from(&task_box.jacobian.row(i));
+                        boxed.velocity[rows + r] = bound;
+                    }
+                    solve_levels(boxed, held, nu_held, nu);
+                }
+            });
         let command = &mut self.command;
         if command.nu.len() != dim {
             command.nu = DVector::zeros(dim);

@@ -5,6 +5,7 @@
 //! Everything here works on plain matrices: the experiment computes the Jacobians with
 //! [`crate::kinematics`] and hands them over.
 
+mod grasp;
 mod hierarchy;
 mod limits;
 mod pinv;
@@ -12,6 +13,10 @@ mod priority;
 mod reference;
 mod tasks;
 
+pub use grasp::{
+    CarriedLoad, RelativeGrasp, TaskBox, carried_angular_momentum, common_pose_box,
+    relative_pose_task,
+};
 pub use hierarchy::{Command, Composition, Controller, Hierarchy, HierarchyKind, Priority};
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};

@@ -8,12 +8,12 @@ use super::error::ExperimentError;
 use super::robot::{Evaluation, RobotKinematics};
 use crate::control::HierarchyKind;
 use crate::control::{
-    self, BalanceReference, Command, Controller, Hierarchy, OrientationHold, Task, VelocityBounds,
-    joint_velocity_bounds, minimum_jerk,
+    self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, OrientationHold,
+    RelativeGrasp, Task, TaskBox, VelocityBounds, joint_velocity_bounds, minimum_jerk,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
-use crate::scenario::{Scenario, Target};
+use crate::scenario::{GraspMode, Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;
 use crate::trace::table::StepRecord;
@@ -110,6 +110,11 @@ pub struct ControlLoop {
     balance: BalanceReference,
     references: References,
     hold_orientations: Option<Vec<UnitQuaternion<f64>>>,
+    grasp: Option<RelativeGrasp>,
+    task_box: TaskBox,
+    carried: Option<CarriedLoad>,
+    momentum_rows: nalgebra::Matrix3xX<f64>,
+    balance_momentum: Task,
     lower: Vec<f64>,
     upper: Vec<f64>,
     vmax: Vec<f64>,
@@ -152,8 +157,10 @@ impl ControlLoop {
             .map(|j| if j.velocity > 0.0 { j.velocity } else { 1.0 })
             .collect();
         let n = lower.len();
+        let relative = s.control.grasp == GraspMode::Relative;
         let mut robot =
-            RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?;
+            RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?
+                .with_momentum(relative);
         let eval0 = robot.evaluate(first)?;
         let balance = BalanceReference {
             feet: eval0.feet.clone(),
@@ -165,9 +172,26 @@ impl ControlLoop {
             hold_base_height: s.control.hold_base_height,
         };
         let references = References::new(s, &eval0.hands);
-        // A load gripped by both hands fixes their relative pose: the hands' orientations
-        // are held along with their positions.
-        let hold_orientations = s.world.load.is_some().then(|| eval0.hand_rotations.clone());
+        // A load gripped by both hands fixes their relative pose: with a fixed grasp the
+        // hands' orientations are held along with their positions; with a relative grasp
+        // the relative pose is held and the common point kept within its bound.
+        let relative = relative && eval0.hands.len() == 2;
+        let carried = s
+            .world
+            .load
+            .as_ref()
+            .filter(|_| relative)
+            .map(|l| CarriedLoad::uniform_box(l.mass, l.size));
+        let hold_orientations =
+            (s.world.load.is_some() && !relative).then(|| eval0.hand_rotations.clone());
+        let grasp = relative.then(|| {
+            RelativeGrasp::new(
+                &[eval0.hands[0], eval0.hands[1]],
+                &[eval0.hand_rotations[0], eval0.hand_rotations[1]],
+                s.control.grasp_bound,
+                s.control.grasp_rotation_bound,
+            )
+        });
         let hands = eval0.hands.len();
         let with_load = first.load_pose.is_some();
         let extra = usize::from(with_load) * LOAD_COLUMNS.len() + usize::from(joints_in_trace) * n;
@@ -181,6 +205,11 @@ impl ControlLoop {
             balance,
             references,
             hold_orientations,
+            grasp,
+            task_box: TaskBox::empty(),
+            carried,
+            momentum_rows: nalgebra::Matrix3xX::zeros(0),
+            balance_momentum: empty_task(),
             lower,
             upper,
             vmax,
@@ -257,20 +286,40 @@ impl ControlLoop {
             &eval.com,
             &mut self.balance_task,
         );
-        control::position_task(
-            &eval.hand_jacobians,
-            &eval.hands,
-            &self.reference_positions,
-            &self.reference_velocities,
-            self.hold_orientations
-                .as_deref()
-                .map(|reference| OrientationHold {
-                    current: &eval.hand_rotations,
-                    reference,
-                }),
-            self.k_x,
-            &mut self.position_task,
-        );
+        match &self.grasp {
+            None => control::position_task(
+                &eval.hand_jacobians,
+                &eval.hands,
+                &self.reference_positions,
+                &self.reference_velocities,
+                self.hold_orientations
+                    .as_deref()
+                    .map(|reference| OrientationHold {
+                        current: &eval.hand_rotations,
+                        reference,
+                    }),
+                self.k_x,
+                &mut self.position_task,
+            ),
+            Some(grasp) => {
+                control::relative_pose_task(
+                    &eval.hand_jacobians,
+                    &eval.hands,
+                    &eval.hand_rotations,
+                    grasp,
+                    self.k_x,
+                    &mut self.position_task,
+                );
+                control::common_pose_box(
+                    &eval.hand_jacobians,
+                    &eval.hands,
+                    &eval.hand_rotations,
+                    grasp,
+                    self.k_x,
+                    &mut self.task_box,
+                );
+            }
+        }
         control::manipulability_task(
             &eval.manipulability_jacobian,
             &e_m,
@@ -294,10 +343,42 @@ impl ControlLoop {
                 };
             }
         }
-        let command = self.controller.command(
+        if let (Some(load), Some(load_pose)) = (&self.carried, &state.load_pose) {
+            control::carried_angular_momentum(
+                &eval.momentum_matrix,
+                &eval.hand_jacobians[0],
+                &eval.hands[0],
+                load_pose,
+                load,
+                &eval.com,
+                &mut self.momentum_rows,
+            );
+            let rows = self.balance_task.velocity.len();
+            let dim = self.balance_task.jacobian.ncols();
+            self.balance_momentum.reset(rows + 3, dim);
+            self.balance_momentum
+                .jacobian
+                .rows_mut(0, rows)
+                .copy_from(&self.balance_task.jacobian);
+            self.balance_momentum
+                .velocity
+                .rows_mut(0, rows)
+                .copy_from(&self.balance_task.velocity);
+            self.balance_momentum
+                .jacobian
+                .rows_mut(rows, 3)
+                .copy_from(&self.momentum_rows);
+        }
+        let balance = if self.carried.is_some() {
+            &self.balance_momentum
+        } else {
+            &self.balance_task
+        };
+        let command = self.controller.command_in_box(
             t,
-            &self.balance_task,
+            balance,
             &self.position_task,
+            self.grasp.is_some().then_some(&self.task_box),
             &self.manipulability_task,
             &self.bounds,
         );

@@ -25,6 +25,7 @@ pub struct RobotKinematics {
     columns: Vec<usize>,
     configuration: Configuration,
     force_j: Matrix6xX<f64>,
+    momentum: bool,
     evaluation: Evaluation,
 }
 
@@ -50,6 +51,9 @@ pub struct Evaluation {
     pub manipulability: Matrix3<f64>,
     /// Its manipulability Jacobian (6 x (6 + n), Mandel rows).
     pub manipulability_jacobian: Matrix6xX<f64>,
+    /// The centroidal momentum matrix `A_G` (6 x (6 + n), method.md section 1.3), when
+    /// the evaluation was asked for it ([`RobotKinematics::with_momentum`]); zero otherwise.
+    pub momentum_matrix: Matrix6xX<f64>,
 }
 
 fn group(name: &str) -> Option<JointGroup> {
@@ -90,6 +94,7 @@ impl RobotKinematics {
             com_jacobian: Matrix3xX::zeros(nv),
             manipulability: Matrix3::zeros(),
             manipulability_jacobian: Matrix6xX::zeros(nv),
+            momentum_matrix: Matrix6xX::zeros(nv),
         };
         Ok(RobotKinematics {
             data,
@@ -100,12 +105,19 @@ impl RobotKinematics {
                 joints: DVector::zeros(model.n_joints()),
             },
             force_j: Matrix6xX::zeros(nv),
+            momentum: false,
             evaluation,
             feet,
             hands: hand_ids,
             columns,
             model,
         })
+    }
+
+    /// Also evaluates the centroidal momentum matrix at every step (when `on`).
+    pub fn with_momentum(mut self, on: bool) -> RobotKinematics {
+        self.momentum = on;
+        self
     }
 
     /// The kinematic model.
@@ -151,6 +163,13 @@ impl RobotKinematics {
         }
         e.com = center_of_mass(&self.data);
         com_jacobian(&self.model, &self.data, &mut e.com_jacobian);
+        if self.momentum {
+            kinematics::centroidal_momentum_matrix(
+                &self.model,
+                &mut self.data,
+                &mut e.momentum_matrix,
+            );
+        }
         e.manipulability = match self.task {
             TransferTask::Sm => {
                 kinematics::manipulability_jacobian(

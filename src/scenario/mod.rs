@@ -24,9 +24,9 @@ use crate::control::HierarchyKind;
 
 pub use error::ScenarioError;
 pub use schema::{
-    ControlConfig, DemonstrationsConfig, Desired, Gains, LearningConfig, MAX_CONTROL_STEPS,
-    OutputConfig, PhysicsConfig, RobotConfig, Scenario, SyntheticConfig, Target, TransferTask,
-    WorldConfig,
+    ControlConfig, DemonstrationsConfig, Desired, Gains, GraspMode, LearningConfig,
+    MAX_CONTROL_STEPS, OutputConfig, PhysicsConfig, RobotConfig, Scenario, SyntheticConfig, Target,
+    TransferTask, WorldConfig,
 };
 
 use keys::KeyLines;

@@ -246,6 +246,29 @@ impl Default for LearningConfig {
     }
 }
 
+/// How the two hands hold a gripped load (`control.grasp`, method.md section 6.11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum GraspMode {
+    /// Both hands held at their initial positions and orientations (12 rows).
+    #[default]
+    Fixed,
+    /// The hands keep their relative pose (6 rows) while their common point and orientation
+    /// may move within `control.grasp_bound` and `control.grasp_rotation_bound` of their
+    /// start.
+    Relative,
+}
+
+impl GraspMode {
+    /// The name used in files (`fixed`, `relative`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            GraspMode::Fixed => "fixed",
+            GraspMode::Relative => "relative",
+        }
+    }
+}
+
 /// `control.gains:` proportional gains, 1/s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -308,6 +331,14 @@ pub struct ControlConfig {
     /// The most control steps (`duration / period`) a run may take: its trace and its
     /// desired profile are held in memory, one entry per step.
     pub max_steps: u64,
+    /// How the hands hold a gripped load: `fixed` or `relative`.
+    pub grasp: GraspMode,
+    /// With a `relative` grasp: how far the hands' common point may move from its start
+    /// along each world axis, m.
+    pub grasp_bound: f64,
+    /// With a `relative` grasp: how far the hands' common orientation may turn from its
+    /// start about each world axis, rad.
+    pub grasp_rotation_bound: f64,
 }
 
 impl Default for ControlConfig {
@@ -328,6 +359,9 @@ impl Default for ControlConfig {
             hold_base_orientation: true,
             hold_base_height: true,
             max_steps: MAX_CONTROL_STEPS,
+            grasp: GraspMode::Fixed,
+            grasp_bound: 0.05,
+            grasp_rotation_bound: 0.3,
         }
     }
 }

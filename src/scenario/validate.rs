@@ -4,7 +4,7 @@ use std::path::Path;
 
 use super::KeyOrigins;
 use super::error::ScenarioError;
-use super::schema::{Desired, Scenario, Target, TransferTask};
+use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
 
 /// The joint groups an ellipsoid can be built from (the kinematics' group names).
 pub const JOINT_GROUPS: [&str; 5] = ["right_arm", "left_arm", "torso", "legs", "all"];
@@ -259,6 +259,14 @@ pub(super) fn validate(
     }
     if effectors.len() == 2 && effectors[0] == effectors[1] {
         return Err(c.err("control.end_effectors", "the two hands must differ"));
+    }
+    c.positive("control.grasp_bound", ctl.grasp_bound)?;
+    c.non_negative("control.grasp_rotation_bound", ctl.grasp_rotation_bound)?;
+    if ctl.grasp == GraspMode::Relative && (s.world.load.is_none() || effectors.len() != 2) {
+        return Err(c.err(
+            "control.grasp",
+            "a `relative` grasp needs a `world.load` gripped by two hands (task c5)",
+        ));
     }
     match s.target() {
         Target::Hold => {}
