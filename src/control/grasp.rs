@@ -223,3 +223,78 @@ pub fn carried_angular_momentum(
         + inertia * jw
         + (p_l - com).cross_matrix() * jl * load.mass;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The point Jacobian of a point at `p` on a body moved by the twist `(v, w)` of the
+    /// origin (the generalized velocity): `[I, -[p]x; 0, I]`.
+    fn rigid(p: &Vector3<f64>) -> Matrix6xX<f64> {
+        let mut j = Matrix6xX::zeros(6);
+        j.fixed_view_mut::<3, 3>(0, 0).fill_with_identity();
+        j.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-p.cross_matrix()));
+        j.fixed_view_mut::<3, 3>(3, 3).fill_with_identity();
+        j
+    }
+
+    #[test]
+    fn a_rigid_motion_of_both_hands_leaves_the_relative_pose_alone() {
+        let p = [Vector3::new(0.5, -0.2, 1.0), Vector3::new(0.45, 0.25, 1.05)];
+        let r = [
+            UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3),
+            UnitQuaternion::from_euler_angles(-0.3, 0.1, 0.2),
+        ];
+        let grasp = RelativeGrasp::new(&p, &r, 0.05, 0.3);
+        let jacobians = [rigid(&p[0]), rigid(&p[1])];
+        let mut task = Task::new(DMatrix::zeros(0, 0), DVector::zeros(0));
+        relative_pose_task(&jacobians, &p, &r, &grasp, 2.0, &mut task);
+        assert!(task.jacobian.norm() < 1e-12, "{}", task.jacobian);
+        assert!(task.velocity.norm() < 1e-12);
+        // Hand 1 moved 1 cm along x: the desired velocity pulls it back at K_x.
+        let moved = [p[0], p[1] + Vector3::new(0.01, 0.0, 0.0)];
+        relative_pose_task(&jacobians, &moved, &r, &grasp, 2.0, &mut task);
+        assert!((task.velocity[0] + 0.02).abs() < 1e-12);
+        assert!((grasp.error(&moved, &r).0 - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_relative_pose_rows_are_the_rate_of_the_relative_pose() {
+        // Hand 0 turns about z at 1 rad/s about the origin, hand 1 is still: hand 1 moves
+        // in hand 0's frame at -w x d, and turns at -w.
+        let p = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(1.0, 0.5, 0.0)];
+        let r = [UnitQuaternion::identity(); 2];
+        let grasp = RelativeGrasp::new(&p, &r, 0.05, 0.3);
+        let jacobians = [rigid(&p[0]), Matrix6xX::zeros(6)];
+        let mut task = Task::new(DMatrix::zeros(0, 0), DVector::zeros(0));
+        relative_pose_task(&jacobians, &p, &r, &grasp, 1.0, &mut task);
+        let nu = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+        let rate = &task.jacobian * nu;
+        // Hand 0's own velocity: w x p_0 = (0, 1, 0); relative: -(0, 1, 0) - w x d = (0.5, -1, 0).
+        let expected = [0.5, -1.0, 0.0, 0.0, 0.0, -1.0];
+        for (a, b) in rate.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-12, "{rate}");
+        }
+    }
+
+    #[test]
+    fn the_box_is_a_velocity_damper_on_the_common_pose() {
+        let p = [Vector3::new(0.0, -0.2, 1.0), Vector3::new(0.0, 0.2, 1.0)];
+        let r = [UnitQuaternion::identity(); 2];
+        let grasp = RelativeGrasp::new(&p, &r, 0.05, 0.3);
+        let jacobians = [rigid(&p[0]), rigid(&p[1])];
+        let mut b = TaskBox::empty();
+        // The common point 3 cm along +x, turned 0.1 rad about z.
+        let moved = [p[0] + Vector3::x() * 0.03, p[1] + Vector3::x() * 0.03];
+        let turned = [UnitQuaternion::from_euler_angles(0.0, 0.0, 0.1); 2];
+        common_pose_box(&jacobians, &moved, &turned, &grasp, 2.0, &mut b);
+        assert!((b.upper[0] - 2.0 * 0.02).abs() < 1e-12);
+        assert!((b.lower[0] + 2.0 * 0.08).abs() < 1e-12);
+        assert!((b.upper[5] - 2.0 * 0.2).abs() < 1e-12);
+        assert!((b.lower[5] + 2.0 * 0.4).abs() < 1e-12);
+        // The common point's row: the mean of the hands' linear rows.
+        assert_eq!(b.jacobian[(0, 0)], 1.0);
+        assert!((b.jacobian[(0, 5)] - 0.0).abs() < 1e-12);
+    }
+}

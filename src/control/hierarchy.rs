@@ -346,4 +346,35 @@ mod tests {
         assert!(held.nu[1].abs() <= 0.1 + 1e-12);
         assert!(position.residual(&held.nu).norm() < 1e-9);
     }
+
+    #[test]
+    fn a_box_row_is_held_at_its_bound_and_the_rest_still_serves_the_tasks() {
+        // nu = [j0, j1]; manipulability wants j0 = 2 and j1 = 1 (below an empty position
+        // task); the box bounds j0 + j1 to at most 1.
+        let balance = Task::new(DMatrix::zeros(0, 2), DVector::zeros(0));
+        let position = Task::new(DMatrix::zeros(0, 2), DVector::zeros(0));
+        let manip = Task::new(DMatrix::identity(2, 2), DVector::from_vec(vec![2.0, 1.0]));
+        let task_box = TaskBox {
+            jacobian: DMatrix::from_row_slice(1, 2, &[1.0, 1.0]),
+            lower: DVector::from_vec(vec![-1.0]),
+            upper: DVector::from_vec(vec![1.0]),
+        };
+        let wide = [VelocityBounds {
+            lower: -10.0,
+            upper: 10.0,
+        }; 2];
+        let mut c = Controller::new(Hierarchy::PositionFirst, Composition::Recursive, 1e-6);
+        let free = c.command(0.0, &balance, &position, &manip, &wide).clone();
+        assert!((free.nu[0] - 2.0).abs() < 1e-9 && (free.nu[1] - 1.0).abs() < 1e-9);
+        let boxed = c
+            .command_in_box(0.0, &balance, &position, Some(&task_box), &manip, &wide)
+            .clone();
+        // On the bound j0 + j1 = 1, the least-squares rest of (2, 1): (1, 0).
+        assert!(
+            (boxed.nu[0] + boxed.nu[1] - 1.0).abs() < 1e-9,
+            "{}",
+            boxed.nu
+        );
+        assert!((boxed.nu[0] - 1.0).abs() < 1e-9, "{}", boxed.nu);
+    }
 }

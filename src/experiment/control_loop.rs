@@ -256,7 +256,9 @@ impl ControlLoop {
     /// state, the desired ellipsoid `M_hat(t / duration)`, the trace row (errors against
     /// the references, `d(M, M_hat)`) and the command of the hierarchy at `t` for the
     /// balance task, the hand task (`xdot = xdot_ref + K_x (x_ref - x)`, with the
-    /// orientation hold when a load is gripped) and the manipulability task (`J_m nu = K_M
+    /// orientation hold when a load is gripped; with a relative grasp instead the
+    /// relative-pose task and the common-pose box, and the carried angular momentum held at
+    /// zero in the balance task, method.md section 6.11) and the manipulability task (`J_m nu = K_M
     /// vec(Log_M(M_hat))`), within the joint velocity bounds that keep every joint
     /// `LIMIT_MARGIN` inside its limits over one period (frozen joints held at 0).
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
