@@ -444,3 +444,32 @@ fn the_control_step_count_is_capped_by_a_key_that_raises_it() {
             .contains(":6: key `control.max_steps`: must be at least 1")
     );
 }
+
+#[test]
+fn a_relative_grasp_needs_a_load_and_a_positive_bound() {
+    let f = Fixture::new();
+    let sm = GOOD.replace("  duration: 2.0\n", "  duration: 2.0\n  grasp: relative\n");
+    let e = f.error(&sm);
+    assert!(
+        e.contains("control.grasp") && e.contains("world.load"),
+        "{e}"
+    );
+    let c5 = "name: c5
+task: c5
+robot:
+  urdf: tiny.urdf
+world:
+  load: {mass: 5.0}
+control:
+  grasp: relative
+  grasp_bound: 0.0
+";
+    let e = f.error(c5);
+    assert!(e.contains("control.grasp_bound") && e.contains(":9"), "{e}");
+    let s = f
+        .load(&c5.replace("grasp_bound: 0.0", "grasp_bound: 0.02"))
+        .unwrap();
+    assert_eq!(s.control.grasp, GraspMode::Relative);
+    assert_eq!(s.control.grasp_rotation_bound, 0.3);
+    assert_eq!(f.load(GOOD).unwrap().control.grasp, GraspMode::Fixed);
+}
