@@ -9,8 +9,8 @@
 //! controller's own model), [`sim`] (the Rapier world), [`learning`] (GMM/GMR), [`human`]
 //! (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
 //! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons),
-//! [`io`] (atomic file output), [`plot`] (figures and the bundled font) and [`cli`] (the
-//! command line).
+//! [`io`] (atomic file output), [`plot`] (figures and the bundled font), [`paper`] (the
+//! paper's results in one folder) and [`cli`] (the command line).
 
 #![warn(missing_docs)]
 
@@ -21,6 +21,7 @@ pub mod human;
 pub mod io;
 pub mod kinematics;
 pub mod learning;
+pub mod paper;
 pub mod plot;
 pub mod scenario;
 pub mod sim;

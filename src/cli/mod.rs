@@ -12,6 +12,7 @@ mod compare;
 mod demos;
 mod inspect;
 mod learn;
+mod paper;
 mod plot;
 mod reproduce;
 mod run;
@@ -49,6 +50,8 @@ enum Command {
     Analyze(analyze::Args),
     /// Measure the cost of the physics step and of the control step.
     Bench(bench::Args),
+    /// Regenerate every result of the paper that mantra covers into one folder with an index.
+    Paper(paper::Args),
 }
 
 /// Parses the process arguments, runs the command and turns its error into a message on
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Paper(args) => paper::run(args),
     };
     match result {
         Ok(code) => code,

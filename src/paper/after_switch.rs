@@ -1,0 +1,274 @@
+//! What the SM tracking after the switch depends on: the runs of the after-switch sweep
+//! (one factor changed at a time from the shipped run), each reduced to the figures of
+//! claim S4 ([`super::claims::lost_share`]), and the report `mantra paper` writes from them.
+
+use super::claims::{REACHED, TRACKED_AFTER_SWITCH, after, lost_share, value_at};
+use crate::trace::compare::format_significant;
+use crate::trace::{RunStatus, Summary, Trace, TraceError};
+
+/// The after-switch figures of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AfterSwitchRow {
+    /// The run's folder name.
+    pub run: String,
+    /// The factor changed (the dotted key; `shipped` for the shipped run).
+    pub factor: String,
+    /// Its value, as text.
+    pub value: String,
+    /// The switch time, s.
+    pub switch_time: f64,
+    /// `d(0)`.
+    pub d_initial: f64,
+    /// `d(t_s)`.
+    pub d_switch: f64,
+    /// `max_{t >= t_s} d`.
+    pub d_max_after: f64,
+    /// `mean_{t >= t_s} d`.
+    pub d_mean_after: f64,
+    /// `d` at the end.
+    pub d_final: f64,
+    /// Mean of `d` over the run.
+    pub d_mean: f64,
+    /// The share of the reduction before the switch lost after it.
+    pub lost: f64,
+    /// Final hand distance to the target, m.
+    pub pos_final: f64,
+    /// Whether the run completed.
+    pub completed: bool,
+}
+
+impl AfterSwitchRow {
+    /// The figures of a run changed by `params` (dotted key, value; empty for the shipped
+    /// run) from its trace and summary.
+    pub fn new(
+        run: &str,
+        params: &[(String, serde_json::Value)],
+        trace: &Trace,
+        summary: &Summary,
+    ) -> Result<AfterSwitchRow, TraceError> {
+        let t = trace.times();
+        let d = trace.numbers("manip_dist")?;
+        let p = trace.numbers("pos_err")?;
+        if t.is_empty() {
+            return Err(TraceError::Statistics(format!("run {run}: empty trace")));
+        }
+        let ts = summary.switch_time;
+        let d_switch = value_at(t, d, ts);
+        let (d_max_after, d_mean_after) = after(t, d, ts);
+        let text = |v: &serde_json::Value| match v {
+            serde_json::Value::String(s) => s.clone(),
+            other => other.to_string().replace(',', ", "),
+        };
+        let (factor, value) = match params {
+            [] => ("shipped".to_string(), String::new()),
+            [(k, v)] => (k.clone(), text(v)),
+            many => (
+                many.iter()
+                    .map(|(k, _)| k.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" + "),
+                many.iter()
+                    .map(|(_, v)| text(v))
+                    .collect::<Vec<_>>()
+                    .join(" + "),
+            ),
+        };
+        Ok(AfterSwitchRow {
+            run: run.to_string(),
+            factor,
+            value,
+            switch_time: ts,
+            d_initial: d[0],
+            d_switch,
+            d_max_after,
+            d_mean_after,
+            d_final: *d.last().expect("rows"),
+            d_mean: d.iter().sum::<f64>() / d.len() as f64,
+            lost: lost_share(d[0], d_switch, d_max_after),
+            pos_final: *p.last().expect("rows"),
+            completed: summary.status == RunStatus::Completed,
+        })
+    }
+
+    /// Whether the run reached the target and kept tracking as claim S4 asks.
+    pub fn as_described(&self) -> bool {
+        self.completed && self.reached() && self.lost <= TRACKED_AFTER_SWITCH
+    }
+
+    /// Whether the hand ended within [`REACHED`] of the target.
+    pub fn reached(&self) -> bool {
+        self.pos_final < REACHED
+    }
+}
+
+fn percent(x: f64) -> String {
+    if x.is_finite() {
+        format!("{:.0} %", 100.0 * x)
+    } else {
+        "no reduction before the switch".to_string()
+    }
+}
+
+/// The report (Markdown): the table of every run, what each factor changes, which setting
+/// comes closest to the paper's description and whether the claim holds on it.
+pub fn report(rows: &[AfterSwitchRow]) -> String {
+    let f = format_significant;
+    let mut out = String::new();
+    out.push_str(
+        "| run | factor | value | d(0) | d(t_s) | max d after t_s | mean d after t_s | final d | \
+         lost | final pos_err (m) | status |\n",
+    );
+    out.push_str("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n");
+    for r in rows {
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            r.run,
+            r.factor,
+            r.value,
+            f(r.d_initial),
+            f(r.d_switch),
+            f(r.d_max_after),
+            f(r.d_mean_after),
+            f(r.d_final),
+            percent(r.lost),
+            f(r.pos_final),
+            if r.completed { "completed" } else { "failed" }
+        ));
+    }
+    out.push('\n');
+    let Some(shipped) = rows.iter().find(|r| r.factor == "shipped") else {
+        out.push_str("The sweep has no shipped run (a variant `{}`) to compare with.\n");
+        return out;
+    };
+    out.push_str(&format!(
+        "The shipped run loses {} of the reduction obtained before the switch (d {} at the \
+         switch, up to {} after it, {} initially) and ends {} m from the target.\n\n",
+        percent(shipped.lost),
+        f(shipped.d_switch),
+        f(shipped.d_max_after),
+        f(shipped.d_initial),
+        f(shipped.pos_final)
+    ));
+    // What each factor changes.
+    let mut factors: Vec<&str> = Vec::new();
+    for r in rows {
+        if r.factor != "shipped" && !factors.contains(&r.factor.as_str()) {
+            factors.push(&r.factor);
+        }
+    }
+    out.push_str("What each factor changes (shipped run included in every range):\n\n");
+    let mut effects: Vec<(f64, String)> = Vec::new();
+    for factor in &factors {
+        let of: Vec<&AfterSwitchRow> = rows
+            .iter()
+            .filter(|r| r.factor == *factor || r.factor == "shipped")
+            .collect();
+        let finite: Vec<f64> = of.iter().map(|r| r.d_max_after).collect();
+        let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let best = of
+            .iter()
+            .min_by(|a, b| a.d_max_after.total_cmp(&b.d_max_after))
+            .expect("the shipped run at least");
+        let values: Vec<String> = of
+            .iter()
+            .map(|r| {
+                let v = if r.factor == "shipped" {
+                    "shipped".to_string()
+                } else {
+                    r.value.clone()
+                };
+                format!(
+                    "{v}: max d {}, lost {}, final pos_err {} m",
+                    f(r.d_max_after),
+                    percent(r.lost),
+                    f(r.pos_final)
+                )
+            })
+            .collect();
+        effects.push((
+            hi - lo,
+            format!(
+                "- `{factor}`: max d after the switch from {} to {} (lowest at {}); {}\n",
+                f(lo),
+                f(hi),
+                if best.factor == "shipped" {
+                    "the shipped value".to_string()
+                } else {
+                    best.value.clone()
+                },
+                values.join("; ")
+            ),
+        ));
+    }
+    effects.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, line) in &effects {
+        out.push_str(line);
+    }
+    out.push('\n');
+    // The closest setting: reaches the target, lowest mean distance after the switch.
+    let reached: Vec<&AfterSwitchRow> =
+        rows.iter().filter(|r| r.completed && r.reached()).collect();
+    match reached
+        .iter()
+        .min_by(|a, b| a.d_mean_after.total_cmp(&b.d_mean_after))
+    {
+        None => out.push_str(&format!(
+            "No run of the sweep reaches the target (final pos_err < {} cm): none matches the \
+             paper's description.\n",
+            REACHED * 100.0
+        )),
+        Some(best) => {
+            let what = if best.factor == "shipped" {
+                "the shipped setting".to_string()
+            } else {
+                format!("`{}` = {}", best.factor, best.value)
+            };
+            out.push_str(&format!(
+                "Closest to the paper's description (\"reach the desired end-effector position \
+                 while still tracking the desired manipulability accurately\"): of the runs \
+                 that reach the target, the lowest mean d after the switch is that of {what}: \
+                 mean {} after the switch (shipped {}), max {} against {} at the switch ({} of \
+                 the reduction lost), {} at the end; the hand ends {} m from the target. ",
+                f(best.d_mean_after),
+                f(shipped.d_mean_after),
+                f(best.d_max_after),
+                f(best.d_switch),
+                percent(best.lost),
+                f(best.d_final),
+                f(best.pos_final)
+            ));
+            let described: Vec<&AfterSwitchRow> =
+                rows.iter().filter(|r| r.as_described()).collect();
+            if described.is_empty() {
+                out.push_str(&format!(
+                    "No run of the sweep both reaches the target and loses at most {:.0} % of \
+                     the reduction: claim S4 does not hold in mantra for any setting tried.\n",
+                    TRACKED_AFTER_SWITCH * 100.0
+                ));
+            } else {
+                let names: Vec<String> = described
+                    .iter()
+                    .map(|r| {
+                        if r.factor == "shipped" {
+                            "the shipped run".to_string()
+                        } else {
+                            format!("`{}` = {}", r.factor, r.value)
+                        }
+                    })
+                    .collect();
+                out.push_str(&format!(
+                    "Claim S4 holds (target reached, at most {:.0} % lost) for: {}.{}\n",
+                    TRACKED_AFTER_SWITCH * 100.0,
+                    names.join("; "),
+                    if shipped.as_described() {
+                        ""
+                    } else {
+                        " It does not hold for the shipped setting."
+                    }
+                ));
+            }
+        }
+    }
+    out
+}
