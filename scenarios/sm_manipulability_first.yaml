@@ -6,7 +6,7 @@ robot:
   urdf: ../robots/centauro/centauro.urdf
   posture: home
 demonstrations:
-  synthetic: {task: sm, trials: 5, seed: 1, stature: 1.75}
+  synthetic: {task: sm, trials: 15, seed: 1, stature: 1.75}
   actions: [Ca, Pl, Fm]
 learning:
   states: 5
