@@ -86,15 +86,16 @@ fn sm_switching_tracks_manipulability_then_reaches_the_target_in_balance() {
         assert_eq!(p.as_str(), want, "t = {ti}");
     }
 
-    // Position first reaches the target too, but ends farther from the desired ellipsoid
-    // (by little: at the target both hierarchies settle in nearly the same null-space
-    // optimum) and tracks it clearly worse over the run (mean distance 35 % higher).
+    // Position first reaches the target too and ends as far from the desired ellipsoid
+    // (at the target both hierarchies settle in nearly the same null-space optimum: the
+    // final distances differ by less than 1 %, in either order depending on the learned
+    // profile), but tracks it clearly worse over the run (mean distance 33 % higher).
     let (p, _) = run("sm_position_first.yaml", &[]);
     let pf = &p.summary;
     let pf_manip = pf.manip_dist.as_ref().unwrap();
     assert!(pf.pos_err.as_ref().unwrap().final_value < 0.02);
     assert!(
-        pf_manip.final_value > manip.final_value,
+        (pf_manip.final_value - manip.final_value).abs() < 0.02 * manip.final_value,
         "final: position first {} vs switching {}",
         pf_manip.final_value,
         manip.final_value
