@@ -156,16 +156,25 @@ pub fn report(rows: &[AfterSwitchRow]) -> String {
             factors.push(&r.factor);
         }
     }
-    out.push_str("What each factor changes (shipped run included in every range):\n\n");
+    out.push_str(
+        "What each factor changes, largest effect first (shipped run included in every \
+         range):\n\n",
+    );
     let mut effects: Vec<(f64, String)> = Vec::new();
     for factor in &factors {
         let of: Vec<&AfterSwitchRow> = rows
             .iter()
             .filter(|r| r.factor == *factor || r.factor == "shipped")
             .collect();
-        let finite: Vec<f64> = of.iter().map(|r| r.d_max_after).collect();
-        let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let range = |g: fn(&AfterSwitchRow) -> f64| {
+            let v: Vec<f64> = of.iter().map(|r| g(r)).collect();
+            (
+                v.iter().copied().fold(f64::INFINITY, f64::min),
+                v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            )
+        };
+        let (lo, hi) = range(|r| r.d_max_after);
+        let (final_lo, final_hi) = range(|r| r.d_final);
         let best = of
             .iter()
             .min_by(|a, b| a.d_max_after.total_cmp(&b.d_max_after))
@@ -187,11 +196,14 @@ pub fn report(rows: &[AfterSwitchRow]) -> String {
             })
             .collect();
         effects.push((
-            hi - lo,
+            (hi - lo).max(final_hi - final_lo),
             format!(
-                "- `{factor}`: max d after the switch from {} to {} (lowest at {}); {}\n",
+                "- `{factor}`: max d after the switch from {} to {}, final d from {} to {} \
+                 (lowest max at {}); {}\n",
                 f(lo),
                 f(hi),
+                f(final_lo),
+                f(final_hi),
                 if best.factor == "shipped" {
                     "the shipped value".to_string()
                 } else {

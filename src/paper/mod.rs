@@ -181,7 +181,7 @@ enum Job {
         participant: Participant,
         samples: usize,
     },
-    Run(RunJob),
+    Run(Box<RunJob>),
 }
 
 impl Job {
@@ -343,11 +343,11 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
     let mut add_run = |jobs: &mut Vec<Job>, key: String, scenario: Scenario| {
         if !run_keys.contains(&key) {
             run_keys.push(key.clone());
-            jobs.push(Job::Run(RunJob {
+            jobs.push(Job::Run(Box::new(RunJob {
                 key,
                 scenario,
                 joints: true,
-            }));
+            })));
         }
     };
     for entry in FIGURE6_RUNS {
