@@ -411,7 +411,9 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
             let s = scaled(spec.scenario.clone(), &paper_sweep.sweep.base, scale)?;
             add_run(&mut jobs, paper_sweep.key(spec), s);
         }
-        write_manifest(&paper_sweep.sweep, &out.join("sweeps").join(stem(file)))?;
+        let dir = out.join("sweeps").join(stem(file));
+        remove_stale_runs(&dir, &paper_sweep.sweep)?;
+        write_manifest(&paper_sweep.sweep, &dir)?;
         sweeps.push(paper_sweep);
     }
 
@@ -640,6 +642,25 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
         failed,
         wall_time_s,
     })
+}
+
+/// Removes the run folders of an earlier version of a sweep (sub-folders of `dir` with a
+/// `summary.json` whose name is no run of `sweep`), so that the folder never mixes two.
+fn remove_stale_runs(dir: &Path, sweep: &Sweep) -> Result<(), PaperError> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if path.join("summary.json").is_file() && !sweep.runs.iter().any(|r| r.name == name) {
+            std::fs::remove_dir_all(&path).map_err(|e| PaperError::Output {
+                path: path.clone(),
+                message: format!("cannot remove a stale run: {e}"),
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// Carries out one job: an analysis writes its demonstrations and statistics under
