@@ -29,12 +29,13 @@ use crate::experiment::{self, RunOptions};
 use crate::human::analysis::{Analysis, analyze};
 use crate::human::figure::AnalysisFigure;
 use crate::human::synthetic::{Participant, demonstrate};
+use crate::io::write_atomic;
 use crate::kinematics::{self, BaseKind, Configuration, Model};
-use crate::scenario::{self, Scenario, Task};
+use crate::plot::save_figure;
+use crate::scenario::{self, Scenario, TransferTask};
 use crate::trace::compare::{ComparisonTable, ErrorTracesFigure, RunRecord};
-use crate::trace::figure6::Figure6;
-use crate::trace::plotting::save_figure;
-use crate::trace::{Summary, Trace, write_atomic};
+use crate::trace::transfer_figure::TransferFigure;
+use crate::trace::{Summary, Trace};
 use after_switch::AfterSwitchRow;
 use claims::{Claim, SmRun};
 
@@ -177,7 +178,7 @@ struct RunJob {
 /// One unit of work of the pool.
 enum Job {
     Human {
-        task: Task,
+        task: TransferTask,
         participant: Participant,
         samples: usize,
     },
@@ -195,7 +196,7 @@ impl Job {
 
 /// What one job gave.
 enum Done {
-    Human(Task, Box<Analysis>),
+    Human(TransferTask, Box<Analysis>),
     Run(String, Box<experiment::RunReport>),
 }
 
@@ -250,8 +251,8 @@ fn participant(s: &Scenario) -> Result<(Participant, usize), PaperError> {
                 .into(),
         })?;
     let task = match syn.task.unwrap_or(s.task) {
-        Task::Sm => crate::human::Task::SM,
-        Task::C5 => crate::human::Task::C5,
+        TransferTask::Sm => crate::human::DemonstratedTask::SM,
+        TransferTask::C5 => crate::human::DemonstratedTask::C5,
     };
     Ok((
         Participant {
@@ -271,7 +272,7 @@ fn write(path: &Path, text: &str) -> Result<(), PaperError> {
     })
 }
 
-fn figure_error(path: &Path) -> impl Fn(crate::trace::plotting::PlotError) -> PaperError + '_ {
+fn figure_error(path: &Path) -> impl Fn(crate::plot::PlotError) -> PaperError + '_ {
     move |e| PaperError::Output {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -499,7 +500,8 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
         let switch = (s.hierarchy == "switching").then_some(s.switch_time);
         let title = format!("{} ({}, {})", s.scenario, s.task, s.hierarchy);
         let path = out.join(&key).join("figure6.svg");
-        let figure = Figure6::new(&r.trace, 8, switch, title).map_err(figure_error(&path))?;
+        let figure =
+            TransferFigure::new(&r.trace, 8, switch, title).map_err(figure_error(&path))?;
         save_figure(&figure, &path).map_err(figure_error(&path))?;
     }
     // Comparisons: the hierarchies, and each sweep.
