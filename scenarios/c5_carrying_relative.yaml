@@ -12,7 +12,7 @@ world:
   ground_friction: 1.0
   load: {mass: 5.0, size: [0.30, 0.30, 0.20]}
 demonstrations:
-  synthetic: {task: c5, trials: 5, seed: 1, stature: 1.75}
+  synthetic: {task: c5, trials: 15, seed: 1, stature: 1.75}
   actions: [Pi, Ca]
 learning:
   states: 5
