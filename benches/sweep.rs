@@ -43,6 +43,7 @@ fn sweep_speedup(c: &mut Criterion) {
                         joints: false,
                         progress: false,
                         cache_dir: Some(cache.clone()),
+                        record: false,
                     };
                     experiment::run(&s, &o).map(|r| r.summary)
                 })

@@ -22,7 +22,10 @@ pub mod io;
 pub mod kinematics;
 pub mod learning;
 pub mod plot;
+#[cfg(feature = "record")]
+pub mod record;
 pub mod scenario;
+pub mod scene;
 pub mod sim;
 pub mod spd;
 pub mod trace;

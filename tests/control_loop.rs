@@ -50,6 +50,7 @@ fn replaying_a_recorded_run_gives_the_runs_trace_and_the_old_loops_golden() {
                 joints: false,
                 progress: false,
                 cache_dir: Some(cache.clone()),
+                record: false,
             },
         )
         .unwrap();

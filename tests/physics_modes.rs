@@ -28,6 +28,7 @@ fn run(path: &Path, keys: &[(&str, serde_json::Value)]) -> (RunReport, tempfile:
         joints: false,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
+        record: false,
     };
     let report =
         experiment::run(&s, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -26,6 +26,7 @@ fn run(file: &str, keys: &[(&str, serde_json::Value)]) -> (RunReport, tempfile::
         joints: false,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
+        record: false,
     };
     let report = experiment::run(&s, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
     assert_eq!(

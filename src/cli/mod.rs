@@ -16,6 +16,7 @@ mod plot;
 mod reproduce;
 mod run;
 mod sweep;
+mod view;
 
 /// Human-to-robot manipulability transfer experiments on the Centauro robot.
 #[derive(Debug, Parser)]
@@ -49,6 +50,8 @@ enum Command {
     Analyze(analyze::Args),
     /// Measure the cost of the physics step and of the control step.
     Bench(bench::Args),
+    /// Open a run's Rerun recording (`mantra run --record`) in the Rerun viewer.
+    View(view::Args),
 }
 
 /// Parses the process arguments, runs the command and turns its error into a message on
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::View(args) => view::run(args),
     };
     match result {
         Ok(code) => code,

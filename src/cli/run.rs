@@ -26,11 +26,18 @@ pub struct Args {
     /// (repeatable; the edited scenario is validated like the file).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Write a Rerun recording of the run, `recording.rrd` in the output folder (open it
+    /// with `mantra view`; needs mantra built with the `record` feature).
+    #[arg(long)]
+    pub record: bool,
 }
 
 /// Runs `mantra run`: learns (or reuses the cached model), simulates, writes the outputs;
 /// a run that fails inside the simulation exits non-zero after writing what it has.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.record && !cfg!(feature = "record") {
+        anyhow::bail!(experiment::ExperimentError::RecordingUnavailable);
+    }
     let scenario = Scenario::load_with_overrides(&args.scenario, &args.set)?;
     let out = args.out.unwrap_or_else(|| scenario.output_directory());
     let options = RunOptions {
@@ -38,6 +45,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         joints: args.joints,
         progress: std::io::stderr().is_terminal(),
         cache_dir: None,
+        record: args.record,
     };
     let report = experiment::run(&scenario, &options)
         .with_context(|| format!("running {}", args.scenario.display()))?;

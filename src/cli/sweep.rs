@@ -68,6 +68,10 @@ pub struct Args {
     /// it is expanded.
     #[arg(long, value_name = "N")]
     pub max_runs: Option<usize>,
+    /// Write a Rerun recording of every run (`recording.rrd` in its folder; needs mantra
+    /// built with the `record` feature).
+    #[arg(long, conflicts_with = "slurm")]
+    pub record: bool,
 }
 
 /// Sub-commands of `mantra sweep`.
@@ -87,6 +91,7 @@ fn run_one(
     cache: &Path,
     spec: &RunSpec,
     dir: &Path,
+    record: bool,
 ) -> Result<Summary, ExperimentError> {
     let scenario = Scenario::from_value(spec.scenario.clone(), base)?;
     let options = RunOptions {
@@ -94,6 +99,7 @@ fn run_one(
         joints: false,
         progress: false,
         cache_dir: Some(cache.to_path_buf()),
+        record,
     };
     experiment::run(&scenario, &options).map(|report| report.summary)
 }
@@ -244,6 +250,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .sweep
         .clone()
         .context("a sweep file is needed: mantra sweep SWEEP.yaml")?;
+    if args.record && !cfg!(feature = "record") {
+        anyhow::bail!(experiment::ExperimentError::RecordingUnavailable);
+    }
     let sweep = Sweep::load_with_limit(&path, args.max_runs.unwrap_or(DEFAULT_MAX_RUNS))?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let out = args.out.clone().unwrap_or_else(|| {
@@ -268,7 +277,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let cache = out.join(".cache");
     let outcomes = run_sweep(&sweep, &options, |spec, dir| {
-        run_one(&sweep.base, &cache, spec, dir)
+        run_one(&sweep.base, &cache, spec, dir, args.record)
     })?;
     let failed: Vec<String> = outcomes
         .iter()

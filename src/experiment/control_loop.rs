@@ -86,7 +86,8 @@ impl References {
 }
 
 /// What one control step gives: the command, the joint velocities to send (its joint
-/// part) and the trace row.
+/// part), the trace row, and what the step computed on the way (the kinematics at the
+/// state, the references).
 pub struct ControlStep<'a> {
     /// The controller's command (generalized velocity, priority, held joints).
     pub command: &'a Command,
@@ -94,6 +95,15 @@ pub struct ControlStep<'a> {
     pub qdot: &'a [f64],
     /// The trace row of the state the step was given.
     pub record: StepRecord<'a>,
+    /// The kinematics evaluated at the state (every link pose, the hands, feet and centre
+    /// of mass).
+    pub robot: &'a RobotKinematics,
+    /// The hand reference positions `x_ref(t)` of this step, world, end-effector order.
+    pub hand_references: &'a [Vector3<f64>],
+    /// The hand goals (the target, or the initial positions for `hold`).
+    pub hand_goals: &'a [Vector3<f64>],
+    /// The balance task's foot references (the feet at the first state).
+    pub feet_references: &'a [Vector3<f64>],
 }
 
 /// The control loop of one run: balance, position and manipulability tasks, composed in
@@ -203,6 +213,11 @@ impl ControlLoop {
         })
     }
 
+    /// The robot's kinematics (its model; the evaluation of the last step).
+    pub fn robot(&self) -> &RobotKinematics {
+        &self.robot
+    }
+
     /// The names of the extra trace columns of the rows this loop gives: the load's centre
     /// ([`LOAD_COLUMNS`]) when the first state had a load, then `q_<joint>` per joint when
     /// the joint positions are traced.
@@ -231,7 +246,8 @@ impl ControlLoop {
     /// vec(Log_M(M_hat))`), within the joint velocity bounds that keep every joint
     /// `LIMIT_MARGIN` inside its limits over one period (frozen joints held at 0).
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
-        let eval = self.robot.evaluate(state)?;
+        self.robot.evaluate(state)?;
+        let eval = self.robot.evaluation();
         let md = self.profile.at(t, self.duration)?;
         let (dist, e_m) = manipulability_error(&eval.manipulability, &md)?;
         self.extra.clear();
@@ -323,6 +339,10 @@ impl ControlLoop {
             command,
             qdot: &self.qdot,
             record,
+            robot: &self.robot,
+            hand_references: &self.reference_positions,
+            hand_goals: &self.references.goal,
+            feet_references: &self.balance.feet,
         })
     }
 }

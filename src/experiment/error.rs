@@ -69,4 +69,19 @@ pub enum ExperimentError {
         /// The trace module's error.
         source: TraceError,
     },
+    /// The Rerun recording could not be written.
+    #[cfg(feature = "record")]
+    #[error("{}: {source}", path.display())]
+    Recording {
+        /// The recording file.
+        path: PathBuf,
+        /// The recorder's error.
+        source: crate::record::RecordError,
+    },
+    /// A recording was asked for, but this build of mantra cannot write one.
+    #[error(
+        "--record needs mantra built with the `record` feature (Rerun recording): install it with `{}`",
+        crate::experiment::RECORD_INSTALL_COMMAND
+    )]
+    RecordingUnavailable,
 }

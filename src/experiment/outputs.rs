@@ -6,14 +6,21 @@ use std::path::Path;
 
 use super::error::ExperimentError;
 
-/// The files a run writes (`model.yaml` only when it learns a model), and the figure
-/// `mantra plot` draws from them by default.
-pub const RUN_OUTPUTS: [&str; 6] = [
+/// The Rerun recording of a run (`mantra run --record`, feature `record`).
+pub const RECORDING_FILE: &str = "recording.rrd";
+/// The Rerun version recordings are written with; the viewer must be the same version.
+pub const RERUN_VERSION: &str = "0.36.3";
+
+/// The files a run writes (`model.yaml` only when it learns a model, `recording.rrd` only
+/// when it records), and the figure `mantra plot` draws from them by default.
+pub const RUN_OUTPUTS: [&str; 8] = [
     "scenario.yaml",
     "model.yaml",
     "profile.csv",
     "trace.csv",
+    "postures.csv",
     "summary.json",
+    "recording.rrd",
     "figure6.svg",
 ];
 

@@ -113,6 +113,16 @@ impl RobotKinematics {
         &self.model
     }
 
+    /// The forward kinematics of the last [`RobotKinematics::evaluate`] (every link pose).
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// The last evaluation.
+    pub fn evaluation(&self) -> &Evaluation {
+        &self.evaluation
+    }
+
     /// Evaluates every quantity at the configuration the simulator reports (forward
     /// kinematics once, then every Jacobian from it).
     pub fn evaluate(&mut self, state: &RobotState) -> Result<&Evaluation, ExperimentError> {

@@ -5,12 +5,14 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::control_loop::{ControlLoop, RunFailure};
+use super::control_loop::{ControlLoop, ControlStep, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
+use crate::control::HierarchyKind;
 use crate::io::write_atomic;
 use crate::kinematics::{BaseKind, Model, Postures};
 use crate::scenario::Scenario;
+use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
@@ -27,7 +29,13 @@ pub struct RunOptions {
     /// Folder of learned models keyed by demonstrations and settings (default: `.cache`
     /// next to the output folder).
     pub cache_dir: Option<PathBuf>,
+    /// Write a Rerun recording of the run, `recording.rrd` (needs the `record` feature;
+    /// without it the run is refused with [`ExperimentError::RecordingUnavailable`]).
+    pub record: bool,
 }
+
+/// The command that installs mantra with recording (the `record` feature).
+pub const RECORD_INSTALL_COMMAND: &str = "cargo install --path . --features record";
 
 /// What a run produced: its summary (status `failed` with the error and the control step
 /// when the simulation stopped early) and its trace.
@@ -161,6 +169,15 @@ impl Prepared {
         &mut self,
         mut observe: impl FnMut(&RobotState, &StepRecord<'_>) -> Result<(), RunFailure>,
     ) -> Simulated {
+        self.simulate_steps(|state, step| observe(state, &step.record))
+    }
+
+    /// [`Prepared::simulate`], handing `observe` the whole control step (the trace row,
+    /// the kinematics at the state, the references).
+    pub fn simulate_steps(
+        &mut self,
+        mut observe: impl FnMut(&RobotState, &ControlStep<'_>) -> Result<(), RunFailure>,
+    ) -> Simulated {
         let mut physics_time = 0.0;
         let mut last_traced = 0.0;
         let mut run = || -> Result<(), (usize, RunFailure)> {
@@ -169,7 +186,7 @@ impl Prepared {
                 let t = k as f64 * self.period;
                 let state = self.world.read_state();
                 let step = self.control.step(t, &state).map_err(at)?;
-                observe(&state, &step.record).map_err(at)?;
+                observe(&state, &step).map_err(at)?;
                 last_traced = t;
                 if k == self.steps {
                     break;
@@ -203,6 +220,9 @@ impl Prepared {
 /// error and the control step, and returned as a report. Errors before the loop are
 /// returned as errors. The outputs of an earlier run in `options.out` are removed first.
 pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
+    if options.record && !cfg!(feature = "record") {
+        return Err(ExperimentError::RecordingUnavailable);
+    }
     let out = &options.out;
     super::outputs::clear_stale_outputs(out)?;
     write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
@@ -236,14 +256,88 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     }
     bar.set_message(s.name.clone());
 
+    // The postures of the snapshots: the first step, the switch and the last step traced.
+    let switch_step = (s.hierarchy() == HierarchyKind::Switching).then(|| {
+        (s.control.switch_time / prepared.period - 1e-9)
+            .ceil()
+            .max(0.0) as usize
+    });
+    let kept = crate::scene::snapshot_steps(prepared.steps, switch_step);
+    let mut postures: Vec<Posture> = Vec::with_capacity(kept.len());
+    let mut last = Posture {
+        t: 0.0,
+        configuration: prepared.world.read_state().configuration(),
+    };
+    #[cfg(feature = "record")]
+    let mut recorder = if options.record {
+        Some(
+            crate::record::Recorder::new(
+                &out.join(crate::record::RECORDING_FILE),
+                s,
+                prepared.control.robot(),
+                &prepared.desired.profile,
+            )
+            .map_err(|source| ExperimentError::Recording {
+                path: out.join(crate::record::RECORDING_FILE),
+                source,
+            })?,
+        )
+    } else {
+        None
+    };
+    #[cfg(feature = "record")]
+    let mut recording_error = None;
+
     let started = Instant::now();
-    let simulated = prepared.simulate(|_, record| {
+    let mut k = 0;
+    let simulated = prepared.simulate_steps(|state, step| {
+        let record = &step.record;
         trace.push_step(record)?;
+        last.t = record.t;
+        last.configuration.base_position = state.base_pose.translation.vector;
+        last.configuration.base_orientation = state.base_pose.rotation;
+        last.configuration.joints.copy_from(&state.q);
+        if kept[..kept.len() - 1].contains(&k) && postures.last().is_none_or(|p| p.t < record.t) {
+            postures.push(last.clone());
+        }
+        #[cfg(feature = "record")]
+        if let Some(r) = recorder.as_mut()
+            && recording_error.is_none()
+            && let Err(e) = r.observe(state, step)
+        {
+            recording_error = Some(e);
+        }
+        k += 1;
         bar.inc(1);
         Ok(())
     });
+    #[cfg(feature = "record")]
+    if let Some(r) = recorder {
+        let finished = match recording_error {
+            Some(e) => Err(e),
+            None => r.finish(),
+        };
+        finished.map_err(|source| ExperimentError::Recording {
+            path: out.join(crate::record::RECORDING_FILE),
+            source,
+        })?;
+    }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
+    if k > 0 && postures.last().is_none_or(|p| p.t < last.t) {
+        postures.push(last);
+    }
+    let joint_names = prepared.control.robot().model().joint_names();
+    let postures_csv = crate::scene::postures_csv(&joint_names, &postures).map_err(|source| {
+        ExperimentError::Trace {
+            path: out.join(crate::scene::POSTURES_FILE),
+            source,
+        }
+    })?;
+    write(
+        &out.join(crate::scene::POSTURES_FILE),
+        postures_csv.as_bytes(),
+    )?;
     // The simulated time of a failed run is what was simulated before the failure.
     let simulated_time = if simulated.failure.is_some() {
         prepared.world.time()

@@ -213,7 +213,8 @@ impl Scenario {
     }
 
     /// Fills in the task-dependent defaults and makes every path absolute (relative paths
-    /// are taken from `base`, the scenario file's folder). Idempotent.
+    /// are taken from `base`, the scenario file's folder, itself taken from the current
+    /// folder). Idempotent.
     fn resolve(&mut self, base: &Path) {
         let task = self.task;
         let control = &mut self.control;
@@ -231,11 +232,14 @@ impl Scenario {
             let synthetic = demos.synthetic.get_or_insert_with(SyntheticConfig::default);
             synthetic.task.get_or_insert(task);
         }
+        // Absolute from the file system's root, so that a run folder's `scenario.yaml`
+        // names the same files from any current folder.
         let absolute = |p: &Path| -> PathBuf {
             if p.is_absolute() {
                 p.to_path_buf()
             } else {
-                base.join(p)
+                let joined = base.join(p);
+                std::path::absolute(&joined).unwrap_or(joined)
             }
         };
         self.robot.urdf = absolute(&self.robot.urdf);

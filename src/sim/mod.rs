@@ -13,6 +13,7 @@
 mod actuation;
 pub mod config;
 mod description;
+pub(crate) use description::{mesh_vertices, origin_to_iso, resolve_mesh_paths};
 pub mod error;
 mod failure;
 mod props;

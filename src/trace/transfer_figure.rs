@@ -1,7 +1,8 @@
 //! The run figure in the layout of the paper's figure 6: the desired (`md_*`) and the
 //! reproduced (`m_*`) manipulability ellipsoids at regular times, projected on the xy, xz
-//! and yz planes, and below them the manipulability distance and the position error over
-//! time, with the switch time marked.
+//! and yz planes, below them the manipulability distance and the position error over
+//! time, with the switch time marked, and (when the run's postures are known) the posture
+//! snapshots of [`crate::scene::snapshot`].
 //!
 //! The projection of the ellipsoid `{M^1/2 u : |u| <= 1}` on the coordinate plane (i, j)
 //! is the ellipse of the 2 x 2 sub-matrix `[[M_ii, M_ij], [M_ij, M_jj]]`: its boundary is
@@ -48,9 +49,19 @@ pub struct TransferFigure<'a> {
     rows: Vec<usize>,
     switch_time: Option<f64>,
     title: String,
+    snapshots: Option<crate::scene::snapshot::Snapshots>,
 }
 
+/// Pixel height of the posture snapshots' row.
+const SNAPSHOT_HEIGHT: u32 = 420;
+
 impl<'a> TransferFigure<'a> {
+    /// The figure with the posture snapshots drawn below the error curves.
+    pub fn with_snapshots(mut self, snapshots: crate::scene::snapshot::Snapshots) -> Self {
+        self.snapshots = Some(snapshots);
+        self
+    }
+
     /// The figure of `trace` with `ellipses` ellipsoid pairs at regular times (at least
     /// 2); `switch_time` marks the switch (by default the first change of priority).
     pub fn new(
@@ -84,6 +95,7 @@ impl<'a> TransferFigure<'a> {
             rows,
             switch_time: switch_time.or_else(|| switch_time_of(trace)),
             title,
+            snapshots: None,
         })
     }
 
@@ -121,13 +133,27 @@ impl<'a> TransferFigure<'a> {
 
 impl Figure for TransferFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        (1400, 1180)
+        let extra = if self.snapshots.is_some() {
+            SNAPSHOT_HEIGHT
+        } else {
+            0
+        };
+        (1400, 1180 + extra)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let root = root
             .titled(&self.title, (FONT_FAMILY, 22))
             .map_err(PlotError::draw)?;
+        let root = match &self.snapshots {
+            Some(snapshots) => {
+                let height = root.dim_in_pixel().1;
+                let (upper, lower) = root.split_vertically(height - SNAPSHOT_HEIGHT);
+                snapshots.draw_on(&lower)?;
+                upper
+            }
+            None => root,
+        };
         let (top, bottom) = root.split_vertically(650);
         let ellipse_panels = top.split_evenly((3, 1));
         let line_panels = bottom.split_evenly((2, 1));
