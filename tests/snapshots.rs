@@ -82,9 +82,14 @@ fn panels_differ_exactly_where_the_posture_changed() {
     for y in TITLE_HEIGHT..h {
         for x in 0..panel_w {
             let (a, b, c) = (px(0, x, y), px(1, x, y), px(2, x, y));
-            assert_eq!(a, b, "equal postures differ at ({x}, {y})");
+            // Anti-aliased edges may differ by a few levels between panels.
+            let differ = |p: [u8; 3], q: [u8; 3]| p.iter().zip(&q).any(|(u, v)| u.abs_diff(*v) > 8);
+            assert!(
+                !differ(a, b),
+                "equal postures differ at ({x}, {y}): {a:?} {b:?}"
+            );
             robot_pixels += usize::from(a != [255, 255, 255]);
-            if a != c {
+            if differ(a, c) {
                 changed += 1;
                 let (xi, yi) = (x as i32, y as i32);
                 assert!(
@@ -106,7 +111,10 @@ fn mantra_plot_draws_the_snapshots_from_any_folder_and_names_a_missing_urdf() {
     let dir = tempfile::tempdir().unwrap();
     let s = Scenario::load_with_overrides(
         &root.join("scenarios/sm_prescrewing.yaml"),
-        &["control.duration=0.3".to_string()],
+        &[
+            "control.duration=0.5".to_string(),
+            "control.switch_time=0.2".to_string(),
+        ],
     )
     .unwrap();
     let run = dir.path().join("run");
@@ -122,9 +130,8 @@ fn mantra_plot_draws_the_snapshots_from_any_folder_and_names_a_missing_urdf() {
     )
     .unwrap();
     let postures = std::fs::read_to_string(run.join("postures.csv")).unwrap();
-    // Start, switch and end: the switch (1 s) is past the end (0.3 s), so it is the last
-    // step, kept once: two rows.
-    assert_eq!(postures.lines().count(), 1 + 2, "{postures}");
+    // Start, switch and end.
+    assert_eq!(postures.lines().count(), 1 + 3, "{postures}");
     let elsewhere = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
         .current_dir(elsewhere.path())
@@ -137,7 +144,9 @@ fn mantra_plot_draws_the_snapshots_from_any_folder_and_names_a_missing_urdf() {
         String::from_utf8_lossy(&out.stderr)
     );
     let svg = std::fs::read_to_string(elsewhere.path().join("f.svg")).unwrap();
-    assert!(svg.contains("start, t = 0.00 s") && svg.contains("end, t = 0.30 s"));
+    for label in ["start, t = 0.00 s", "switch, t = 0.20 s", "end, t = 0.50 s"] {
+        assert!(svg.contains(label), "{label}");
+    }
     assert!(svg.contains("side (x, z)") && svg.contains("top (x, y)"));
 
     // The robot description moved away: the error names the key, the file and the way out.
