@@ -23,7 +23,10 @@ pub mod kinematics;
 pub mod learning;
 pub mod paper;
 pub mod plot;
+#[cfg(feature = "record")]
+pub mod record;
 pub mod scenario;
+pub mod scene;
 pub mod sim;
 pub mod spd;
 pub mod trace;

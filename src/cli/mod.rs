@@ -17,6 +17,7 @@ mod plot;
 mod reproduce;
 mod run;
 mod sweep;
+mod view;
 
 /// Human-to-robot manipulability transfer experiments on the Centauro robot.
 #[derive(Debug, Parser)]
@@ -52,6 +53,8 @@ enum Command {
     Bench(bench::Args),
     /// Regenerate every result of the paper that mantra covers into one folder with an index.
     Paper(paper::Args),
+    /// Open a run's Rerun recording (`mantra run --record`) in the Rerun viewer.
+    View(view::Args),
 }
 
 /// Parses the process arguments, runs the command and turns its error into a message on
@@ -71,6 +74,7 @@ pub fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Paper(args) => paper::run(args),
+        Command::View(args) => view::run(args),
     };
     match result {
         Ok(code) => code,
