@@ -49,7 +49,10 @@ impl Recorded {
             if c.entity_path().to_string().trim_start_matches('/') != entity || c.is_static() {
                 continue;
             }
-            let Some(times) = c.timelines().get(&rerun::TimelineName::from_static_str(TIMELINE)) else {
+            let Some(times) = c
+                .timelines()
+                .get(&rerun::TimelineName::from_static_str(TIMELINE))
+            else {
                 continue;
             };
             let times = times.times_raw().to_vec();
