@@ -75,8 +75,9 @@ pub enum ExperimentError {
     Recording {
         /// The recording file.
         path: PathBuf,
-        /// The recorder's error.
-        source: crate::record::RecordError,
+        /// The recorder's error (boxed: it is large, and every run result carries the
+        /// error type).
+        source: Box<crate::record::RecordError>,
     },
     /// A recording was asked for, but this build of mantra cannot write one.
     #[error(

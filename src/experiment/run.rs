@@ -279,7 +279,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             )
             .map_err(|source| ExperimentError::Recording {
                 path: out.join(crate::record::RECORDING_FILE),
-                source,
+                source: Box::new(source),
             })?,
         )
     } else {
@@ -319,7 +319,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         };
         finished.map_err(|source| ExperimentError::Recording {
             path: out.join(crate::record::RECORDING_FILE),
-            source,
+            source: Box::new(source),
         })?;
     }
     bar.finish_and_clear();

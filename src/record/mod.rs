@@ -82,6 +82,9 @@ fn quaternion(r: &nalgebra::UnitQuaternion<f64>) -> Quaternion {
 }
 
 /// Per-step data waiting to be sent.
+/// One ellipsoid's buffered columns: centres, half-axes, rotations, axis arrows (3 per step).
+type EllipsoidColumns = (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<Quaternion>, Vec<[f32; 3]>);
+
 #[derive(Default)]
 struct Buffer {
     times: Vec<f64>,
@@ -89,8 +92,8 @@ struct Buffer {
     link_translations: Vec<Vec<[f32; 3]>>,
     link_rotations: Vec<Vec<Quaternion>>,
     load: (Vec<[f32; 3]>, Vec<Quaternion>),
-    /// Reproduced and desired: centres, half-axes, rotations, axis arrows (3 per step).
-    ellipsoids: [(Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<Quaternion>, Vec<[f32; 3]>); 2],
+    /// Reproduced and desired.
+    ellipsoids: [EllipsoidColumns; 2],
     com: Vec<[f32; 3]>,
     com_ground: Vec<[f32; 3]>,
     support: Vec<Vec<[f32; 3]>>,
