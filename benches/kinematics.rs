@@ -7,9 +7,10 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mantra::ellipsoid::velocity_manipulability;
 use mantra::kinematics::{
     BaseKind, Data, JointGroup, Model, Postures, com_jacobian, forward_kinematics,
-    joint_groups_columns, manipulability_jacobian, point_jacobian, velocity_manipulability,
+    joint_groups_columns, manipulability_jacobian, point_jacobian,
 };
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 

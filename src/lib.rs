@@ -5,9 +5,10 @@
 //! physics world. The mathematics and the conventions are stated in `docs/method.md` (the
 //! "method.md section N" of the doc comments), with the module that implements each part.
 //!
-//! Modules follow the architecture: [`spd`] (the SPD manifold), [`kinematics`] (the
-//! controller's own model), [`sim`] (the Rapier world), [`learning`] (GMM/GMR), [`human`]
-//! (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
+//! Modules follow the architecture: [`spd`] (the SPD manifold), [`ellipsoid`]
+//! (manipulability ellipsoids of plain Jacobians), [`minimum_jerk`] (the minimum-jerk
+//! profile), [`kinematics`] (the controller's own model), [`sim`] (the Rapier world),
+//! [`learning`] (GMM/GMR), [`human`] (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
 //! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons),
 //! [`io`] (atomic file output), [`plot`] (figures and the bundled font), [`paper`] (the
 //! paper's results in one folder) and [`cli`] (the command line).
@@ -16,11 +17,13 @@
 
 pub mod cli;
 pub mod control;
+pub mod ellipsoid;
 pub mod experiment;
 pub mod human;
 pub mod io;
 pub mod kinematics;
 pub mod learning;
+pub mod minimum_jerk;
 pub mod paper;
 pub mod plot;
 #[cfg(feature = "record")]

@@ -6,13 +6,13 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use mantra::ellipsoid::{dual_arm_manipulability, force_manipulability, velocity_manipulability};
 use mantra::kinematics::{
     BaseKind, Configuration, Data, JointGroup, Model, Postures, base_velocity_for_momentum,
     center_of_mass, centroidal_momentum_matrix, com_jacobian, dual_manipulability_jacobian,
-    dual_velocity_manipulability, force_manipulability, force_manipulability_jacobian,
-    forward_kinematics, integrate, jacobian_derivative, joint_group_columns, link_pose,
-    manipulability_jacobian, point_jacobian, point_position, read_configuration,
-    velocity_manipulability, world_point_jacobian,
+    force_manipulability_jacobian, forward_kinematics, integrate, jacobian_derivative,
+    joint_group_columns, link_pose, manipulability_jacobian, point_jacobian, point_position,
+    read_configuration, world_point_jacobian,
 };
 use mantra::spd::mandel3;
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
@@ -314,7 +314,7 @@ fn single_ellipsoid(
 fn dual_ellipsoid(model: &Model, q: &Configuration, columns: &[usize]) -> Matrix3<f64> {
     let l = jacobian_at(model, q, "arm1_8", &Vector3::zeros());
     let r = jacobian_at(model, q, "arm2_8", &Vector3::zeros());
-    dual_velocity_manipulability(&l, &r, columns)
+    dual_arm_manipulability(&r, &l, columns)
 }
 
 /// A configuration away from the arms' singularities and joint limits (home posture plus
@@ -350,9 +350,9 @@ fn manipulability_jacobians_match_finite_differences() {
             let m = velocity_manipulability(&right, &columns);
             let mut jm = Matrix6xX::zeros(model.nv());
             manipulability_jacobian(&model, rid, &right, &columns, &mut jm);
-            let md = dual_velocity_manipulability(&left, &right, &columns);
+            let md = dual_arm_manipulability(&right, &left, &columns);
             let mut jmd = Matrix6xX::zeros(model.nv());
-            dual_manipulability_jacobian(&model, lid, &left, rid, &right, &columns, &mut jmd);
+            dual_manipulability_jacobian(&model, rid, &right, lid, &left, &columns, &mut jmd);
             let mut jf = Matrix6xX::zeros(model.nv());
             force_manipulability_jacobian(&m, &jm, &mut jf).unwrap();
             let mut jfd = Matrix6xX::zeros(model.nv());

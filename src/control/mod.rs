@@ -10,7 +10,6 @@ mod hierarchy;
 mod limits;
 mod pinv;
 mod priority;
-mod reference;
 mod tasks;
 
 pub use grasp::{
@@ -21,7 +20,6 @@ pub use hierarchy::{Command, Composition, Controller, Hierarchy, HierarchyKind, 
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};
-pub use reference::minimum_jerk;
 pub use tasks::{
     BalanceReference, OrientationHold, balance_task, manipulability_task, position_task,
 };

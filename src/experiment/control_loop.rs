@@ -9,10 +9,11 @@ use super::robot::{Evaluation, RobotKinematics};
 use crate::control::HierarchyKind;
 use crate::control::{
     self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, OrientationHold,
-    RelativeGrasp, Task, TaskBox, VelocityBounds, joint_velocity_bounds, minimum_jerk,
+    RelativeGrasp, Task, TaskBox, VelocityBounds, joint_velocity_bounds,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
+use crate::minimum_jerk::minimum_jerk;
 use crate::scenario::{GraspMode, Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;

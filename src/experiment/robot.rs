@@ -4,9 +4,10 @@
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
 
 use super::error::ExperimentError;
+use crate::ellipsoid;
 use crate::kinematics::{
-    self, Configuration, Data, JointGroup, LinkId, Model, center_of_mass, com_jacobian,
-    forward_kinematics, link_pose, point_jacobian,
+    self, Configuration, Data, JointGroup, KinematicsError, LinkId, Model, center_of_mass,
+    com_jacobian, forward_kinematics, link_pose, point_jacobian,
 };
 use crate::scenario::TransferTask;
 use crate::sim::RobotState;
@@ -189,20 +190,20 @@ impl RobotKinematics {
                     &self.columns,
                     &mut e.manipulability_jacobian,
                 );
-                kinematics::velocity_manipulability(&e.hand_jacobians[0], &self.columns)
+                ellipsoid::velocity_manipulability(&e.hand_jacobians[0], &self.columns)
             }
             TransferTask::C5 => {
-                let velocity = kinematics::dual_velocity_manipulability(
-                    &e.hand_jacobians[1],
+                let velocity = ellipsoid::dual_arm_manipulability(
                     &e.hand_jacobians[0],
+                    &e.hand_jacobians[1],
                     &self.columns,
                 );
                 kinematics::dual_manipulability_jacobian(
                     &self.model,
-                    self.hands[1],
-                    &e.hand_jacobians[1],
                     self.hands[0],
                     &e.hand_jacobians[0],
+                    self.hands[1],
+                    &e.hand_jacobians[1],
                     &self.columns,
                     &mut self.force_j,
                 );
@@ -211,7 +212,7 @@ impl RobotKinematics {
                     &self.force_j,
                     &mut e.manipulability_jacobian,
                 )?;
-                kinematics::force_manipulability(&velocity)?
+                ellipsoid::force_manipulability(&velocity).map_err(KinematicsError::from)?
             }
         };
         Ok(&self.evaluation)

@@ -4,7 +4,7 @@
 //! Column i of the 6 x 7 Jacobian, for the unit axis `a_i` through the point `o_i`:
 //! `J_i = [a_i x (h - o_i) ; a_i]`, h the grasp centre.
 
-use nalgebra::{Matrix3x6, Matrix6x1, SMatrix};
+use nalgebra::{Matrix6x1, SMatrix};
 
 use super::arm::ArmData;
 
@@ -26,17 +26,6 @@ pub fn hand_jacobian(data: &ArmData) -> ArmJacobian {
 /// The position rows (3 x 7) of a Jacobian.
 pub fn position_rows(j: &ArmJacobian) -> SMatrix<f64, 3, 7> {
     j.fixed_rows::<3>(0).into_owned()
-}
-
-/// The 3 x 6 grasp matrix `G = [I3, I3]` of two hands holding one rigid object
-/// (paper eq. 9).
-pub fn grasp_matrix() -> Matrix3x6<f64> {
-    let mut g = Matrix3x6::zeros();
-    for k in 0..3 {
-        g[(k, k)] = 1.0;
-        g[(k, k + 3)] = 1.0;
-    }
-    g
 }
 
 #[cfg(test)]
@@ -79,12 +68,5 @@ mod tests {
             }
         }
         assert_eq!(position_rows(&j), j.fixed_rows::<3>(0));
-    }
-
-    #[test]
-    fn grasp_matrix_sums_the_hands() {
-        let g = grasp_matrix();
-        let v = nalgebra::Vector6::new(1.0, 2.0, 3.0, 10.0, 20.0, 30.0);
-        assert_eq!(g * v, Vector3::new(11.0, 22.0, 33.0));
     }
 }

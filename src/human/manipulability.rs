@@ -10,31 +10,10 @@ use nalgebra::{Matrix3, Rotation3, SMatrix};
 use super::arm::{ArmData, ArmModel, Side, forward_kinematics};
 use super::arm_triangle::{ArmError, ArmPoints, inverse_kinematics};
 use super::demonstrations::EllipsoidKind;
-use super::jacobian::{grasp_matrix, hand_jacobian, position_rows};
-
-/// Velocity manipulability of a position Jacobian: `M = J J^T`.
-pub fn velocity_manipulability(jp: &SMatrix<f64, 3, 7>) -> Matrix3<f64> {
-    jp * jp.transpose()
-}
-
-/// Dual-arm velocity manipulability of two independent arms holding one rigid object
-/// (paper eq. 9): `J_d = blkdiag(J_right, J_left)`, `G = [I3, I3]`,
-/// `M_d = G^+T J_d J_d^T G^+` with `G^+ = G^T (G G^T)^-1`.
-pub fn dual_arm_manipulability(
-    right: &SMatrix<f64, 3, 7>,
-    left: &SMatrix<f64, 3, 7>,
-) -> Matrix3<f64> {
-    let mut jd = SMatrix::<f64, 6, 14>::zeros();
-    jd.fixed_view_mut::<3, 7>(0, 0).copy_from(right);
-    jd.fixed_view_mut::<3, 7>(3, 7).copy_from(left);
-    let g_pinv = grasp_pseudo_inverse();
-    g_pinv.transpose() * jd * jd.transpose() * g_pinv
-}
-
-/// `G^+ = G^T (G G^T)^-1 = G^T / 2`, since `G G^T = 2 I3` for `G = [I3, I3]`.
-pub fn grasp_pseudo_inverse() -> SMatrix<f64, 6, 3> {
-    grasp_matrix().transpose() / 2.0
-}
+use super::jacobian::{hand_jacobian, position_rows};
+use crate::ellipsoid::{
+    EllipsoidError, dual_arm_manipulability, force_manipulability, velocity_manipulability,
+};
 
 /// An ellipsoid that cannot be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -47,26 +26,19 @@ pub enum ManipulabilityError {
         /// Why.
         source: ArmError,
     },
-    /// The velocity ellipsoid is singular: its inverse, the force ellipsoid, does not exist.
-    #[error(
-        "the velocity ellipsoid is singular (smallest eigenvalue {min_eigenvalue:e}): no force ellipsoid"
-    )]
-    Singular {
-        /// Its smallest eigenvalue.
-        min_eigenvalue: f64,
-    },
+    /// The velocity ellipsoid has no inverse, the force ellipsoid.
+    #[error(transparent)]
+    Ellipsoid(#[from] EllipsoidError),
 }
 
-/// Force manipulability `M_F = M^-1` (Cholesky inverse of the SPD velocity ellipsoid).
-pub fn force_manipulability(m: &Matrix3<f64>) -> Result<Matrix3<f64>, ManipulabilityError> {
-    let singular = || ManipulabilityError::Singular {
-        min_eigenvalue: m.symmetric_eigenvalues().min(),
-    };
-    let inv = m.cholesky().ok_or_else(singular)?.inverse();
-    if inv.iter().all(|v| v.is_finite()) {
-        Ok(0.5 * (inv + inv.transpose()))
-    } else {
-        Err(singular())
+/// The ellipsoid of `kind` from a velocity ellipsoid: itself, or its inverse.
+fn of_kind(
+    kind: EllipsoidKind,
+    velocity: Matrix3<f64>,
+) -> Result<Matrix3<f64>, ManipulabilityError> {
+    match kind {
+        EllipsoidKind::Velocity => Ok(velocity),
+        EllipsoidKind::Force => Ok(force_manipulability(&velocity)?),
     }
 }
 
@@ -113,28 +85,28 @@ pub fn single_arm_ellipsoid(
     frame: &Rotation3<f64>,
     points: &ArmPoints,
 ) -> Result<Matrix3<f64>, ManipulabilityError> {
-    let m = velocity_manipulability(&arm_position_jacobian(model, frame, points)?);
-    match kind {
-        EllipsoidKind::Velocity => Ok(m),
-        EllipsoidKind::Force => force_manipulability(&m),
-    }
+    let jp = arm_position_jacobian(model, frame, points)?;
+    of_kind(kind, velocity_manipulability(&jp, 0..7))
 }
 
-/// Dual-arm ellipsoid of measured points in the (neck) frame: `M_d`, or `M_dF = M_d^-1`
-/// for `EllipsoidKind::Force`.
+/// Dual-arm ellipsoid of measured points (right arm, then left) in the (neck) frame: `M_d`
+/// of two independent arms (`J_d = blkdiag(J_right, J_left)`, paper eq. 9, by
+/// [`dual_arm_manipulability`] over the 14 columns of both arms), or `M_dF = M_d^-1` for
+/// `EllipsoidKind::Force`.
 pub fn dual_arm_ellipsoid(
     kind: EllipsoidKind,
     models: [&ArmModel; 2],
     frame: &Rotation3<f64>,
     points: [&ArmPoints; 2],
 ) -> Result<Matrix3<f64>, ManipulabilityError> {
-    let jr = arm_position_jacobian(models[0], frame, points[0])?;
-    let jl = arm_position_jacobian(models[1], frame, points[1])?;
-    let m = dual_arm_manipulability(&jr, &jl);
-    match kind {
-        EllipsoidKind::Velocity => Ok(m),
-        EllipsoidKind::Force => force_manipulability(&m),
-    }
+    let mut right = SMatrix::<f64, 3, 14>::zeros();
+    let mut left = SMatrix::<f64, 3, 14>::zeros();
+    right
+        .fixed_view_mut::<3, 7>(0, 0)
+        .copy_from(&arm_position_jacobian(models[0], frame, points[0])?);
+    left.fixed_view_mut::<3, 7>(0, 7)
+        .copy_from(&arm_position_jacobian(models[1], frame, points[1])?);
+    of_kind(kind, dual_arm_manipulability(&right, &left, 0..14))
 }
 
 #[cfg(test)]
@@ -161,26 +133,6 @@ mod tests {
             wrist: shoulder + d.wrist,
             hand_rotation: Rotation3::from_matrix_unchecked(d.hand_rotation),
         }
-    }
-
-    #[test]
-    fn dual_arm_ellipsoid_is_the_mean_of_the_quarter_ellipsoids() {
-        let jr = SMatrix::<f64, 3, 7>::from_fn(|i, j| ((i * 7 + j) as f64 * 0.37).sin());
-        let jl = SMatrix::<f64, 3, 7>::from_fn(|i, j| ((i * 7 + j) as f64 * 0.91).cos());
-        let g = grasp_matrix();
-        let gp = grasp_pseudo_inverse();
-        assert!((g * gp - Matrix3::identity()).amax() < 1e-15);
-        assert!((gp * g * gp - gp).amax() < 1e-15);
-        assert!(((gp * g).transpose() - gp * g).amax() < 1e-15);
-        let md = dual_arm_manipulability(&jr, &jl);
-        let expected = 0.25 * (jr * jr.transpose() + jl * jl.transpose());
-        assert!((md - expected).amax() < 1e-14);
-        let mf = force_manipulability(&md).unwrap();
-        assert!((mf * md - Matrix3::identity()).amax() < 1e-10);
-        assert!(matches!(
-            force_manipulability(&Matrix3::from_diagonal(&Vector3::new(1.0, 0.0, 1.0))),
-            Err(ManipulabilityError::Singular { .. })
-        ));
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! shoulder (direction of the shoulder-wrist line and elbow flexion: arm hanging, carrying),
 //! plus the hand orientation (finger direction f, palm normal p) and the swivel of the elbow
 //! about the shoulder-wrist line. Between consecutive keys every quantity follows the
-//! minimum-jerk profile `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`: trunk pitch, squat and
+//! minimum-jerk phase `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`
+//! ([`crate::minimum_jerk::minimum_jerk_phase`]): trunk pitch, squat and
 //! swivel linearly in s, the shoulder-wrist direction and the hand orientation by slerp,
 //! the shoulder-wrist distance linearly (so every intermediate posture is reachable).
 //!
@@ -38,6 +39,7 @@ use super::motion::{
     ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
 };
 use super::task::{Action, DemonstratedTask};
+use crate::minimum_jerk::minimum_jerk_phase;
 
 /// Frames per second of the synthetic motion (that of a typical Xsens recording).
 pub const FRAME_RATE: f64 = 60.0;
@@ -698,7 +700,7 @@ impl Trial {
         } else {
             1.0
         };
-        let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+        let (s, _) = minimum_jerk_phase(tau);
         let lerp = |x: f64, y: f64| x + s * (y - x);
         let pitch = lerp(a.pitch, b.pitch);
         let squat = lerp(a.squat, b.squat);

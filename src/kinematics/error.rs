@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::ellipsoid::EllipsoidError;
+
 /// An error of building a [`Model`](super::Model), reading a configuration or posture file,
 /// or evaluating a quantity that does not exist (a singular ellipsoid, an unknown link).
 #[derive(Debug, thiserror::Error)]
@@ -211,11 +213,6 @@ pub enum KinematicsError {
         message: String,
     },
     /// A manipulability ellipsoid that cannot be inverted (force manipulability).
-    #[error(
-        "the velocity manipulability ellipsoid is singular (smallest eigenvalue {smallest:e}): no force manipulability"
-    )]
-    SingularEllipsoid {
-        /// The smallest eigenvalue of the velocity ellipsoid.
-        smallest: f64,
-    },
+    #[error(transparent)]
+    Ellipsoid(#[from] EllipsoidError),
 }

@@ -4,8 +4,8 @@
 //! A control step calls [`forward_kinematics`] once, then reads poses ([`link_pose`]),
 //! point Jacobians ([`point_jacobian`]), the centre of mass and its Jacobian
 //! ([`center_of_mass`], [`com_jacobian`]), the centroidal momentum matrix
-//! ([`centroidal_momentum_matrix`]), manipulability ellipsoids and their Jacobians
-//! ([`velocity_manipulability`], [`manipulability_jacobian`], ...). None of them allocates
+//! ([`centroidal_momentum_matrix`]), the Jacobians of the manipulability ellipsoids of
+//! [`crate::ellipsoid`] ([`manipulability_jacobian`], ...). None of them allocates
 //! once the output matrices have their shape.
 //!
 //! Conventions (method.md section 1): configuration = base position, base unit quaternion,
@@ -37,8 +37,7 @@ pub use jacobian::{point_jacobian, world_point_jacobian};
 pub use joint_groups::{JointGroup, joint_group_columns, joint_groups_columns};
 pub use kinematics_derivatives::jacobian_derivative;
 pub use manipulability::{
-    dual_manipulability_jacobian, dual_velocity_manipulability, force_manipulability,
-    force_manipulability_jacobian, manipulability_jacobian, velocity_manipulability,
+    dual_manipulability_jacobian, force_manipulability_jacobian, manipulability_jacobian,
 };
 pub use model::{BaseKind, Joint, JointKind, Link, LinkId, Model};
 pub use postures::{Postures, read_configuration};
