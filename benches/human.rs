@@ -9,7 +9,7 @@ use mantra::human::DemonstratedTask;
 use mantra::human::analysis::analyze;
 use mantra::human::demonstrations::Demonstrations;
 use mantra::human::motion::ArmSelection;
-use mantra::human::mvnx::{read_recording, synthetic_mvnx};
+use mantra::human::mvnx::{mvnx_document, read_recording};
 use mantra::human::synthetic::{Participant, demonstrate, trials};
 
 fn analysis(c: &mut Criterion) {
@@ -46,7 +46,7 @@ fn mvnx(c: &mut Criterion) {
         seed: 1,
     };
     let tr = &trials(&p).expect("trial")[0];
-    let one = synthetic_mvnx(tr, 60.0);
+    let one = mvnx_document(tr.frames(60.0), 60.0);
     let head_end = one
         .find("<frame time=\"0\" index=\"0\"")
         .expect("first frame");

@@ -121,7 +121,8 @@ pub fn force_manipulability(velocity: &Matrix3<f64>) -> Result<Matrix3<f64>, Ell
     let eig = SymmetricEigen::new(*velocity);
     let smallest = eig.eigenvalues.min();
     let largest = eig.eigenvalues.max();
-    if !(smallest > SINGULAR_RATIO * largest.max(f64::MIN_POSITIVE)) {
+    // Finite input: finite eigenvalues, so this also refuses the zero ellipsoid.
+    if smallest <= SINGULAR_RATIO * largest.max(f64::MIN_POSITIVE) {
         return Err(EllipsoidError::Singular { smallest, largest });
     }
     let inv = eig.eigenvalues.map(|l| 1.0 / l);
@@ -174,7 +175,7 @@ mod tests {
         let gp = DMatrix::from_fn(6, 3, |i, j| grasp_pseudo_inverse()[(i, j)]);
         let expected = gp.transpose() * &jd * jd.transpose() * &gp;
         let md = dual_arm_manipulability(&right, &left, columns);
-        assert!((md - expected).amax() < 1e-14, "{md} vs {expected}");
+        assert!((md - expected.clone()).amax() < 1e-14, "{md} vs {expected}");
         // The order of the hands does not change M_d.
         assert!((dual_arm_manipulability(&left, &right, columns) - md).amax() < 1e-15);
         // G^+ is the Moore-Penrose inverse of G.

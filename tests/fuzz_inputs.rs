@@ -8,7 +8,7 @@ mod entry_points;
 use std::path::{Path, PathBuf};
 
 use mantra::human::DemonstratedTask;
-use mantra::human::mvnx::synthetic_mvnx;
+use mantra::human::mvnx::mvnx_document;
 use mantra::human::synthetic::{FRAME_RATE, Participant, demonstrate, trials};
 use proptest::prelude::*;
 
@@ -28,7 +28,7 @@ fn small_mvnx(frames: usize) -> Vec<u8> {
         trials: 1,
         seed: 2,
     };
-    let text = synthetic_mvnx(&trials(&p).unwrap()[0], FRAME_RATE);
+    let text = mvnx_document(trials(&p).unwrap()[0].frames(FRAME_RATE), FRAME_RATE);
     let cut = text.find(&format!("index=\"{frames}\"")).unwrap();
     let start = text[..cut].rfind("<frame ").unwrap();
     format!("{}</frames>\n</subject>\n</mvnx>\n", &text[..start]).into_bytes()

@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::human::demonstrations::EllipsoidKind;
+use crate::human::labels::read_labels;
 use crate::human::motion::ArmSelection;
-use crate::human::mvnx::{demonstrations_from_mvnx, read_labels};
+use crate::human::mvnx::demonstrations_from_mvnx;
 use crate::human::synthetic::{EllipsoidChoice, Participant, demonstrate_with};
 use crate::human::task::DemonstratedTask;
 

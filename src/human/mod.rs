@@ -7,6 +7,8 @@ pub mod body;
 pub mod demonstrations;
 pub mod figure;
 pub mod jacobian;
+mod key_poses;
+pub mod labels;
 pub mod manipulability;
 pub mod motion;
 pub mod mvnx;

@@ -15,6 +15,7 @@ use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::{HAND_RATIO, UPPER_ARM_RATIO};
 use super::demonstrations::{Arms, EllipsoidKind, Sample, normalized_times};
+use super::labels::Label;
 use super::manipulability::{
     ManipulabilityError, dual_arm_ellipsoid, measured_arm, single_arm_ellipsoid,
 };
@@ -34,17 +35,6 @@ pub struct BodyFrame {
     pub right: ArmPoints,
     /// The left arm's.
     pub left: ArmPoints,
-}
-
-/// An action label: frames `start_frame..=end_frame` of a recording belong to `action`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Label {
-    /// First frame (inclusive).
-    pub start_frame: usize,
-    /// Last frame (inclusive).
-    pub end_frame: usize,
-    /// The action.
-    pub action: Action,
 }
 
 /// Which arm(s) a demonstration uses.

@@ -1,4 +1,4 @@
-//! Xsens MVNX motion capture input and action-label files.
+//! Xsens MVNX motion capture input (and output, [`mvnx_document`], for tests and benchmarks).
 //!
 //! An MVNX file is XML: `<subject frameRate=..>`, its `<segments>` list (`<segment
 //! label=".." id=".."/>`, in the order their data appear in every frame), then
@@ -9,10 +9,7 @@
 //! T8 segment gives the heading of the shoulder and neck frames.
 //!
 //! The file is streamed (quick-xml, buffered): only the frames that the labels'
-//! subsampling needs are decoded.
-//!
-//! A label file is CSV with the header `start_frame,end_frame,action` (frames inclusive,
-//! MVNX frame indices, action codes of the task), one row per action occurrence, in order.
+//! subsampling needs are decoded. The labels come from a label file ([`super::labels`]).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::BufRead;
@@ -24,11 +21,9 @@ use quick_xml::events::Event;
 
 use super::arm_triangle::ArmPoints;
 use super::demonstrations::{Demonstrations, EllipsoidKind, Frame};
+use super::labels::Label;
 use super::manipulability::ManipulabilityError;
-use super::motion::{
-    ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
-};
-use super::synthetic::Trial;
+use super::motion::{ArmSelection, BodyFrame, frame_ellipsoid, needed_frames, trial_samples};
 use super::task::{Action, DemonstratedTask};
 
 /// Segment labels read from an MVNX file.
@@ -125,16 +120,6 @@ pub enum MvnxError {
         /// The recording's last frame.
         last_frame: usize,
     },
-    /// A bad label row.
-    #[error("{path}: line {line}: {message}")]
-    BadLabel {
-        /// The label file.
-        path: PathBuf,
-        /// The line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
     /// The ellipsoid of a frame failed.
     #[error("{path}: frame {frame}: {source}")]
     Ellipsoid {
@@ -181,88 +166,6 @@ impl std::fmt::Display for LastComplete {
             None => f.write_str("no complete frame"),
         }
     }
-}
-
-/// Reads an action-label file and checks it against the task: known codes of the task,
-/// `start_frame <= end_frame`, labels in increasing frame order.
-pub fn read_labels(path: &Path, task: DemonstratedTask) -> Result<Vec<Label>, MvnxError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MvnxError::Io {
-        path: path.into(),
-        source,
-    })?;
-    let bad = |line: usize, message: String| MvnxError::BadLabel {
-        path: path.into(),
-        line,
-        message,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let headers = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
-    let col = |name: &str| {
-        headers.iter().position(|h| h == name).ok_or_else(|| {
-            bad(
-                1,
-                format!("missing column `{name}` (expected start_frame, end_frame, action)"),
-            )
-        })
-    };
-    let (cs, ce, ca) = (col("start_frame")?, col("end_frame")?, col("action")?);
-    let mut labels: Vec<Label> = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            bad(
-                e.position().map(|p| p.line() as usize).unwrap_or(0),
-                e.to_string(),
-            )
-        })?;
-        let line = record.position().map(|p| p.line() as usize).unwrap_or(0);
-        let frame = |c: usize, name: &str| {
-            let v = record.get(c).unwrap_or("");
-            v.parse::<usize>()
-                .map_err(|_| bad(line, format!("{name} = {v:?} is not a frame index")))
-        };
-        let start_frame = frame(cs, "start_frame")?;
-        let end_frame = frame(ce, "end_frame")?;
-        let action: Action = record
-            .get(ca)
-            .unwrap_or("")
-            .parse()
-            .map_err(|e: super::task::CodeError| bad(line, e.to_string()))?;
-        if task.action_index(action).is_none() {
-            return Err(bad(
-                line,
-                format!("action {action} is not part of task {task}"),
-            ));
-        }
-        if end_frame < start_frame {
-            return Err(bad(
-                line,
-                format!("end_frame {end_frame} before start_frame {start_frame}"),
-            ));
-        }
-        if let Some(prev) = labels.last()
-            && start_frame <= prev.end_frame
-        {
-            return Err(bad(
-                line,
-                format!(
-                    "starts at frame {start_frame}, inside the previous label (ends at {})",
-                    prev.end_frame
-                ),
-            ));
-        }
-        labels.push(Label {
-            start_frame,
-            end_frame,
-            action,
-        });
-    }
-    if labels.is_empty() {
-        return Err(bad(1, "no labels".into()));
-    }
-    Ok(labels)
 }
 
 /// The frames of a recording that were asked for, and its last frame index.
@@ -589,9 +492,11 @@ pub fn demonstrations_from_mvnx(
     Ok(d)
 }
 
-/// An MVNX document of a synthetic trial at `rate` Hz (segments Pelvis, T8, the arms;
-/// positions and orientations of every frame), for tests and benchmarks.
-pub fn synthetic_mvnx(trial: &Trial, rate: f64) -> String {
+/// An MVNX document of body frames 0, 1, ... at `rate` Hz (segments Pelvis, T8, the
+/// arms; positions and orientations of every frame, the pelvis 0.5 m below the middle of
+/// the shoulders), which [`read_recording`] reads back: recordings for tests and
+/// benchmarks.
+pub fn mvnx_document(frames: impl ExactSizeIterator<Item = BodyFrame>, rate: f64) -> String {
     let names = [
         "Pelvis",
         "T8",
@@ -602,10 +507,10 @@ pub fn synthetic_mvnx(trial: &Trial, rate: f64) -> String {
         "LeftForeArm",
         "LeftHand",
     ];
-    let mut out = String::with_capacity(trial.frame_count(rate) * 700);
+    let mut out = String::with_capacity(frames.len() * 700);
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<mvnx version=\"4\">\n");
     out.push_str(&format!(
-        "<subject label=\"synthetic\" frameRate=\"{rate}\" segmentCount=\"{}\">\n<segments>\n",
+        "<subject label=\"mantra\" frameRate=\"{rate}\" segmentCount=\"{}\">\n<segments>\n",
         names.len()
     ));
     for (i, n) in names.iter().enumerate() {
@@ -614,8 +519,7 @@ pub fn synthetic_mvnx(trial: &Trial, rate: f64) -> String {
     out.push_str(
         "</segments>\n<frames>\n<frame time=\"0\" index=\"-1\" type=\"identity\">\n</frame>\n",
     );
-    for f in 0..trial.frame_count(rate) {
-        let b = trial.frame(f, rate);
+    for (f, b) in frames.enumerate() {
         let poses: [(Rotation3<f64>, Vector3<f64>); 8] = [
             (
                 b.trunk_rotation,
@@ -647,19 +551,15 @@ pub fn synthetic_mvnx(trial: &Trial, rate: f64) -> String {
     out
 }
 
-/// A label file of a synthetic trial at `rate` Hz.
-pub fn synthetic_labels(trial: &Trial, rate: f64) -> String {
-    let mut out = String::from("start_frame,end_frame,action\n");
-    for l in trial.labels(rate) {
-        out.push_str(&format!("{},{},{}\n", l.start_frame, l.end_frame, l.action));
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::human::synthetic::{FRAME_RATE, Participant, demonstrate, trials};
+    use crate::human::labels::{label_file, read_labels};
+    use crate::human::synthetic::{FRAME_RATE, Participant, Trial, demonstrate, trials};
+
+    fn recording(trial: &Trial) -> String {
+        mvnx_document(trial.frames(FRAME_RATE), FRAME_RATE)
+    }
 
     fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
         let p = dir.join(name);
@@ -680,15 +580,11 @@ mod tests {
             let dir = tempfile::tempdir().unwrap();
             let mut recs = Vec::new();
             for (i, tr) in trials(&p).unwrap().iter().enumerate() {
-                let m = write(
-                    dir.path(),
-                    &format!("t{i}.mvnx"),
-                    &synthetic_mvnx(tr, FRAME_RATE),
-                );
+                let m = write(dir.path(), &format!("t{i}.mvnx"), &recording(tr));
                 let l = write(
                     dir.path(),
                     &format!("t{i}.csv"),
-                    &synthetic_labels(tr, FRAME_RATE),
+                    &label_file(&tr.labels(FRAME_RATE)),
                 );
                 let labels = read_labels(&l, task).unwrap();
                 recs.push((m, l, labels));
@@ -727,8 +623,8 @@ mod tests {
         };
         let tr = &trials(&p).unwrap()[0];
         let dir = tempfile::tempdir().unwrap();
-        let text = synthetic_mvnx(tr, FRAME_RATE);
-        let labels_path = write(dir.path(), "l.csv", &synthetic_labels(tr, FRAME_RATE));
+        let text = recording(tr);
+        let labels_path = write(dir.path(), "l.csv", &label_file(&tr.labels(FRAME_RATE)));
         let labels = read_labels(&labels_path, DemonstratedTask::SM).unwrap();
         let run = |name: &str, body: &str| {
             let m = write(dir.path(), name, body);
@@ -835,32 +731,6 @@ mod tests {
         assert!(
             msg.contains("nan.mvnx: frame 0: position: \"abc\" is not a finite number"),
             "{msg}"
-        );
-        // Bad labels.
-        let bad = write(
-            dir.path(),
-            "bad.csv",
-            "start_frame,end_frame,action\n0,10,Re\n5,20,Pi\n",
-        );
-        assert_eq!(
-            read_labels(&bad, DemonstratedTask::SM)
-                .unwrap_err()
-                .to_string(),
-            format!(
-                "{}: line 3: starts at frame 5, inside the previous label (ends at 10)",
-                bad.display()
-            )
-        );
-        let bad = write(
-            dir.path(),
-            "bad2.csv",
-            "start_frame,end_frame,action\n0,10,Sc\n",
-        );
-        assert!(
-            read_labels(&bad, DemonstratedTask::C5)
-                .unwrap_err()
-                .to_string()
-                .ends_with("line 2: action Sc is not part of task C5")
         );
     }
 }

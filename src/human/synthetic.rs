@@ -8,7 +8,8 @@
 //! geometry matters: the screw, the table, the shelf) or an arm posture relative to the
 //! shoulder (direction of the shoulder-wrist line and elbow flexion: arm hanging, carrying),
 //! plus the hand orientation (finger direction f, palm normal p) and the swivel of the elbow
-//! about the shoulder-wrist line. Between consecutive keys every quantity follows the
+//! about the shoulder-wrist line. The key poses are data: the asset `key_poses.yaml`,
+//! read once by [`super::key_poses`]. Between consecutive keys every quantity follows the
 //! minimum-jerk phase `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`
 //! ([`crate::minimum_jerk::minimum_jerk_phase`]): trunk pitch, squat and
 //! swivel linearly in s, the shoulder-wrist direction and the hand orientation by slerp,
@@ -34,10 +35,10 @@ use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::Body;
 use super::demonstrations::{Arms, Demonstrations, EllipsoidKind, Frame};
+use super::key_poses::{self, KeyPose, Target, shoulder};
+use super::labels::Label;
 use super::manipulability::ManipulabilityError;
-use super::motion::{
-    ArmSelection, BodyFrame, Label, frame_ellipsoid, needed_frames, trial_samples,
-};
+use super::motion::{ArmSelection, BodyFrame, frame_ellipsoid, needed_frames, trial_samples};
 use super::task::{Action, DemonstratedTask};
 use crate::minimum_jerk::minimum_jerk_phase;
 
@@ -90,6 +91,9 @@ pub enum SyntheticError {
     /// Parameters out of range.
     #[error("synthetic participant: {0}")]
     Invalid(String),
+    /// The bundled key poses cannot be used (the message names the asset and the fault).
+    #[error("synthetic participant: key poses: {0}")]
+    KeyPoses(String),
     /// An ellipsoid failed (a singular arm posture).
     #[error("synthetic participant, trial {trial}, frame {frame}: {source}")]
     Ellipsoid {
@@ -102,408 +106,8 @@ pub enum SyntheticError {
     },
 }
 
-/// Where a hand goes at a key pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Target {
-    /// The grasp centre at this world position (m).
-    Point(Vector3<f64>),
-    /// Shoulder-wrist direction (for the right arm; mirrored for the left) and elbow
-    /// flexion (deg).
-    Posture(Vector3<f64>, f64),
-}
-
-/// One hand at a key pose; vectors for the right hand (the left is the mirror image).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct HandKey {
-    target: Target,
-    /// Finger direction.
-    fingers: Vector3<f64>,
-    /// Palm normal (made orthogonal to the fingers).
-    palm: Vector3<f64>,
-    /// Elbow swivel about the shoulder-wrist line (deg).
-    swivel: f64,
-}
-
-/// Trunk and hands at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct KeyPose {
-    /// Forward lean about the hip joints (deg).
-    pitch: f64,
-    /// Lowering of the hips (m).
-    squat: f64,
-    /// Hip position along x (m).
-    hip_x: f64,
-    /// Right hand, then left hand (its vectors mirrored when built).
-    hands: [HandKey; 2],
-}
-
-/// An action: nominal duration (s) and key poses at fractions of it (the pose at
-/// fraction 0 is the previous action's last).
-#[derive(Debug, Clone)]
-struct ActionPlan {
-    action: Action,
-    duration: f64,
-    /// Free-space motion (reaching, releasing): its intermediate keys vary three times as
-    /// much in posture, and twice as much in timing, as the task-constrained ones.
-    free: bool,
-    keys: Vec<(f64, KeyPose)>,
-}
-
-/// A task: the initial pose and the actions.
-#[derive(Debug, Clone)]
-struct Plan {
-    start: KeyPose,
-    actions: Vec<ActionPlan>,
-}
-
 fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z)
-}
-
-/// The shoulder joint of `side` for a trunk pose (world).
-fn shoulder(body: &Body, side: Side, pitch_deg: f64, squat: f64, hip_x: f64) -> Vector3<f64> {
-    let hip = v(hip_x, 0.0, body.hip_height - squat);
-    let lean = Rotation3::from_axis_angle(&Vector3::y_axis(), pitch_deg.to_radians());
-    hip + lean * v(0.0, -side.sign() * 0.5 * body.shoulder_width, body.trunk())
-}
-
-/// The hand resting along the body.
-fn rest_hand() -> HandKey {
-    HandKey {
-        target: Target::Posture(v(0.06, -0.05, -1.0), 10.0),
-        fingers: v(0.1, 0.0, -1.0),
-        palm: v(0.0, 1.0, 0.0),
-        swivel: 0.0,
-    }
-}
-
-fn rest_pose() -> KeyPose {
-    KeyPose {
-        pitch: 0.0,
-        squat: 0.0,
-        hip_x: 0.0,
-        hands: [rest_hand(), rest_hand()],
-    }
-}
-
-/// A right-hand point given relative to the right shoulder of a trunk pose: forward and
-/// lateral offsets in units of the stature, absolute height (m).
-fn point_rel(
-    body: &Body,
-    trunk: (f64, f64, f64),
-    forward_h: f64,
-    lateral_h: f64,
-    height: f64,
-) -> Target {
-    let s = shoulder(body, Side::Right, trunk.0, trunk.1, trunk.2);
-    Target::Point(v(
-        s.x + forward_h * body.stature,
-        s.y + lateral_h * body.stature,
-        height,
-    ))
-}
-
-/// Rotates the palm about the fingers by `deg` (screwing, fine manipulation).
-fn rolled(fingers: Vector3<f64>, palm: Vector3<f64>, deg: f64) -> Vector3<f64> {
-    let axis = Unit::new_normalize(fingers);
-    Rotation3::from_axis_angle(&axis, deg.to_radians()) * palm
-}
-
-/// The screwing tasks: pick a screw from a waist-high table, carry it to the board in
-/// front (screw at the task's height), place it, align it, screw, release.
-fn screwing_plan(body: &Body, height: f64) -> Plan {
-    let h = body.stature;
-    // Trunk at the screw: stoop for the low screw, upright otherwise.
-    let screw_trunk = if height < 0.9 {
-        (40.0, 0.22 * h / 1.75, -0.08)
-    } else {
-        (3.0, 0.0, 0.0)
-    };
-    let pick_trunk = (10.0, 0.0, 0.0);
-    let table = 0.95;
-    let forward = 0.26;
-    let screw = |dx: f64, dy: f64| point_rel(body, screw_trunk, forward + dx / h, dy / h, height);
-    let f_screw = v(1.0, 0.0, 0.0);
-    let p_screw = v(0.0, 1.0, 0.0);
-    let trunk_pose = |t: (f64, f64, f64), right: HandKey| KeyPose {
-        pitch: t.0,
-        squat: t.1,
-        hip_x: t.2,
-        hands: [right, rest_hand()],
-    };
-    let key = |target, fingers, palm, swivel| HandKey {
-        target,
-        fingers,
-        palm,
-        swivel,
-    };
-    let pick_f = v(1.0, 0.0, -1.0);
-    let pick_p = v(-1.0, 0.0, -1.0);
-    let pick = |dz: f64| {
-        key(
-            point_rel(body, pick_trunk, 0.23, -0.06, table + 0.05 + dz),
-            pick_f,
-            pick_p,
-            5.0,
-        )
-    };
-    let mid_trunk = (
-        (pick_trunk.0 + screw_trunk.0) / 2.0,
-        screw_trunk.1 / 2.0,
-        screw_trunk.2 / 2.0,
-    );
-    let s_mid = shoulder(body, Side::Right, mid_trunk.0, mid_trunk.1, mid_trunk.2);
-    let carry_height = |frac: f64| s_mid.z - 0.12 * h + frac * ((height - s_mid.z) + 0.12 * h);
-    let fine = |dx: f64, dy: f64, roll: f64| {
-        trunk_pose(
-            screw_trunk,
-            key(screw(dx, dy), f_screw, rolled(f_screw, p_screw, roll), 0.0),
-        )
-    };
-    let mut sc = Vec::new();
-    for i in 1..=6 {
-        let roll = if i % 2 == 1 { 40.0 } else { -40.0 };
-        sc.push((
-            i as f64 / 6.0,
-            fine(0.002 * i as f64, 0.0, if i == 6 { 0.0 } else { roll }),
-        ));
-    }
-    let actions = vec![
-        ActionPlan {
-            action: Action::Re,
-            duration: 1.0,
-            free: true,
-            keys: vec![
-                (
-                    0.5,
-                    trunk_pose(
-                        (5.0, 0.0, 0.0),
-                        key(
-                            Target::Posture(v(0.5, -0.1, -1.0), 30.0),
-                            v(0.6, 0.0, -1.0),
-                            v(-0.3, 1.0, -0.2),
-                            5.0,
-                        ),
-                    ),
-                ),
-                (1.0, trunk_pose(pick_trunk, pick(0.0))),
-            ],
-        },
-        ActionPlan {
-            action: Action::Pi,
-            duration: 1.0,
-            free: false,
-            keys: vec![
-                (0.35, trunk_pose(pick_trunk, pick(-0.015))),
-                (0.6, trunk_pose(pick_trunk, pick(0.0))),
-                (
-                    1.0,
-                    trunk_pose(
-                        mid_trunk,
-                        key(
-                            point_rel(body, mid_trunk, 0.19, -0.03, carry_height(0.0)),
-                            v(1.0, 0.0, -0.4),
-                            v(-0.3, 0.3, -1.0),
-                            5.0,
-                        ),
-                    ),
-                ),
-            ],
-        },
-        ActionPlan {
-            action: Action::Ca,
-            duration: 1.5,
-            free: false,
-            keys: vec![
-                (
-                    0.5,
-                    trunk_pose(
-                        mid_trunk,
-                        key(
-                            point_rel(body, mid_trunk, 0.18, -0.01, carry_height(0.35)),
-                            v(1.0, 0.0, -0.2),
-                            v(0.0, 0.7, -1.0),
-                            0.0,
-                        ),
-                    ),
-                ),
-                (
-                    1.0,
-                    trunk_pose(
-                        screw_trunk,
-                        key(
-                            point_rel(body, screw_trunk, 0.2, 0.0, carry_height(0.8)),
-                            f_screw,
-                            v(0.0, 1.0, -0.3),
-                            0.0,
-                        ),
-                    ),
-                ),
-            ],
-        },
-        ActionPlan {
-            action: Action::Pl,
-            duration: 1.0,
-            free: false,
-            keys: vec![
-                (
-                    0.6,
-                    trunk_pose(screw_trunk, key(screw(-0.03, 0.0), f_screw, p_screw, 0.0)),
-                ),
-                (
-                    1.0,
-                    trunk_pose(screw_trunk, key(screw(0.0, 0.0), f_screw, p_screw, 0.0)),
-                ),
-            ],
-        },
-        ActionPlan {
-            action: Action::Fm,
-            duration: 1.5,
-            free: false,
-            keys: vec![
-                (0.25, fine(0.0, 0.01, 10.0)),
-                (0.5, fine(0.005, -0.01, -10.0)),
-                (0.75, fine(0.0, 0.005, 5.0)),
-                (1.0, fine(0.0, 0.0, 0.0)),
-            ],
-        },
-        ActionPlan {
-            action: Action::Sc,
-            duration: 3.0,
-            free: false,
-            keys: sc,
-        },
-        ActionPlan {
-            action: Action::Rl,
-            duration: 1.0,
-            free: true,
-            keys: vec![
-                (
-                    0.35,
-                    trunk_pose(screw_trunk, key(screw(-0.05, -0.02), f_screw, p_screw, 0.0)),
-                ),
-                (
-                    0.7,
-                    trunk_pose(
-                        (5.0, 0.0, 0.0),
-                        key(
-                            Target::Posture(v(0.5, -0.1, -1.0), 30.0),
-                            v(0.6, 0.0, -1.0),
-                            v(-0.3, 1.0, -0.2),
-                            5.0,
-                        ),
-                    ),
-                ),
-                (1.0, rest_pose()),
-            ],
-        },
-    ];
-    Plan {
-        start: rest_pose(),
-        actions,
-    }
-}
-
-/// The carrying tasks: grasp the box on the 0.55 m table (stooping, elbows bent), lift it
-/// to the carrying posture (arms hanging, box in front of the thighs), carry, and place it
-/// on the shelf.
-fn carrying_plan(body: &Body, table: f64, shelf: f64) -> Plan {
-    let h = body.stature;
-    let half_box = 0.15;
-    let k = h / 1.75;
-    let grasp_trunk = (60.0, 0.25 * k, -0.10 * k);
-    let hand_at = |trunk: (f64, f64, f64), forward_h: f64, height: f64, fingers, swivel| {
-        let s = shoulder(body, Side::Right, trunk.0, trunk.1, trunk.2);
-        HandKey {
-            target: Target::Point(v(s.x + forward_h * h, -half_box, height)),
-            fingers,
-            palm: v(0.0, 1.0, 0.0),
-            swivel,
-        }
-    };
-    let pose = |trunk: (f64, f64, f64), hand: HandKey| KeyPose {
-        pitch: trunk.0,
-        squat: trunk.1,
-        hip_x: trunk.2,
-        hands: [hand, hand],
-    };
-    let carry = |dx: f64, flexion: f64| HandKey {
-        target: Target::Posture(v(0.35 + dx, 0.13, -1.0), flexion),
-        fingers: v(0.15, 0.0, -1.0),
-        palm: v(0.0, 1.0, 0.0),
-        swivel: 0.0,
-    };
-    let upright = (0.0, 0.0, 0.0);
-    let grasp = |dz: f64| {
-        pose(
-            grasp_trunk,
-            hand_at(
-                grasp_trunk,
-                0.10,
-                table + 0.10 + dz,
-                v(0.3, 0.0, -1.0),
-                20.0,
-            ),
-        )
-    };
-    // Place: on a low shelf stoop and bend the knees; on a high one stay upright.
-    let place_trunk = if shelf < table {
-        (72.0, 0.50 * k, -0.15 * k)
-    } else {
-        (0.0, 0.0, 0.0)
-    };
-    let place = |dz: f64| {
-        pose(
-            place_trunk,
-            hand_at(
-                place_trunk,
-                0.10,
-                shelf + 0.10 + dz,
-                v(0.3, 0.0, -1.0),
-                20.0,
-            ),
-        )
-    };
-    Plan {
-        start: grasp(0.0),
-        actions: vec![
-            ActionPlan {
-                action: Action::Pi,
-                duration: 1.4,
-                free: false,
-                keys: vec![(0.3, grasp(0.01)), (1.0, pose(upright, carry(0.0, 20.0)))],
-            },
-            ActionPlan {
-                action: Action::Ca,
-                duration: 2.0,
-                free: false,
-                keys: vec![
-                    (0.25, pose(upright, carry(-0.03, 24.0))),
-                    (0.5, pose(upright, carry(0.03, 17.0))),
-                    (0.75, pose(upright, carry(-0.02, 23.0))),
-                    (1.0, pose(upright, carry(0.0, 20.0))),
-                ],
-            },
-            ActionPlan {
-                action: Action::Pl,
-                duration: 1.4,
-                free: false,
-                keys: vec![(0.3, place(0.02)), (0.7, place(0.0)), (1.0, place(0.0))],
-            },
-        ],
-    }
-}
-
-/// The plan of a task, with the heights of [`DemonstratedTask::screwing_height`] and
-/// [`DemonstratedTask::carrying_setup`].
-fn plan(task: DemonstratedTask, body: &Body) -> Plan {
-    match task {
-        DemonstratedTask::SL => screwing_plan(body, 0.60),
-        DemonstratedTask::SM => screwing_plan(body, 1.15),
-        DemonstratedTask::SH => screwing_plan(body, 1.75),
-        DemonstratedTask::C5 => carrying_plan(body, 0.55, 0.20),
-        DemonstratedTask::C10 => carrying_plan(body, 0.55, 1.10),
-    }
 }
 
 /// Standard normal draw (Box-Muller).
@@ -618,8 +222,7 @@ impl Trial {
         }
     }
 
-    fn new(task: DemonstratedTask, body: Body, rng: &mut ChaCha8Rng) -> Trial {
-        let plan = plan(task, &body);
+    fn new(plan: &key_poses::Plan, body: Body, rng: &mut ChaCha8Rng) -> Trial {
         let mut keys = vec![Self::resolve(&body, &plan.start, 0.0, 1.0, rng)];
         let mut actions = Vec::new();
         let mut t0 = 0.0;
@@ -731,6 +334,12 @@ impl Trial {
     pub fn frame(&self, frame: usize, rate: f64) -> BodyFrame {
         self.body_at(frame as f64 / rate)
     }
+
+    /// The body at every frame of a `rate` Hz recording, frames 0 to
+    /// [`frame_count`](Self::frame_count) - 1.
+    pub fn frames(&self, rate: f64) -> impl ExactSizeIterator<Item = BodyFrame> + '_ {
+        (0..self.frame_count(rate)).map(move |f| self.frame(f, rate))
+    }
 }
 
 /// The elbow on the circle of the shoulder-wrist line: at distance L_u from the shoulder
@@ -773,9 +382,12 @@ pub fn trials(participant: &Participant) -> Result<Vec<Trial>, SyntheticError> {
         ));
     }
     let body = Body::from_stature(participant.stature);
+    let plan = key_poses::bundled()
+        .map_err(SyntheticError::KeyPoses)?
+        .plan(participant.task, &body);
     let mut rng = ChaCha8Rng::seed_from_u64(participant.seed);
     Ok((0..participant.trials)
-        .map(|_| Trial::new(participant.task, body, &mut rng))
+        .map(|_| Trial::new(&plan, body, &mut rng))
         .collect())
 }
 
