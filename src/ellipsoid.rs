@@ -151,7 +151,7 @@ mod tests {
         let columns = [0, 2, 3, 7];
         let jp = DMatrix::from_fn(3, columns.len(), |r, k| j[(r, columns[k])]);
         let expected = &jp * jp.transpose();
-        let m = velocity_manipulability(&j, &columns);
+        let m = velocity_manipulability(&j, columns);
         assert!((m - expected).amax() < 1e-15);
         assert_eq!(m, m.transpose());
         let all = velocity_manipulability(&j, 0..9);

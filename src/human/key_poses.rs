@@ -625,39 +625,38 @@ mod tests {
             err.starts_with(ASSET) && err.contains("missing field"),
             "{err}"
         );
-        let err = KeyPoses::parse(&BUNDLED_TEXT.replace("right: pick_pressed", "right: pik"))
-            .unwrap_err();
-        assert_eq!(
-            err,
-            format!("{ASSET}: screwing.actions[1] (Pi).keys[0].right: unknown hand `pik`")
-        );
-        let err = KeyPoses::parse(
-            &BUNDLED_TEXT.replace("between: [pick, screw]", "between: [pick, mid]"),
-        )
-        .unwrap_err();
-        assert!(
-            err.contains("screwing.trunks.mid: defined through itself (mid -> mid)"),
-            "{err}"
-        );
-        let err = KeyPoses::parse(
-            &BUNDLED_TEXT.replace("{at: 0.6, trunk: pick", "{at: 0.3, trunk: pick"),
-        )
-        .unwrap_err();
-        assert!(
-            err.ends_with("screwing.actions[1] (Pi).keys[1]: at = 0.3 must follow the previous key (0.35) and be at most 1"),
-            "{err}"
-        );
-        let err =
-            KeyPoses::parse(&BUNDLED_TEXT.replace("level: shelf", "level: shelve")).unwrap_err();
-        assert!(
-            err.contains("carrying.hands.place") && err.contains("unknown level `shelve`"),
-            "{err}"
-        );
-        let err =
-            KeyPoses::parse(&BUNDLED_TEXT.replace("- action: Fm", "- action: Sc")).unwrap_err();
-        assert!(
-            err.contains("screwing.actions: Re Pi Ca Pl Sc Sc Rl do not match"),
-            "{err}"
-        );
+        // The bundled asset with one fault, and the message expected in the error.
+        let cases = [
+            (
+                "right: pick_pressed",
+                "right: pik",
+                "screwing.actions[1] (Pi).keys[0].right: unknown hand `pik`",
+            ),
+            (
+                "between: [pick, screw]",
+                "between: [pick, mid]",
+                "screwing.trunks.mid: defined through itself (mid -> mid)",
+            ),
+            (
+                "{at: 0.6, trunk: pick",
+                "{at: 0.3, trunk: pick",
+                "screwing.actions[1] (Pi).keys[1]: at = 0.3 must follow the previous key (0.35) and be at most 1",
+            ),
+            (
+                "level: shelf",
+                "level: shelve",
+                "carrying.hands.place.point.height: unknown level `shelve` (known: table, shelf)",
+            ),
+            (
+                "- action: Fm",
+                "- action: Sc",
+                "screwing.actions: Re Pi Ca Pl Sc Sc Rl do not match the task's Re Pi Ca Pl Fm Sc Rl",
+            ),
+        ];
+        for (from, to, message) in cases {
+            assert!(BUNDLED_TEXT.contains(from), "{from}");
+            let err = KeyPoses::parse(&BUNDLED_TEXT.replacen(from, to, 1)).unwrap_err();
+            assert_eq!(err, format!("{ASSET}: {message}"));
+        }
     }
 }

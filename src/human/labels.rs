@@ -165,46 +165,41 @@ mod tests {
     #[test]
     fn bad_label_files_give_errors_naming_file_and_line() {
         let dir = tempfile::tempdir().unwrap();
-        // Bad labels.
-        let bad = write(
-            dir.path(),
-            "bad.csv",
-            "start_frame,end_frame,action\n0,10,Re\n5,20,Pi\n",
-        );
-        assert_eq!(
-            read_labels(&bad, DemonstratedTask::SM)
-                .unwrap_err()
-                .to_string(),
-            format!(
-                "{}: line 3: starts at frame 5, inside the previous label (ends at 10)",
-                bad.display()
-            )
-        );
-        let bad = write(
-            dir.path(),
-            "bad2.csv",
-            "start_frame,end_frame,action\n0,10,Sc\n",
-        );
-        assert!(
-            read_labels(&bad, DemonstratedTask::C5)
-                .unwrap_err()
-                .to_string()
-                .ends_with("line 2: action Sc is not part of task C5")
-        );
-        let bad = write(
-            dir.path(),
-            "bad3.csv",
-            "start_frame,end_frame,action\n9,3,Pi\n",
-        );
-        assert_eq!(
-            read_labels(&bad, DemonstratedTask::C5)
-                .unwrap_err()
-                .to_string(),
-            format!(
-                "{}: line 2: end_frame 3 before start_frame 9",
-                bad.display()
-            )
-        );
+        // A label file, the task, and the error expected after the file's name.
+        let cases = [
+            (
+                "start_frame,end_frame,action\n0,10,Re\n5,20,Pi\n",
+                DemonstratedTask::SM,
+                "line 3: starts at frame 5, inside the previous label (ends at 10)",
+            ),
+            (
+                "start_frame,end_frame,action\n0,10,Sc\n",
+                DemonstratedTask::C5,
+                "line 2: action Sc is not part of task C5",
+            ),
+            (
+                "start_frame,end_frame,action\n9,3,Pi\n",
+                DemonstratedTask::C5,
+                "line 2: end_frame 3 before start_frame 9",
+            ),
+            (
+                "start_frame,action\n9,Pi\n",
+                DemonstratedTask::C5,
+                "line 1: missing column `end_frame` (expected start_frame, end_frame, action)",
+            ),
+            (
+                "start_frame,end_frame,action\n",
+                DemonstratedTask::C5,
+                "line 1: no labels",
+            ),
+        ];
+        for (i, (text, task, message)) in cases.into_iter().enumerate() {
+            let bad = write(dir.path(), &format!("bad{i}.csv"), text);
+            assert_eq!(
+                read_labels(&bad, task).unwrap_err().to_string(),
+                format!("{}: {message}", bad.display())
+            );
+        }
         let missing = dir.path().join("missing.csv");
         assert!(
             read_labels(&missing, DemonstratedTask::C5)
