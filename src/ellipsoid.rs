@@ -5,15 +5,13 @@
 //! rows of a point (the layout of method.md section 1.3), with a selection of its columns:
 //! a robot's task uses the actuated columns of some joint groups, a human arm all seven.
 //!
-//! Dual-arm convention: the **right** arm comes first, then the left, everywhere
-//! (`J_d = [J_right; J_left]`, arguments `(right, left)`). The dual-arm ellipsoid does not
-//! depend on the order (the grasp matrix treats both hands alike), but the Jacobians and
-//! their derivatives built on it keep this order.
+//! Dual-arm functions take the right arm first, then the left (`J_d = [J_right; J_left]`),
+//! the crate's one convention (method.md section 3.2).
 //!
 //! Numerics: ellipsoids are sums of outer products of Jacobian columns (no cancellation, so a
 //! singular arm gives a finite, positive semi-definite ellipsoid); the force ellipsoid
 //! `M^-1` comes from the symmetric eigendecomposition and is refused, with a typed error,
-//! when the velocity ellipsoid is not finite or its smallest eigenvalue is below
+//! when the velocity ellipsoid is not finite or its smallest eigenvalue is at most
 //! [`SINGULAR_RATIO`] times its largest.
 
 use std::borrow::Borrow;

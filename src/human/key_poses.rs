@@ -645,7 +645,7 @@ mod tests {
             (
                 "level: shelf",
                 "level: shelve",
-                "carrying.hands.place.point.height: unknown level `shelve` (known: table, shelf)",
+                "carrying.hands.place_above.point.height: unknown level `shelve` (known: table, shelf)",
             ),
             (
                 "- action: Fm",
