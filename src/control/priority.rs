@@ -78,6 +78,9 @@ pub struct RecursiveTaskPriority {
     factor: DMatrix<f64>,
     residual: DVector<f64>,
     work: DVector<f64>,
+    iterate: DVector<f64>,
+    image: DVector<f64>,
+    shifted: DMatrix<f64>,
     nu: DVector<f64>,
 }
 
@@ -111,6 +114,40 @@ fn cholesky_in_place(a: &mut DMatrix<f64>, m: usize) -> bool {
     true
 }
 
+/// Solves `L z = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
+fn forward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
+    for i in 0..m {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+/// Solves `L^T x = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
+fn backward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
+    for i in (0..m).rev() {
+        let mut s = b[i];
+        for k in i + 1..m {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+/// Inverse iterations [`RecursiveTaskPriority`] spends on the smallest eigenvalue of a
+/// Gram matrix before it leaves the work to the symmetric eigendecomposition.
+const INVERSE_ITERATIONS: usize = 40;
+
+/// Residual `||G x - mu x||`, relative to `tr G`, at which inverse iteration has reached
+/// rounding level.
+const ROUNDING_RESIDUAL: f64 = 1e-14;
+
+/// Margin, relative to `tr G`, below the Rayleigh quotient at which the smallest eigenvalue
+/// is certified (a factorization closer to it could fail by rounding alone).
+const CERTIFICATE_MARGIN: f64 = 1e-13;
+
 impl RecursiveTaskPriority {
     /// An empty solver; its buffers grow to the problem's size at the first solve.
     pub fn new() -> RecursiveTaskPriority {
@@ -127,6 +164,9 @@ impl RecursiveTaskPriority {
             factor: DMatrix::zeros(0, 0),
             residual: DVector::zeros(0),
             work: DVector::zeros(0),
+            iterate: DVector::zeros(0),
+            image: DVector::zeros(0),
+            shifted: DMatrix::zeros(0, 0),
             nu: DVector::zeros(0),
         }
     }
@@ -157,9 +197,220 @@ impl RecursiveTaskPriority {
         if self.nu.len() != dim {
             self.nu = DVector::zeros(dim);
         }
+        for (v, n) in [(&mut self.iterate, rows), (&mut self.image, rows.max(dim))] {
+            if v.len() < n {
+                *v = DVector::zeros(n);
+            }
+        }
+        grow(&mut self.shifted, rows, rows);
         if self.free.capacity() < dim {
             self.free.reserve(dim);
         }
+    }
+
+    /// The smallest eigenvalue `mu` of the Gram matrix `G` (m x m, in `gram`) and the
+    /// residual `||G x - mu x||` of its unit eigenvector `x` (left in `iterate`), by inverse
+    /// iteration with the factor `G = L L^T` (left in `factor`); `None` when `G` does not
+    /// factor or the iteration has not reached rounding level (`1e-14 tr G`) after
+    /// [`INVERSE_ITERATIONS`]. `mu` is a Rayleigh quotient, so `mu >= s_min^2`, and some
+    /// eigenvalue lies within the residual of it.
+    fn smallest_eigenpair(&mut self, m: usize) -> Option<(f64, f64)> {
+        let g = self.gram.view((0, 0), (m, m));
+        self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
+        if !cholesky_in_place(&mut self.factor, m) {
+            return None;
+        }
+        let trace: f64 = g.diagonal().sum();
+        let x = &mut self.iterate.as_mut_slice()[..m];
+        x.fill(1.0 / (m as f64).sqrt());
+        for _ in 0..INVERSE_ITERATIONS {
+            forward_substitute(&self.factor, m, x);
+            backward_substitute(&self.factor, m, x);
+            let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(norm.is_finite() && norm > 0.0) {
+                return None;
+            }
+            x.iter_mut().for_each(|v| *v /= norm);
+            let gx = &mut self.image.as_mut_slice()[..m];
+            for (i, out) in gx.iter_mut().enumerate() {
+                *out = (0..m).map(|k| g[(i, k)] * x[k]).sum();
+            }
+            let mu: f64 = x.iter().zip(gx.iter()).map(|(a, b)| a * b).sum();
+            let r = x
+                .iter()
+                .zip(gx.iter())
+                .map(|(a, b)| (b - mu * a).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if r <= ROUNDING_RESIDUAL * trace {
+                return Some((mu, r));
+            }
+        }
+        None
+    }
+
+    /// Whether `G - sigma I` (`G` the leading `m x m` block of `gram`) is positive
+    /// definite, i.e. every eigenvalue of `G` exceeds `sigma`; uses `shifted`.
+    fn all_eigenvalues_above(&mut self, m: usize, sigma: f64) -> bool {
+        let mut shifted = self.shifted.view_mut((0, 0), (m, m));
+        shifted.copy_from(&self.gram.view((0, 0), (m, m)));
+        for i in 0..m {
+            shifted[(i, i)] -= sigma;
+        }
+        cholesky_in_place(&mut self.shifted, m)
+    }
+
+    /// The damped level of [`RecursiveTaskPriority::solve`] without an eigendecomposition,
+    /// for the two cases that occur in practice: no direction of `A N` numerically null
+    /// but the smallest singular value below the threshold, or exactly one null direction
+    /// (the balance task's). Adds the increment to `nu_free` and the new basis rows to the
+    /// basis at column `rank`, and returns their count; `None` (nothing changed) when the
+    /// case is not certified, and the eigendecomposition then decides.
+    ///
+    /// The smallest eigenpair `(mu, x)` of `G` comes from [`Self::smallest_eigenpair`];
+    /// `mu` bounds `s_min^2` from above and a factorization of `G - (mu - delta) I` from
+    /// below. With no null direction (`mu - delta` above the null level):
+    /// `nu += (A N)^T (G + lambda^2 I)^-1 r` and `W = L^-1 (A N)` from `G = L L^T`. With
+    /// one (`mu` below every null level the eigendecomposition could use), the Householder
+    /// reflection `H` that maps `x` to `e_1` splits it off: `B = (H A N)` without its first
+    /// row spans the other directions, `nu += B^T (B B^T + lambda^2 I)^-1 (H r)_(2..m)` and
+    /// `W = L_B^-1 B`, after `B B^T - nu_level I` is certified positive definite. In exact
+    /// arithmetic both equal the eigendecomposition's `sum_j (A N)^T u_j u_j^T r / (s_j^2 +
+    /// lambda^2)` and `(A N)^T u_j / s_j` over the directions above the null level.
+    fn damped_level(
+        &mut self,
+        m: usize,
+        nf: usize,
+        rank: usize,
+        t2: f64,
+        scale2: f64,
+    ) -> Option<usize> {
+        let (mu, r) = self.smallest_eigenpair(m)?;
+        let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
+        // The eigendecomposition's null level lies between these two.
+        let null_high = NULL_RELATIVE * trace.max(scale2);
+        let null_low = NULL_RELATIVE * (trace / m as f64).max(scale2);
+        let delta = (2.0 * r).max(CERTIFICATE_MARGIN * trace);
+        let lambda2 = (t2 - mu).max(0.0);
+        if mu - delta > null_high {
+            if !self.all_eigenvalues_above(m, mu - delta) {
+                return None;
+            }
+            self.damped_increment(m, nf, 0, lambda2)?;
+            self.append_basis(m, nf, 0, rank);
+            return Some(m);
+        }
+        if mu + r > null_low || m < 2 {
+            return None;
+        }
+        // H = I - beta w w^T with w = x + sign(x_1) e_1 maps x to -sign(x_1) e_1; applied to
+        // the columns of (A N)^T (the rows of A N) and to the residual.
+        let w = &mut self.iterate.as_mut_slice()[..m];
+        w[0] += if w[0] >= 0.0 { 1.0 } else { -1.0 };
+        self.reflect(m, nf);
+        // Gram of the other m - 1 directions, into `gram`.
+        {
+            let b_t = self.projected_t.view((0, 1), (nf, m - 1));
+            self.gram
+                .view_mut((0, 0), (m - 1, m - 1))
+                .gemm_tr(1.0, &b_t, &b_t, 0.0);
+        }
+        let certified = self.all_eigenvalues_above(m - 1, null_high);
+        if !certified {
+            // Undo (H is an involution) and restore G for the eigendecomposition.
+            self.reflect(m, nf);
+            let pt = self.projected_t.view((0, 0), (nf, m));
+            self.gram
+                .view_mut((0, 0), (m, m))
+                .gemm_tr(1.0, &pt, &pt, 0.0);
+            return None;
+        }
+        self.damped_increment(m - 1, nf, 1, lambda2)?;
+        self.append_basis(m - 1, nf, 1, rank);
+        Some(m - 1)
+    }
+
+    /// Applies the Householder reflection `H = I - 2 w w^T / (w^T w)` (`w` in `iterate`) to
+    /// the residual and to the rows of `A N` (the columns of `projected_t`).
+    fn reflect(&mut self, m: usize, nf: usize) {
+        let w = &self.iterate.as_slice()[..m];
+        let beta = 2.0 / w.iter().map(|v| v * v).sum::<f64>();
+        let wr: f64 = w
+            .iter()
+            .zip(&self.residual.as_slice()[..m])
+            .map(|(a, b)| a * b)
+            .sum();
+        for (ri, wi) in self.residual.as_mut_slice()[..m].iter_mut().zip(w) {
+            *ri -= beta * wr * wi;
+        }
+        // z = (A N)^T w, then column j -= beta w_j z.
+        let ld = self.projected_t.nrows();
+        let data = self.projected_t.as_mut_slice();
+        let z = &mut self.image.as_mut_slice()[..nf];
+        z.fill(0.0);
+        for (j, wj) in w.iter().enumerate() {
+            for (zk, ak) in z.iter_mut().zip(&data[j * ld..j * ld + nf]) {
+                *zk += wj * ak;
+            }
+        }
+        for (j, wj) in w.iter().enumerate() {
+            for (ak, zk) in data[j * ld..j * ld + nf].iter_mut().zip(z.iter()) {
+                *ak -= beta * wj * zk;
+            }
+        }
+    }
+
+    /// `nu += B^T (B B^T + lambda^2 I)^-1 r` with `B^T` the `k` columns of `projected_t`
+    /// from `first` on, its Gram matrix in `gram` and `r` the residual rows from `first`;
+    /// `None` (nothing changed) when `B B^T + lambda^2 I` does not factor.
+    fn damped_increment(&mut self, k: usize, nf: usize, first: usize, lambda2: f64) -> Option<()> {
+        let mut shifted = self.shifted.view_mut((0, 0), (k, k));
+        shifted.copy_from(&self.gram.view((0, 0), (k, k)));
+        for i in 0..k {
+            shifted[(i, i)] += lambda2;
+        }
+        if !cholesky_in_place(&mut self.shifted, k) {
+            return None;
+        }
+        let y = &mut self.work.as_mut_slice()[..k];
+        y.copy_from_slice(&self.residual.as_slice()[first..first + k]);
+        forward_substitute(&self.shifted, k, y);
+        backward_substitute(&self.shifted, k, y);
+        let b_t = self.projected_t.view((0, first), (nf, k));
+        self.nu_free
+            .rows_mut(0, nf)
+            .gemv(1.0, &b_t, &self.work.rows(0, k), 1.0);
+        Some(())
+    }
+
+    /// Appends `W^T = B^T L^-T` (`B B^T = L L^T`, `B^T` the `k` columns of `projected_t` from
+    /// `first` on, its Gram matrix in `gram`) to the basis at column `rank`; `W` has
+    /// orthonormal rows spanning the row space of `B`.
+    fn append_basis(&mut self, k: usize, nf: usize, first: usize, rank: usize) {
+        let mut f = self.factor.view_mut((0, 0), (k, k));
+        f.copy_from(&self.gram.view((0, 0), (k, k)));
+        let factored = cholesky_in_place(&mut self.factor, k);
+        debug_assert!(factored, "certified positive definite before");
+        let l = &self.factor;
+        let ld = self.projected_t.nrows();
+        let data = &mut self.projected_t.as_mut_slice()[first * ld..];
+        for i in 0..k {
+            let (done, rest) = data.split_at_mut(i * ld);
+            let column = &mut rest[..nf];
+            for kk in 0..i {
+                let lik = l[(i, kk)];
+                for (x, y) in column.iter_mut().zip(&done[kk * ld..kk * ld + nf]) {
+                    *x -= lik * y;
+                }
+            }
+            let inv = 1.0 / l[(i, i)];
+            for x in column.iter_mut() {
+                *x *= inv;
+            }
+        }
+        let wt = self.projected_t.view((0, first), (nf, k));
+        self.basis.view_mut((0, rank), (nf, k)).copy_from(&wt);
+        wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (k, nf)));
     }
 
     /// Solves `tasks` (highest priority first) with the coordinates where `held` is true
@@ -253,10 +504,12 @@ impl RecursiveTaskPriority {
                 self.basis.view_mut((0, rank), (nf, m)).copy_from(&wt);
                 wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (m, nf)));
                 rank += m;
+            } else if let Some(added) = self.damped_level(m, nf, rank, t2, scale2) {
+                rank += added;
             } else {
                 // G = U diag(s^2) U^T: nu += (A N)^T U diag(1 / (s^2 + lambda^2)) U^T r over
                 // the directions above the null level, Q <- [Q, (A N)^T u / s].
-                let eig = SymmetricEigen::new(g.clone_owned());
+                let eig = SymmetricEigen::new(self.gram.view((0, 0), (m, m)).clone_owned());
                 let s2_min = eig.eigenvalues.min().max(0.0);
                 let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
                 let lambda2 = if s2_min < t2 { t2 - s2_min } else { 0.0 };
@@ -458,5 +711,43 @@ mod tests {
             "{lit}"
         );
         assert!((t1.residual(&lit)[0] - 0.5).abs() < 1e-9);
+    }
+
+    /// A task with the given singular values along random orthonormal directions.
+    fn task_with_singular_values(rng: &mut ChaCha8Rng, s: &[f64], n: usize) -> Task {
+        let m = s.len();
+        let u = random(rng, m, m).qr().q();
+        let v = random(rng, n, m).qr().q();
+        let sigma = DMatrix::from_diagonal(&DVector::from_column_slice(s));
+        let r = DVector::from_fn(m, |_, _| rng.random_range(-1.0..1.0));
+        Task::new(&u * sigma * v.transpose(), r)
+    }
+
+    #[test]
+    fn damped_levels_without_eigendecomposition_match_the_damped_inverse() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let n = 12;
+        let t = 0.045;
+        // Damping on with no null direction; damping on because of one null direction.
+        for s in [
+            vec![2.0, 1.0, 0.5, 0.3, 0.02],
+            vec![2.0, 1.0, 0.5, 0.3, 0.02, 1e-9],
+            vec![3.0, 1.0, 0.4, 0.1, 0.2, 0.0],
+        ] {
+            let high = task_with_singular_values(&mut rng, &s, n);
+            let low = random_task(&mut rng, 4, n);
+            let p0 = DMatrix::identity(n, n);
+            let nu = recursive_task_priority(&[high.clone(), low.clone()], &p0, t);
+            // Level 1 by the eigen-based inverse; level 2 in the exact null space of level 1.
+            let nu1 = damped_pinv(&high.jacobian, t) * &high.velocity;
+            let null = DMatrix::identity(n, n) - row_space_projector(&high.jacobian);
+            let a2 = &low.jacobian * &null;
+            let expected = &nu1 + damped_pinv(&a2, t) * (&low.velocity - &low.jacobian * &nu1);
+            assert!(
+                (&nu - &expected).norm() < 1e-9 * expected.norm(),
+                "{s:?}: {}",
+                (&nu - &expected).norm()
+            );
+        }
     }
 }
