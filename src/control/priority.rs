@@ -61,9 +61,17 @@ impl Task {
 /// `G - lambda_t^2 I` is positive definite (`lambda_t` the damping threshold: the damping
 /// is off and no direction is numerically null) its Cholesky factor `G = L L^T` gives both
 /// the inverse, `(A_k N)^+ r = W^T L^-1 r` with `W = L^-1 (A_k N)`, and the new basis rows
-/// `W` (orthonormal: `W W^T = I`). Otherwise the symmetric eigendecomposition of `G`
-/// applies the damping and the null level of [`damped_pinv`] direction by direction. A
-/// reused solver allocates nothing on the Cholesky path once its buffers have their size.
+/// `W` (orthonormal: `W W^T = I`). When the damping is on, the smallest eigenvalue of `G`
+/// is found by inverse iteration and certified by a second factorization, and the damped
+/// inverse and the basis again come from Cholesky factors; a single numerically null
+/// direction (the balance task has one) is split off first by a Householder reflection.
+/// Only the remaining cases (several null directions, or an eigenvalue that inverse
+/// iteration cannot certify) go through the symmetric eigendecomposition of `G`, which
+/// applies the damping and the null level of [`damped_pinv`] direction by direction. All
+/// paths compute the same quantity; they differ by rounding, amplified in directions
+/// whose singular value is within a few orders of magnitude of the null level. A reused
+/// solver allocates nothing outside the eigendecomposition once its buffers have their
+/// size.
 #[derive(Debug, Clone)]
 pub struct RecursiveTaskPriority {
     free: Vec<usize>,
