@@ -127,62 +127,206 @@ fn straight_legged_reach_keeps_the_feet() {
     assert!(last(&r, "pos_err") < 0.02);
 }
 
-/// The physics step by convergence: the SM run at 2 ms (the default) stays within 1 mm
-/// (hand error, feet drift, CoM error) and 2 % (manip_dist) of the same run at 0.5 ms, in
-/// kinematic mode, and its base within 2 mm: the base position is not a converged
-/// quantity (it wanders within the balance task's freedom, not monotonically in the step:
-/// README, "Physics you can trust"). The figures at 1 and 5 ms are printed for the README.
+/// Members of each ensemble in the convergence study.
+const MEMBERS: usize = 5;
+
+/// The SM run's trace at one physics step, over an ensemble whose members differ only by a
+/// target displaced by `k * 1e-7` m along x (`k` = -2..=2; `k` = 0 is the shipped run): a
+/// displacement at the resolution of an `f32` position near 1 m, far below any figure the
+/// trace reports, so the members' differences are the run's own sensitivity to rounding
+/// (the same size of difference as two solvers rounding differently would cause).
+struct Ensemble {
+    step: f64,
+    members: Vec<RunReport>,
+}
+
+impl Ensemble {
+    /// Runs the members on two threads (the study's cost is the members' physics).
+    fn run(path: &Path, step: f64) -> Ensemble {
+        let member = |k: usize| {
+            let dx = (k as f64 - (MEMBERS / 2) as f64) * 1e-7;
+            run(
+                path,
+                &[
+                    ("physics.step", json!(step)),
+                    ("control.target", json!([0.75 + dx, -0.25, 1.15])),
+                ],
+            )
+            .0
+        };
+        let members = std::thread::scope(|scope| {
+            let odd = scope.spawn(|| (1..MEMBERS).step_by(2).map(member).collect::<Vec<_>>());
+            let even: Vec<RunReport> = (0..MEMBERS).step_by(2).map(member).collect();
+            let odd = odd.join().unwrap();
+            let mut all: Vec<Option<RunReport>> = (0..MEMBERS).map(|_| None).collect();
+            for (k, r) in (0..MEMBERS).step_by(2).zip(even) {
+                all[k] = Some(r);
+            }
+            for (k, r) in (1..MEMBERS).step_by(2).zip(odd) {
+                all[k] = Some(r);
+            }
+            all.into_iter().map(Option::unwrap).collect()
+        });
+        Ensemble { step, members }
+    }
+
+    /// Row `k` of every member: the value of the quantity `f` (a point in R^d).
+    fn row(&self, f: &Quantity, k: usize) -> Vec<Vec<f64>> {
+        self.members.iter().map(|r| f(r, k)).collect()
+    }
+}
+
+/// A quantity of the trace at row `k`, as a point in R^d.
+type Quantity = dyn Fn(&RunReport, usize) -> Vec<f64>;
+
+/// Mean of points.
+fn mean(points: &[Vec<f64>]) -> Vec<f64> {
+    let n = points.len() as f64;
+    (0..points[0].len())
+        .map(|i| points.iter().map(|p| p[i]).sum::<f64>() / n)
+        .collect()
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Spread of points: sqrt(sum |p - mean|^2 / (n - 1)), the sample standard deviation for
+/// a scalar.
+fn spread(points: &[Vec<f64>]) -> f64 {
+    let m = mean(points);
+    let n = points.len() as f64;
+    (points.iter().map(|p| distance(p, &m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
+
+/// One quantity of the convergence study: an ensemble against a reference ensemble.
+#[derive(Debug)]
+struct Convergence {
+    /// Largest distance over the run between the two ensembles' means (relative to the
+    /// reference mean for a relative quantity).
+    distance: f64,
+    /// Largest spread of the ensemble over the run (same units).
+    spread: f64,
+    /// Largest excess over the run of the means' distance above `bound + 3 se`, se the
+    /// standard error of a difference of two means at that row; <= 0 passes.
+    excess: f64,
+}
+
+fn convergence(
+    ensemble: &Ensemble,
+    reference: &Ensemble,
+    f: &Quantity,
+    relative: bool,
+    bound: f64,
+) -> Convergence {
+    let mut c = Convergence {
+        distance: 0.0,
+        spread: 0.0,
+        excess: f64::NEG_INFINITY,
+    };
+    for k in 0..reference.members[0].trace.len() {
+        let (a, b) = (ensemble.row(f, k), reference.row(f, k));
+        let scale = if relative { mean(&b)[0].abs() } else { 1.0 };
+        let d = distance(&mean(&a), &mean(&b)) / scale;
+        let (sa, sb) = (spread(&a) / scale, spread(&b) / scale);
+        let standard_error = ((sa * sa + sb * sb) / MEMBERS as f64).sqrt();
+        c.distance = c.distance.max(d);
+        c.spread = c.spread.max(sa);
+        c.excess = c.excess.max(d - bound - 3.0 * standard_error);
+    }
+    c
+}
+
+/// The physics step by convergence, judged on ensembles rather than single trajectories.
+///
+/// Why ensembles: the run is sensitive to rounding. A difference of 1e-7 m in the target
+/// (or of an ulp in a command) grows to tenths of millimetres of base position and tenths of
+/// a percent of manip_dist, and at 0.5 ms to millimetres: there the feet reach the edge of
+/// sticking at t = 1.6 s, and members slip by different amounts (final feet drift 0.4 to 1.4
+/// mm). Two single runs at different steps then differ by that sensitivity as much as by the
+/// step's discretisation error. So each step runs an ensemble of `MEMBERS` runs whose
+/// targets differ by rounding-level displacements (`Ensemble`); the discretisation error is
+/// the distance between the ensembles' means, and the noise in that distance is the standard
+/// error of a difference of two means, se = sqrt((s_h^2 + s_ref^2) / MEMBERS), s the
+/// ensembles' spreads at that row.
+///
+/// The judgement, at every row: distance of the means <= bound + 3 se. Against the 0.5 ms
+/// ensemble: 1 mm for the hand error, feet drift and CoM error, 2 % for manip_dist. The
+/// default step's ensemble must itself be rounding-insensitive in hand, feet and CoM (spread
+/// below a tenth of the bound), so that for them the judgement is the bound itself; for
+/// manip_dist (spread up to 1 %) it admits only what the ensembles cannot tell from their own
+/// spread. The base position is judged against the 1 ms ensemble, by 1 mm: every step's base
+/// mean lies 3.4 to 4.2 mm from the 0.5 ms one, because only the 0.5 ms ensemble takes that
+/// slip (runs at 0.25 ms do not either: their base lies within 1.8 mm of the 2 ms runs), so
+/// the 0.5 ms base is not a converged reference. The figures of every step are printed for
+/// the README's table.
 #[test]
 fn the_default_physics_step_is_converged() {
     let path = scenarios().join("sm_prescrewing.yaml");
-    let runs: Vec<(f64, RunReport, tempfile::TempDir)> = [0.0005, 0.001, 0.002, 0.005]
+    let ensembles: Vec<Ensemble> = [0.0005, 0.001, 0.002, 0.005]
         .into_iter()
-        .map(|h| {
-            let (r, dir) = run(&path, &[("physics.step", json!(h))]);
-            (h, r, dir)
-        })
+        .map(|h| Ensemble::run(&path, h))
         .collect();
-    let reference = &runs[0].1;
-    let column = |r: &RunReport, c: &str| r.trace.numbers(c).unwrap().to_vec();
-    for (h, r, _) in &runs[1..] {
-        let largest = |c: &str| {
-            column(r, c)
-                .iter()
-                .zip(column(reference, c))
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max)
-        };
-        let base = (0..r.trace.len())
-            .map(|k| {
-                ["base_x", "base_y", "base_z"]
-                    .iter()
-                    .map(|c| (column(r, c)[k] - column(reference, c)[k]).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .fold(0.0, f64::max);
-        let manip = column(r, "manip_dist")
+    let (finest, fine, default) = (&ensembles[0], &ensembles[1], &ensembles[2]);
+    assert_eq!(default.step, 0.002);
+    let scalar =
+        |c: &'static str| move |r: &RunReport, k: usize| vec![r.trace.numbers(c).unwrap()[k]];
+    let base = |r: &RunReport, k: usize| {
+        ["base_x", "base_y", "base_z"]
             .iter()
-            .zip(column(reference, "manip_dist"))
-            .map(|(a, b)| (a - b).abs() / b)
-            .fold(0.0, f64::max);
-        let worst = ["pos_err", "feet_drift", "com_err"]
-            .map(largest)
-            .into_iter()
-            .fold(0.0, f64::max);
-        eprintln!(
-            "h = {} ms: pos_err {:.3} mm, feet {:.3} mm, CoM {:.3} mm, base {:.3} mm, manip_dist {:.2} % from 0.5 ms",
-            h * 1e3,
-            largest("pos_err") * 1e3,
-            largest("feet_drift") * 1e3,
-            largest("com_err") * 1e3,
-            base * 1e3,
-            manip * 100.0
-        );
-        if *h == 0.002 {
-            assert!(worst < 1e-3, "2 ms: {worst} m from the 0.5 ms run");
-            assert!(base < 2e-3, "2 ms: base {base} m from the 0.5 ms run");
-            assert!(manip < 0.02, "2 ms: manip_dist {manip} from the 0.5 ms run");
+            .map(|c| r.trace.numbers(c).unwrap()[k])
+            .collect()
+    };
+    let (hand, feet, com, manip) = (
+        scalar("pos_err"),
+        scalar("feet_drift"),
+        scalar("com_err"),
+        scalar("manip_dist"),
+    );
+    // (name, quantity, relative, bound, rounding-insensitive at the default step, reference)
+    let quantities: [(&str, &Quantity, bool, f64, bool, &Ensemble); 5] = [
+        ("hand error", &hand, false, 1e-3, true, finest),
+        ("feet drift", &feet, false, 1e-3, true, finest),
+        ("CoM error", &com, false, 1e-3, true, finest),
+        ("manip_dist", &manip, true, 0.02, false, finest),
+        ("base position", &base, false, 1e-3, false, fine),
+    ];
+    let mut failures = Vec::new();
+    eprintln!(
+        "| step | per quantity: mean distance ± spread against 0.5 ms, then against 1 ms \
+         (finer steps only; mm, manip_dist in %) |"
+    );
+    for e in &ensembles {
+        let mut line = format!("| {} ms |", e.step * 1e3);
+        for (name, f, relative, bound, insensitive, reference) in &quantities {
+            let unit = if *relative { 100.0 } else { 1e3 };
+            for r in [finest, fine] {
+                if r.step < e.step || std::ptr::eq(r, e) {
+                    let c = convergence(e, r, *f, *relative, *bound);
+                    line += &format!(" {:.2} ± {:.2} |", c.distance * unit, c.spread * unit);
+                }
+            }
+            if std::ptr::eq(e, default) {
+                let c = convergence(e, reference, *f, *relative, *bound);
+                if c.excess > 0.0 {
+                    failures.push(format!(
+                        "2 ms, {name} against {} ms: {c:?}",
+                        reference.step * 1e3
+                    ));
+                }
+                if *insensitive && c.spread >= 0.1 * bound {
+                    failures.push(format!(
+                        "2 ms, {name}: spread {} m, not rounding-insensitive",
+                        c.spread
+                    ));
+                }
+            }
         }
+        eprintln!("{line}");
     }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
