@@ -3,9 +3,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mantra::experiment::sweep::{Sweep, SweepOptions, run_sweep};
-use mantra::experiment::{self, RunOptions};
-use mantra::scenario::Scenario;
+use mantra::experiment::sweep::{Sweep, SweepOptions, run_experiments};
 
 fn sweep_speedup(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
@@ -29,24 +27,13 @@ fn sweep_speedup(c: &mut Criterion) {
             b.iter(|| {
                 let out = dir.path().join(format!("out{jobs}"));
                 let options = SweepOptions {
-                    out: out.clone(),
+                    out,
                     jobs,
                     resume: false,
                     shard: None,
                     progress: false,
                 };
-                let cache = out.join(".cache");
-                run_sweep(&sweep, &options, |spec, run_dir| {
-                    let s = Scenario::from_value(spec.scenario.clone(), &sweep.base)?;
-                    let o = RunOptions {
-                        out: run_dir.to_path_buf(),
-                        joints: false,
-                        progress: false,
-                        cache_dir: Some(cache.clone()),
-                        record: false,
-                    };
-                    experiment::run(&s, &o).map(|r| r.summary)
-                })
+                run_experiments(&sweep, &options, false)
                 .unwrap()
             })
         });

@@ -9,12 +9,10 @@ use anyhow::Context;
 
 use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, WaitLimit, find_program};
 use crate::experiment::sweep::{
-    DEFAULT_MAX_RUNS, RunSpec, SUMMARY_CSV, Shard, Sweep, SweepOptions, collect, run_sweep,
-    write_manifest,
+    DEFAULT_MAX_RUNS, SUMMARY_CSV, Shard, Sweep, SweepOptions, SweepSummary, collect,
+    run_experiments, write_manifest,
 };
-use crate::experiment::{self, ExperimentError, RunOptions};
-use crate::scenario::Scenario;
-use crate::trace::summary::{RunStatus, Summary};
+use crate::experiment;
 
 /// Arguments of `mantra sweep`.
 #[derive(Debug, clap::Args)]
@@ -85,25 +83,6 @@ pub enum SweepCommand {
     },
 }
 
-/// One real run of a sweep: the scenario from its value, `experiment::run` into `dir`.
-fn run_one(
-    base: &Path,
-    cache: &Path,
-    spec: &RunSpec,
-    dir: &Path,
-    record: bool,
-) -> Result<Summary, ExperimentError> {
-    let scenario = Scenario::from_value(spec.scenario.clone(), base)?;
-    let options = RunOptions {
-        out: dir.to_path_buf(),
-        joints: false,
-        progress: false,
-        cache_dir: Some(cache.to_path_buf()),
-        record,
-    };
-    experiment::run(&scenario, &options).map(|report| report.summary)
-}
-
 /// `mantra sweep --slurm`: the scripts, then (unless `--dry-run`) the submission and
 /// (with `--wait`) the collected table.
 fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode> {
@@ -127,11 +106,7 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
         mantra: std::env::current_exe().context("the path of the running mantra")?,
         sweep: absolute(&sweep.path)?,
         out: absolute(out)?,
-        name: sweep
-            .path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "sweep".into()),
+        name: sweep.name(),
         runs: sweep.runs.len(),
         shards: args.shards.unwrap_or(sweep.runs.len().min(MAX_SHARDS)),
         partition: args.partition.clone(),
@@ -186,17 +161,13 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
         |line| eprintln!("{line}"),
     )?;
     for s in &states {
-        let what = if s.id.contains('_') {
-            "array task"
-        } else {
-            "job"
-        };
+        let what = if s.is_array_task() { "array task" } else { "job" };
         println!("{what} {}: {} (exit {})", s.id, s.state, s.exit_code);
     }
     let collect_ok = states
         .iter()
         .find(|s| s.id == submitted.collect)
-        .is_none_or(|s| s.state == "COMPLETED");
+        .is_none_or(|s| s.is_completed());
     let log = job
         .slurm_dir()
         .join(format!("collect-{}.log", submitted.collect));
@@ -204,7 +175,7 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
         eprint!("{}:\n{text}", log.display());
     }
     let summary_path = job.out.join(SUMMARY_CSV);
-    let text = std::fs::read_to_string(&summary_path).with_context(|| {
+    std::fs::metadata(&summary_path).with_context(|| {
         format!(
             "the collect job {} wrote no {} (see {})",
             submitted.collect,
@@ -212,17 +183,16 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
             log.display()
         )
     })?;
-    let table = slurm::summary_table(&text)
-        .with_context(|| format!("reading {}", summary_path.display()))?;
-    print!("{}", table.text);
+    let summary = SweepSummary::read(&summary_path)?;
+    print!("{}", summary.terminal_table());
     println!(
         "{} runs ({} failed) in {}",
-        table.runs,
-        table.failed,
+        summary.rows.len(),
+        summary.failed(),
         summary_path.display()
     );
     Ok(
-        if table.failed == 0 && states.iter().all(|s| s.state == "COMPLETED") {
+        if summary.failed() == 0 && states.iter().all(|s| s.is_completed()) {
             ExitCode::SUCCESS
         } else {
             ExitCode::FAILURE
@@ -255,13 +225,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let sweep = Sweep::load_with_limit(&path, args.max_runs.unwrap_or(DEFAULT_MAX_RUNS))?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "sweep".into());
-        PathBuf::from("results/sweeps").join(stem)
-    });
+    let out = args.out.clone().unwrap_or_else(|| sweep.default_out());
     if args.slurm {
         return run_slurm(&args, &sweep, &out);
     }
@@ -275,21 +239,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         shard,
         progress: std::io::stderr().is_terminal(),
     };
-    let cache = out.join(".cache");
-    let outcomes = run_sweep(&sweep, &options, |spec, dir| {
-        run_one(&sweep.base, &cache, spec, dir, args.record)
-    })?;
+    let outcomes = run_experiments(&sweep, &options, args.record)?;
     let failed: Vec<String> = outcomes
         .iter()
-        .filter_map(|o| match (&o.summary, &o.error) {
-            (Some(s), _) if s.status == RunStatus::Failed => Some(format!(
-                "{}: {}",
-                o.spec.name,
-                s.error.clone().unwrap_or_default()
-            )),
-            (None, Some(e)) => Some(format!("{}: {e}", o.spec.name)),
-            _ => None,
-        })
+        .filter_map(|o| Some(format!("{}: {}", o.spec.name, o.failure()?)))
         .collect();
     let resumed = outcomes.iter().filter(|o| o.resumed).count();
     println!(

@@ -23,7 +23,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::experiment::sweep::{
-    RunOutcome, RunSpec, Sweep, SweepError, summary_csv, write_manifest,
+    RunOutcome, RunSpec, Sweep, SweepError, SweepSummary, write_manifest,
 };
 use crate::experiment::{self, RunOptions};
 use crate::human::analysis::{Analysis, analyze};
@@ -536,7 +536,7 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
             .collect();
         write(
             &dir.join(crate::experiment::sweep::SUMMARY_CSV),
-            &summary_csv(&ps.sweep.param_names, &outcomes),
+            &SweepSummary::of(&ps.sweep.param_names, &outcomes).to_csv(),
         )?;
         let records: Vec<RunRecord> = ps.sweep.runs.iter().map(|s| record(&ps.key(s))).collect();
         sweep_tables.insert(ps.file, compare(&dir, &records)?);
