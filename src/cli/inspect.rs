@@ -2,7 +2,7 @@
 //! at a configuration (a named posture, a q file, or the neutral configuration).
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::kinematics::{
@@ -106,11 +106,7 @@ fn configuration(model: &Model, args: &Args) -> anyhow::Result<(Configuration, S
     if let Some(name) = &args.posture {
         let file = match &args.postures {
             Some(f) => f.clone(),
-            None => args
-                .urdf
-                .parent()
-                .unwrap_or(Path::new("."))
-                .join("postures.yaml"),
+            None => Postures::file_beside(&args.urdf),
         };
         let postures = Postures::read(&file).context("cannot read the postures")?;
         let q = postures
@@ -238,24 +234,13 @@ fn summary(model: &Model, data: &Data, q: &Configuration, source: &str) -> Strin
             joint.child_link
         );
     }
-    // Chains: from the root to every leaf link (a link that is no other link's parent).
-    let mut has_child = vec![false; model.links().len()];
-    for id in model.link_ids() {
-        if let Some(p) = model.link_parent(id) {
-            has_child[p.index()] = true;
-        }
-    }
     let _ = writeln!(
         s,
         "\nnamed links (leaves of the tree) and their chains from the root:"
     );
-    for id in model.link_ids().filter(|id| !has_child[id.index()]) {
+    for id in model.leaf_links() {
         let p = link_pose(data, id).translation.vector;
-        let joints: Vec<&str> = model
-            .support(id)
-            .iter()
-            .map(|&i| model.joints()[i].name.as_str())
-            .collect();
+        let joints = model.chain_joint_names(id);
         let _ = writeln!(
             s,
             "  {:<26} at [{:8.4}, {:8.4}, {:8.4}]  {} joints: {}",

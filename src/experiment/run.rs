@@ -120,13 +120,7 @@ pub struct Simulated {
 /// control-step benchmark start from here.
 pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared, ExperimentError> {
     let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating)?;
-    let postures_file = s
-        .robot
-        .urdf
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join("postures.yaml");
-    let postures = Postures::read(&postures_file)?;
+    let postures = Postures::read(&Postures::file_beside(&s.robot.urdf))?;
     let q0 = postures.configuration(&model, &s.robot.posture)?;
     let base = postures.has_base(&s.robot.posture).then(|| {
         let p = q0.base_position;

@@ -26,6 +26,7 @@ mod kinematics_derivatives;
 mod manipulability;
 mod model;
 mod postures;
+mod tree;
 
 pub use center_of_mass::{center_of_mass, com_jacobian};
 pub use centroidal_momentum::{base_velocity_for_momentum, centroidal_momentum_matrix};
@@ -40,4 +41,4 @@ pub use manipulability::{
     dual_manipulability_jacobian, force_manipulability_jacobian, manipulability_jacobian,
 };
 pub use model::{BaseKind, Joint, JointKind, Link, LinkId, Model};
-pub use postures::{Postures, read_configuration};
+pub use postures::{POSTURES_FILE, Postures, read_configuration};

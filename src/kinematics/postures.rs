@@ -171,6 +171,9 @@ pub fn read_configuration(model: &Model, path: &Path) -> Result<Configuration, K
     to_configuration(model, &entries, path, "configuration")
 }
 
+/// The name of a robot's postures file, in the folder of its URDF.
+pub const POSTURES_FILE: &str = "postures.yaml";
+
 /// The named postures of a postures file, in file order.
 #[derive(Debug, Clone)]
 pub struct Postures {
@@ -179,6 +182,13 @@ pub struct Postures {
 }
 
 impl Postures {
+    /// The postures file of a robot description: `postures.yaml` in the URDF's folder.
+    pub fn file_beside(urdf: &Path) -> PathBuf {
+        urdf.parent()
+            .unwrap_or(Path::new("."))
+            .join(POSTURES_FILE)
+    }
+
     /// Reads a postures file (posture name -> joint map).
     pub fn read(path: &Path) -> Result<Postures, KinematicsError> {
         let text = read_text(path)?;

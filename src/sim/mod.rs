@@ -8,7 +8,8 @@
 //! Modules: [`config`] (the plain, serde-readable settings), `description` (the URDF as the
 //! simulator uses it: frozen joints, merged fixed links), `robot` (the multibody), `props`
 //! (ground, boxes, load), `actuation` (kinematic joints or motors), [`state`] (readout),
-//! `failure` (checks), [`error`] and [`world`].
+//! `failure` (checks), [`error`], [`world`] and `step_cost` (the cost of the physics step
+//! that `mantra bench sim` measures).
 
 mod actuation;
 pub mod config;
@@ -19,6 +20,7 @@ mod failure;
 mod props;
 mod robot;
 pub mod state;
+mod step_cost;
 pub mod world;
 
 pub use config::{
@@ -26,4 +28,5 @@ pub use config::{
 };
 pub use error::{PhysicsFailure, SimError};
 pub use state::RobotState;
+pub use step_cost::{StepCost, measure_step_cost, step_cost_settings};
 pub use world::World;
