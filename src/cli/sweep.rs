@@ -7,12 +7,12 @@ use std::time::Duration;
 
 use anyhow::Context;
 
+use crate::experiment;
 use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, WaitLimit, find_program};
 use crate::experiment::sweep::{
     DEFAULT_MAX_RUNS, SUMMARY_CSV, Shard, Sweep, SweepOptions, SweepSummary, collect,
     run_experiments, write_manifest,
 };
-use crate::experiment;
 
 /// Arguments of `mantra sweep`.
 #[derive(Debug, clap::Args)]
@@ -161,7 +161,11 @@ fn run_slurm(args: &Args, sweep: &Sweep, out: &Path) -> anyhow::Result<ExitCode>
         |line| eprintln!("{line}"),
     )?;
     for s in &states {
-        let what = if s.is_array_task() { "array task" } else { "job" };
+        let what = if s.is_array_task() {
+            "array task"
+        } else {
+            "job"
+        };
         println!("{what} {}: {} (exit {})", s.id, s.state, s.exit_code);
     }
     let collect_ok = states

@@ -184,9 +184,7 @@ pub struct Postures {
 impl Postures {
     /// The postures file of a robot description: `postures.yaml` in the URDF's folder.
     pub fn file_beside(urdf: &Path) -> PathBuf {
-        urdf.parent()
-            .unwrap_or(Path::new("."))
-            .join(POSTURES_FILE)
+        urdf.parent().unwrap_or(Path::new(".")).join(POSTURES_FILE)
     }
 
     /// Reads a postures file (posture name -> joint map).

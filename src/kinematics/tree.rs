@@ -13,7 +13,9 @@ impl Model {
                 has_child[parent.index()] = true;
             }
         }
-        self.link_ids().filter(|id| !has_child[id.index()]).collect()
+        self.link_ids()
+            .filter(|id| !has_child[id.index()])
+            .collect()
     }
 
     /// The names of the actuated joints of the chain from the root to `link`, root first

@@ -1,5 +1,11 @@
 //! Helpers shared by the integration tests: running the `mantra` binary, and comparing sweep
 //! summaries. Each test crate that includes this module uses a part of it.
+//!
+//! The test files are named `<area>_<concern>.rs`: the area is `cli` for the tests that run
+//! the `mantra` binary (`cli_<command>[_<concern>]`, e.g. `cli_sweep_slurm_cluster.rs`), the
+//! library module a test exercises (`experiment_`, `kinematics_`, `sim_`, `scene_`, `human_`,
+//! `record_`), or `input` for the readers of untrusted input across modules
+//! (`input_errors.rs`, `input_fuzz.rs`); the concern says in a few words what is checked.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};

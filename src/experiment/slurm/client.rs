@@ -123,7 +123,6 @@ pub fn submit(job: &SlurmJob, path_var: Option<&OsStr>) -> Result<Submitted, Slu
     Ok(Submitted { array, collect })
 }
 
-
 /// How long [`wait`] waits at most: the duration and how the user wrote it.
 #[derive(Debug, Clone)]
 pub struct WaitLimit {

@@ -79,8 +79,7 @@ fn the_collect_script_merges_the_output_folder() {
         ]
     );
     assert!(
-        script
-            .ends_with("exec /opt/mantra/bin/mantra sweep collect /scratch/ana/switch_time\n")
+        script.ends_with("exec /opt/mantra/bin/mantra sweep collect /scratch/ana/switch_time\n")
     );
     assert_eq!(
         job.collect_submit_args("4711"),

@@ -35,8 +35,8 @@ mod shard;
 mod summary;
 
 pub use collect::{Collected, collect};
-pub use expand::{RunSpec, Sweep};
 use expand::value_text;
+pub use expand::{RunSpec, Sweep};
 pub use manifest::write_manifest;
 pub use runner::{RunOutcome, SweepOptions, run_experiment, run_experiments, run_sweep};
 pub use shard::Shard;

@@ -223,9 +223,10 @@ impl SweepSummary {
         for (k, record) in reader.records().enumerate() {
             let line = k + 1;
             let record = record.map_err(|e| io(format!("row {line}: {e}")))?;
-            rows.push(parse_row(&record, &header, param_names.len()).map_err(|m| {
-                io(format!("row {line}: {m}"))
-            })?);
+            rows.push(
+                parse_row(&record, &header, param_names.len())
+                    .map_err(|m| io(format!("row {line}: {m}")))?,
+            );
         }
         Ok(SweepSummary { param_names, rows })
     }
@@ -267,7 +268,14 @@ impl SweepSummary {
         }
         let columns = table[0].len();
         let widths: Vec<usize> = (0..columns)
-            .map(|k| table.iter().filter_map(|r| r.get(k)).map(String::len).max().unwrap_or(0))
+            .map(|k| {
+                table
+                    .iter()
+                    .filter_map(|r| r.get(k))
+                    .map(String::len)
+                    .max()
+                    .unwrap_or(0)
+            })
             .collect();
         let mut out = String::new();
         for row in &table {
@@ -297,11 +305,7 @@ fn parse_row(
     params: usize,
 ) -> Result<SummaryRow, String> {
     if record.len() != header.len() {
-        return Err(format!(
-            "{} cells, expected {}",
-            record.len(),
-            header.len()
-        ));
+        return Err(format!("{} cells, expected {}", record.len(), header.len()));
     }
     let cell = |k: usize| record.get(k).unwrap_or("");
     let index = cell(0)
@@ -315,9 +319,13 @@ fn parse_row(
     let first = LEADING_COLUMNS.len() + params;
     let figures: Vec<&str> = (first..record.len()).map(cell).collect();
     let number = |k: usize| -> Result<f64, String> {
-        figures[k]
-            .parse::<f64>()
-            .map_err(|_| format!("column `{}`: `{}` is not a number", &header[first + k], figures[k]))
+        figures[k].parse::<f64>().map_err(|_| {
+            format!(
+                "column `{}`: `{}` is not a number",
+                &header[first + k],
+                figures[k]
+            )
+        })
     };
     let figures = if figures.iter().all(|c| c.is_empty()) {
         None
@@ -328,7 +336,10 @@ fn parse_row(
         let mut errors: [Option<ErrorStats>; 4] = Default::default();
         for (e, stats) in errors.iter_mut().enumerate() {
             let at = RUN_COLUMNS.len() + e * STATISTICS.len();
-            if figures[at..at + STATISTICS.len()].iter().all(|c| c.is_empty()) {
+            if figures[at..at + STATISTICS.len()]
+                .iter()
+                .all(|c| c.is_empty())
+            {
                 continue;
             }
             *stats = Some(ErrorStats {
@@ -351,7 +362,9 @@ fn parse_row(
         run: cell(1).to_string(),
         status,
         error: Some(cell(3).to_string()).filter(|e| !e.is_empty()),
-        params: (LEADING_COLUMNS.len()..first).map(|k| cell(k).to_string()).collect(),
+        params: (LEADING_COLUMNS.len()..first)
+            .map(|k| cell(k).to_string())
+            .collect(),
         figures,
     })
 }

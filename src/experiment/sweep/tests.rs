@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::*;
 use crate::experiment::ExperimentError;
 use crate::trace::summary::Summary;
-use crate::trace::{Cell, Priority, RunInfo, Trace};
+use crate::trace::{Cell, Priority, RunInfo, STANDARD_COLUMNS, Trace};
 
 fn write_sweep(dir: &Path, body: &str) -> PathBuf {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sm_prescrewing.yaml");
@@ -24,15 +24,8 @@ fn fake_run(spec: &RunSpec, dir: &Path) -> Result<Summary, ExperimentError> {
     if switch == 1.5 {
         return Err(ExperimentError::UnknownJointGroup("wings".into()));
     }
-    let mut trace = Trace::new(&[
-        "t",
-        "priority",
-        "manip_dist",
-        "pos_err",
-        "com_err",
-        "feet_drift",
-    ])
-    .unwrap();
+    // t, priority and the four error columns.
+    let mut trace = Trace::new(&STANDARD_COLUMNS[..6]).unwrap();
     for k in 0..3 {
         let x = switch * seed as f64 * (k + 1) as f64;
         let mut cells = vec![Cell::Number(k as f64), Cell::Priority(Priority::Position)];
@@ -183,8 +176,7 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
         "4,004_switch_time-1.5_seed-1,failed,kinematics: unknown joint group `wings`,1.5,1,,"
     ));
     assert_eq!(
-        std::fs::read_to_string(full.join("004_switch_time-1.5_seed-1").join(ERROR_FILE))
-            .unwrap(),
+        std::fs::read_to_string(full.join("004_switch_time-1.5_seed-1").join(ERROR_FILE)).unwrap(),
         "kinematics: unknown joint group `wings`"
     );
     // Resume: completed runs are skipped (their outputs are kept), failed ones rerun.
@@ -320,7 +312,10 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
             resumed: false,
         },
     ];
-    (vec!["control.switch_time".into(), "control.hierarchy".into()], outcomes)
+    (
+        vec!["control.switch_time".into(), "control.hierarchy".into()],
+        outcomes,
+    )
 }
 
 #[test]
@@ -352,7 +347,11 @@ fn summaries_read_back_to_the_same_rows_and_the_same_text() {
         "{}",
         lines[1]
     );
-    assert!(lines[1].contains("0.3333333333333333,,,,,,0.9,0.5,0,0.3,"), "{}", lines[1]);
+    assert!(
+        lines[1].contains("0.3333333333333333,,,,,,0.9,0.5,0,0.3,"),
+        "{}",
+        lines[1]
+    );
     assert_eq!(
         lines[2],
         format!(
@@ -387,7 +386,10 @@ fn summaries_that_are_not_sweep_summaries_are_refused_with_file_and_row() {
     let e = read(&text.replacen("\n0,", "\nzero,", 1));
     assert!(e.ends_with(": row 1: no run index"), "{e}");
     let e = read(&text.replacen(",completed,", ",done,", 1));
-    assert!(e.ends_with(": row 1: status `done`: expected completed or failed"), "{e}");
+    assert!(
+        e.ends_with(": row 1: status `done`: expected completed or failed"),
+        "{e}"
+    );
     let e = read(&text.replacen(",1.25,", ",fast,", 1));
     assert!(
         e.ends_with(": row 1: column `wall_time_s`: `fast` is not a number"),

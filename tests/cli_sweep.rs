@@ -1,40 +1,74 @@
-//! `mantra sweep`, `sweep collect`, then `compare` and `plot` on the sweep's real runs
-//! (the robot in Rapier, shortened runs), and the sweep's bad inputs.
+//! `mantra sweep` as a user meets it: a sweep of real runs (the robot in Rapier, shortened
+//! runs), resumed, sharded and collected, and its folder read by `compare`, `plot` and
+//! `check`; the sweep's bad inputs; `--slurm` with its scripts, a stand-in `sbatch` and
+//! bad options (the real cluster is `cli_sweep_slurm_cluster.rs`); collect over missing
+//! shards.
 
 mod common;
 
 use common::{mantra, mantra_with_env};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-fn write_sweep(dir: &Path, body: &str) -> std::path::PathBuf {
+fn write_sweep(dir: &Path, body: &str) -> PathBuf {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sm_prescrewing.yaml");
     let path = dir.join("sweep.yaml");
     std::fs::write(&path, format!("base: {}\n{body}", base.display())).unwrap();
     path
 }
 
+/// A sweep of four real runs (two switch times x two hierarchies), run once for the tests
+/// that read it: its file, its output folder, `mantra sweep`'s standard output and the
+/// `summary.csv` it wrote.
+struct FourRuns {
+    sweep: PathBuf,
+    out: PathBuf,
+    stdout: String,
+    summary: String,
+}
+
+/// The four runs, run on first use (with 2 worker threads) into a folder of their own under
+/// cargo's temporary folder for integration tests.
+fn four_real_runs() -> &'static FourRuns {
+    static RUNS: OnceLock<FourRuns> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_sweep_four_real_runs");
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let sweep = write_sweep(
+            &dir,
+            "set: {control.duration: 0.3}\ngrid:\n  control.switch_time: [0.1, 0.2]\n\
+             variants:\n  - {control.hierarchy: switching}\n  - {control.hierarchy: position_first}\n",
+        );
+        let out = dir.join("out");
+        let (code, stdout, err) = mantra(&["sweep", s(&sweep), "-j", "2", "--out", s(&out)]);
+        assert_eq!(code, 0, "{stdout}{err}");
+        let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+        FourRuns {
+            sweep,
+            out,
+            stdout,
+            summary,
+        }
+    })
+}
+
+const FIRST_RUN: &str = "000_switch_time-0.1_hierarchy-switching";
+
 #[test]
-fn a_small_real_sweep_runs_shards_collect_compare_and_plot() {
-    let dir = tempfile::tempdir().unwrap();
-    let sweep = write_sweep(
-        dir.path(),
-        "set: {control.duration: 0.3}\ngrid:\n  control.switch_time: [0.1, 0.2]\n\
-         variants:\n  - {control.hierarchy: switching}\n  - {control.hierarchy: position_first}\n",
-    );
-    let out = dir.path().join("out");
-    let (code, stdout, err) = mantra(&["sweep", s(&sweep), "-j", "2", "--out", s(&out)]);
-    assert_eq!(code, 0, "{stdout}{err}");
+fn a_sweep_runs_every_run_into_its_folder_and_one_summary_row_each() {
+    let runs = four_real_runs();
     assert!(
-        stdout.starts_with("4 runs (0 resumed, 0 failed)"),
-        "{stdout}"
+        runs.stdout.starts_with("4 runs (0 resumed, 0 failed)"),
+        "{}",
+        runs.stdout
     );
-    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 5, "{csv}");
+    let lines: Vec<&str> = runs.summary.lines().collect();
+    assert_eq!(lines.len(), 5, "{}", runs.summary);
     assert!(
         lines[0].starts_with("index,run,status,error,control.switch_time,control.hierarchy,steps,")
     );
@@ -44,33 +78,38 @@ fn a_small_real_sweep_runs_shards_collect_compare_and_plot() {
         "{}",
         lines[1]
     );
-    for run in [
-        "000_switch_time-0.1_hierarchy-switching",
-        "003_switch_time-0.2_hierarchy-position_first",
-    ] {
+    for run in [FIRST_RUN, "003_switch_time-0.2_hierarchy-position_first"] {
         for file in ["trace.csv", "summary.json", "scenario.yaml", "params.json"] {
-            assert!(out.join(run).join(file).is_file(), "{run}/{file}");
+            assert!(runs.out.join(run).join(file).is_file(), "{run}/{file}");
         }
     }
-    // Resume skips all four; the summary is the same (the resumed rows come from the
-    // runs' summary.json files).
-    let (code, stdout, _) = mantra(&["sweep", s(&sweep), "--out", s(&out), "--resume"]);
+}
+
+#[test]
+fn resume_skips_the_completed_runs_and_writes_the_same_summary() {
+    let runs = four_real_runs();
+    // The resumed rows come from the runs' summary.json files.
+    let (code, stdout, _) = mantra(&["sweep", s(&runs.sweep), "--out", s(&runs.out), "--resume"]);
     assert_eq!(code, 0);
     assert!(
         stdout.starts_with("4 runs (4 resumed, 0 failed)"),
         "{stdout}"
     );
     assert_eq!(
-        std::fs::read_to_string(out.join("summary.csv")).unwrap(),
-        csv
+        std::fs::read_to_string(runs.out.join("summary.csv")).unwrap(),
+        runs.summary
     );
-    // Two shards into another folder, collected: the same runs, same figures apart from
-    // the wall-clock columns.
+}
+
+#[test]
+fn two_shards_collected_give_the_summary_of_the_whole_sweep() {
+    let runs = four_real_runs();
+    let dir = tempfile::tempdir().unwrap();
     let sharded = dir.path().join("sharded");
     for shard in ["0/2", "1/2"] {
         let (code, _, err) = mantra(&[
             "sweep",
-            s(&sweep),
+            s(&runs.sweep),
             "-j",
             "1",
             "--out",
@@ -83,24 +122,41 @@ fn a_small_real_sweep_runs_shards_collect_compare_and_plot() {
     let (code, stdout, err) = mantra(&["sweep", "collect", s(&sharded)]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.starts_with("collected 4 runs"), "{stdout}");
+    // The same runs, the same figures apart from the wall-clock columns.
     let collected = std::fs::read_to_string(sharded.join("summary.csv")).unwrap();
     assert_eq!(
         common::deterministic_rows(&collected),
-        common::deterministic_rows(&csv)
+        common::deterministic_rows(&runs.summary)
     );
-    // Compare accepts the sweep folder; plot draws one of its runs.
+}
+
+#[test]
+fn compare_takes_a_sweep_folder_as_its_runs() {
+    let runs = four_real_runs();
+    let dir = tempfile::tempdir().unwrap();
     let cmp = dir.path().join("cmp");
-    let (code, stdout, err) = mantra(&["compare", s(&out), "--out", s(&cmp)]);
+    let (code, stdout, err) = mantra(&["compare", s(&runs.out), "--out", s(&cmp)]);
     assert_eq!(code, 0, "{err}");
+    // The table (a header and one line per run), then the line naming the files written.
     assert_eq!(stdout.lines().count(), 6, "{stdout}");
     assert!(cmp.join("comparison.svg").is_file());
+}
+
+#[test]
+fn plot_draws_a_run_of_a_sweep() {
+    let runs = four_real_runs();
+    let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("run.png");
-    let run0 = out.join("000_switch_time-0.1_hierarchy-switching");
-    let (code, _, err) = mantra(&["plot", s(&run0), "-o", s(&png)]);
+    let (code, _, err) = mantra(&["plot", s(&runs.out.join(FIRST_RUN)), "-o", s(&png)]);
     assert_eq!(code, 0, "{err}");
-    // A run checked against itself passes.
-    let (code, _, _) = mantra(&["check", s(&run0), "--against", s(&run0)]);
-    assert_eq!(code, 0);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn a_run_of_a_sweep_checked_against_itself_passes() {
+    let run = four_real_runs().out.join(FIRST_RUN);
+    let (code, _, err) = mantra(&["check", s(&run), "--against", s(&run)]);
+    assert_eq!(code, 0, "{err}");
 }
 
 #[test]
@@ -141,7 +197,7 @@ fn mantra_with_path(args: &[&str], path: &str) -> (i32, String, String) {
     mantra_with_env(args, &[("PATH", path)])
 }
 
-fn four_runs(dir: &Path) -> std::path::PathBuf {
+fn four_runs(dir: &Path) -> PathBuf {
     write_sweep(
         dir,
         "set: {control.duration: 0.2}\ngrid:\n  control.switch_time: [0.05, 0.1]\n\

@@ -1,8 +1,9 @@
 //! Integration tests of `mantra inspect`: the JSON report against the library, the readable
 //! summary, and the error messages of bad inputs.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use mantra::kinematics::{
     BaseKind, Data, Model, Postures, center_of_mass, forward_kinematics, link_pose,
@@ -13,17 +14,10 @@ fn urdf() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/centauro/centauro.urdf")
 }
 
+/// `mantra inspect ARGS`: success, standard output, standard error.
 fn inspect(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .arg("inspect")
-        .args(args)
-        .output()
-        .expect("mantra runs");
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let (code, out, err) = common::mantra(&[&["inspect"], args].concat());
+    (code == 0, out, err)
 }
 
 fn numbers(v: &Value) -> Vec<f64> {

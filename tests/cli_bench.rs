@@ -1,19 +1,11 @@
 //! `mantra bench sim`: the table it prints for the standing robot and its errors.
 
-use std::process::Command;
+mod common;
 
+/// `mantra bench ARGS`: success, standard output, standard error.
 fn bench(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mantra"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("bench")
-        .args(args)
-        .output()
-        .expect("mantra runs");
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let (code, out, err) = common::mantra(&[&["bench"], args].concat());
+    (code == 0, out, err)
 }
 
 #[test]
