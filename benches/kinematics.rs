@@ -9,9 +9,10 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use mantra::ellipsoid::velocity_manipulability;
 use mantra::kinematics::{
-    BaseKind, Data, JointGroup, Model, Postures, com_jacobian, forward_kinematics,
-    joint_groups_columns, manipulability_jacobian, point_jacobian,
+    BaseKind, Data, Model, Postures, com_jacobian, forward_kinematics, manipulability_jacobian,
+    point_jacobian,
 };
+use mantra::robot::{JointGroup, RobotDescription};
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 
 fn control_step(c: &mut Criterion) {
@@ -29,7 +30,10 @@ fn control_step(c: &mut Criterion) {
         .collect();
     let left = model.link_id("arm1_8").unwrap();
     let right = model.link_id("arm2_8").unwrap();
-    let columns = joint_groups_columns(&model, &[JointGroup::RightArm, JointGroup::Torso]).unwrap();
+    let robot = RobotDescription::beside(&root.join("centauro.urdf")).unwrap();
+    let columns = robot
+        .joint_groups_columns(&model, &[JointGroup::RightArm, JointGroup::Torso])
+        .unwrap();
     let mut data = Data::new(&model);
     let mut jf = vec![Matrix6xX::zeros(model.nv()); 4];
     let mut jc = Matrix3xX::zeros(model.nv());
@@ -57,7 +61,9 @@ fn control_step(c: &mut Criterion) {
     c.bench_function("centauro forward kinematics", |b| {
         b.iter(|| forward_kinematics(&model, &mut data, black_box(&q)).unwrap())
     });
-    let all = joint_groups_columns(&model, &[JointGroup::All]).unwrap();
+    let all = robot
+        .joint_groups_columns(&model, &[JointGroup::All])
+        .unwrap();
     c.bench_function("centauro manipulability Jacobian (all 44 columns)", |b| {
         b.iter(|| manipulability_jacobian(&model, right, black_box(&jr), &all, &mut jm))
     });

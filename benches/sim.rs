@@ -9,18 +9,21 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mantra::robot::RobotDescription;
 use mantra::sim::{Actuation, SimConfig, World};
 
 fn physics_step(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/centauro");
+    let defaults =
+        SimConfig::for_robot(&RobotDescription::beside(&root.join("centauro.urdf")).unwrap());
     let rapier_defaults = SimConfig {
         solver_iterations: 4,
         pgs_iterations: 1,
         friction_in_bias_pass: false,
-        ..SimConfig::default()
+        ..defaults.clone()
     };
     for (label, base) in [
-        ("defaults", SimConfig::default()),
+        ("defaults", defaults),
         ("rapier solver defaults", rapier_defaults),
     ] {
         for actuation in [Actuation::Kinematic, Actuation::Motors] {

@@ -7,8 +7,10 @@
 //!
 //! Modules follow the architecture: [`spd`] (the SPD manifold), [`ellipsoid`]
 //! (manipulability ellipsoids of plain Jacobians), [`minimum_jerk`] (the minimum-jerk
-//! profile), [`kinematics`] (the controller's own model), [`sim`] (the Rapier world),
-//! [`learning`] (GMM/GMR), [`human`] (human arm model and demonstrations), [`control`] (tasks and hierarchies), [`scenario`]
+//! profile), [`kinematics`] (the controller's own model), [`robot`] (the robot's
+//! `robot.yaml`: its feet, hands and joint groups), [`sim`] (the Rapier world),
+//! [`learning`] (GMM/GMR), [`human`] (human arm model and demonstrations), [`control`]
+//! (tasks and hierarchies), [`scenario`]
 //! (YAML schema), [`experiment`] (runs and sweeps), [`trace`] (outputs and comparisons),
 //! [`io`] (atomic file output), [`plot`] (figures and the bundled font), [`paper`] (the
 //! paper's results in one folder) and [`cli`] (the command line).
@@ -28,6 +30,7 @@ pub mod paper;
 pub mod plot;
 #[cfg(feature = "record")]
 pub mod record;
+pub mod robot;
 pub mod scenario;
 pub mod scene;
 pub mod sim;

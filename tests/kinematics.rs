@@ -8,12 +8,13 @@ use std::path::{Path, PathBuf};
 
 use mantra::ellipsoid::{dual_arm_manipulability, force_manipulability, velocity_manipulability};
 use mantra::kinematics::{
-    BaseKind, Configuration, Data, JointGroup, Model, Postures, base_velocity_for_momentum,
-    center_of_mass, centroidal_momentum_matrix, com_jacobian, dual_manipulability_jacobian,
-    force_manipulability_jacobian, forward_kinematics, integrate, jacobian_derivative,
-    joint_group_columns, link_pose, manipulability_jacobian, point_jacobian, point_position,
-    read_configuration, world_point_jacobian,
+    BaseKind, Configuration, Data, Model, Postures, base_velocity_for_momentum, center_of_mass,
+    centroidal_momentum_matrix, com_jacobian, dual_manipulability_jacobian,
+    force_manipulability_jacobian, forward_kinematics, integrate, jacobian_derivative, link_pose,
+    manipulability_jacobian, point_jacobian, point_position, read_configuration,
+    world_point_jacobian,
 };
+use mantra::robot::{JointGroup, RobotDescription};
 use mantra::spd::mandel3;
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 use rand::{RngExt, SeedableRng};
@@ -336,8 +337,15 @@ fn manipulability_jacobians_match_finite_differences() {
         let model = centauro(base);
         let actuated: Vec<usize> = (model.base_dofs()..model.nv()).collect();
         let arm_torso = {
-            let mut c = joint_group_columns(&model, JointGroup::RightArm).unwrap();
-            c.extend(joint_group_columns(&model, JointGroup::Torso).unwrap());
+            let robot = RobotDescription::beside(&centauro_path()).unwrap();
+            let mut c = robot
+                .joint_group_columns(&model, JointGroup::RightArm)
+                .unwrap();
+            c.extend(
+                robot
+                    .joint_group_columns(&model, JointGroup::Torso)
+                    .unwrap(),
+            );
             c
         };
         for columns in [actuated, arm_torso] {
@@ -455,7 +463,8 @@ fn centauro_coordinate_order_and_groups() {
         ]
     );
     assert_eq!(names[43], "j_wheel_4");
-    let group = |g| joint_group_columns(&model, g).unwrap();
+    let robot = RobotDescription::beside(&centauro_path()).unwrap();
+    let group = |g| robot.joint_group_columns(&model, g).unwrap();
     let right = group(JointGroup::RightArm);
     assert_eq!(right.len(), 7);
     assert_eq!(right[0], 6 + model.joint_index("j_arm2_1").unwrap());

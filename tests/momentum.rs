@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use mantra::kinematics::{
     BaseKind, Data, Model, center_of_mass, centroidal_momentum_matrix, forward_kinematics,
 };
+use mantra::robot::RobotDescription;
 use mantra::sim::{Actuation, RobotState, SimConfig, World};
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
@@ -22,7 +23,9 @@ fn floating(actuation: Actuation) -> World {
         actuation,
         gravity: [0.0; 3],
         ground: false,
-        ..SimConfig::default()
+        ..SimConfig::for_robot(
+            &RobotDescription::beside(&robot_dir().join("centauro.urdf")).unwrap(),
+        )
     };
     let dir = robot_dir();
     World::from_posture(

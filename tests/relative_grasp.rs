@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 
 use mantra::experiment;
 use mantra::kinematics::{
-    self, BaseKind, Data, JointGroup, Model, center_of_mass, forward_kinematics, point_jacobian,
+    BaseKind, Data, Model, center_of_mass, forward_kinematics, point_jacobian,
 };
+use mantra::robot::JointGroup;
 use mantra::scenario::{self, Scenario};
 use nalgebra::{Isometry3, Matrix3, Matrix6xX, Vector3};
 
@@ -82,14 +83,16 @@ fn measure(value: serde_json::Value, path: &Path, cache: &Path) -> Measured {
     let mut prepared = experiment::prepare(&s, cache, false).unwrap();
     let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating).unwrap();
     let mut data = Data::new(&model);
-    let columns = kinematics::joint_groups_columns(
-        &model,
-        &[JointGroup::Torso, JointGroup::RightArm, JointGroup::LeftArm],
-    )
-    .unwrap();
+    let robot = s.robot_description().unwrap();
+    let columns = robot
+        .joint_groups_columns(
+            &model,
+            &[JointGroup::Torso, JointGroup::RightArm, JointGroup::LeftArm],
+        )
+        .unwrap();
     let names = s.end_effectors();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let wheels = experiment::FEET;
+    let wheels = &robot.feet;
     let world = &mut prepared.world;
     let first = world.read_state();
     let hands0 = first.hands.unwrap();

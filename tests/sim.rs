@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use mantra::kinematics::{BaseKind, Configuration, Data, Model, forward_kinematics, link_pose};
+use mantra::robot::RobotDescription;
 use mantra::sim::{Actuation, LoadConfig, PhysicsFailure, SimConfig, SimError, World};
 use nalgebra::Vector3;
 
@@ -15,6 +16,11 @@ fn urdf() -> PathBuf {
     robot_dir().join("centauro.urdf")
 }
 
+/// The simulator's defaults for Centauro (its feet, hands and frozen joints).
+fn centauro_config() -> SimConfig {
+    SimConfig::for_robot(&RobotDescription::beside(&urdf()).unwrap())
+}
+
 fn home(config: SimConfig) -> Result<World, SimError> {
     World::from_posture(&urdf(), &robot_dir().join("postures.yaml"), "home", config)
 }
@@ -22,7 +28,7 @@ fn home(config: SimConfig) -> Result<World, SimError> {
 fn config(actuation: Actuation) -> SimConfig {
     SimConfig {
         actuation,
-        ..SimConfig::default()
+        ..centauro_config()
     }
 }
 
@@ -101,7 +107,7 @@ fn stands_still_with_joint_motors() {
 
 #[test]
 fn starts_with_the_wheels_on_the_ground_at_rest() {
-    let world = home(SimConfig::default()).unwrap();
+    let world = home(centauro_config()).unwrap();
     let radius = world.wheel_radius();
     assert_eq!(radius, 0.078);
     for i in 1..=4 {
@@ -121,7 +127,7 @@ fn starts_with_the_wheels_on_the_ground_at_rest() {
 fn carries_the_load_between_the_hands() {
     let mut world = home(SimConfig {
         load: Some(LoadConfig::default()),
-        ..SimConfig::default()
+        ..centauro_config()
     })
     .unwrap();
     let in_hands = |s: &mantra::sim::RobotState| {
@@ -153,7 +159,7 @@ fn carries_the_load_between_the_hands() {
 
 #[test]
 fn link_poses_agree_with_the_kinematics() {
-    let mut world = home(SimConfig::default()).unwrap();
+    let mut world = home(centauro_config()).unwrap();
     let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
     let mut command = vec![0.0; names.len()];
     for (joint, v) in [
@@ -189,7 +195,7 @@ fn link_poses_agree_with_the_kinematics() {
 
 #[test]
 fn kinematic_joints_follow_the_command_exactly() {
-    let mut world = home(SimConfig::default()).unwrap();
+    let mut world = home(centauro_config()).unwrap();
     let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
     let q0 = world.read_state().q;
     let mut command = vec![0.0; names.len()];
@@ -220,7 +226,7 @@ fn kinematic_joints_follow_the_command_exactly() {
 
 #[test]
 fn kinematic_command_stops_at_the_joint_limit() {
-    let mut world = home(SimConfig::default()).unwrap();
+    let mut world = home(centauro_config()).unwrap();
     let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
     let k = names.iter().position(|n| *n == "j_arm1_4").unwrap();
     let (_, upper) = world.joint_limits()[k];
@@ -254,7 +260,7 @@ fn motors_realize_the_commanded_velocity() {
 fn a_fall_stops_the_run_naming_the_step() {
     let mut world = home(SimConfig {
         gravity: [40.0, 0.0, -9.81],
-        ..SimConfig::default()
+        ..centauro_config()
     })
     .unwrap();
     let error = (0..300)
@@ -288,7 +294,7 @@ fn bad_props_are_rejected() {
             size,
             ..LoadConfig::default()
         }),
-        ..SimConfig::default()
+        ..centauro_config()
     };
     assert_eq!(
         build_error(load(-5.0, [0.3, 0.3, 0.2])),
@@ -318,7 +324,7 @@ fn bad_props_are_rejected() {
             size: [0.6, -1.0, 0.55],
             friction: 0.8,
         }],
-        ..SimConfig::default()
+        ..centauro_config()
     };
     assert_eq!(
         build_error(table),
@@ -326,7 +332,7 @@ fn bad_props_are_rejected() {
     );
     let frozen = SimConfig {
         frozen_joints: vec!["elbow".to_string()],
-        ..SimConfig::default()
+        ..centauro_config()
     };
     assert_eq!(
         build_error(frozen),
@@ -336,7 +342,7 @@ fn bad_props_are_rejected() {
 
 #[test]
 fn bad_commands_are_rejected() {
-    let mut world = home(SimConfig::default()).unwrap();
+    let mut world = home(centauro_config()).unwrap();
     assert_eq!(
         world.send_command(&[0.0; 3]).unwrap_err().to_string(),
         "joint velocity command has 3 entries, expected 44 (one per actuated joint)"

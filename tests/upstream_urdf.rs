@@ -51,7 +51,7 @@ fn the_sm_scenario_runs_on_the_upstream_mesh_description() {
     else {
         return;
     };
-    // The upstream file next to the postures of the shipped model; its relative mesh names
+    // The upstream file next to the postures and the description of the shipped model; its relative mesh names
     // resolve against its folder, where `meshes` points at the upstream meshes.
     let work = tempfile::tempdir().unwrap();
     let robot = work.path().join("robot");
@@ -60,6 +60,11 @@ fn the_sm_scenario_runs_on_the_upstream_mesh_description() {
     std::fs::copy(
         repository().join("robots/centauro/postures.yaml"),
         robot.join("postures.yaml"),
+    )
+    .unwrap();
+    std::fs::copy(
+        repository().join("robots/centauro/robot.yaml"),
+        robot.join("robot.yaml"),
     )
     .unwrap();
     std::os::unix::fs::symlink(

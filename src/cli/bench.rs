@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 
+use crate::robot::RobotDescription;
 use crate::sim::{Actuation, SimConfig, World};
 
 /// Arguments of `mantra bench`.
@@ -87,7 +88,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.repeat == 0 {
         bail!("--repeat must be at least 1");
     }
-    let base = SimConfig::default();
+    let robot = RobotDescription::beside(&args.urdf)?;
+    let base = SimConfig::for_robot(&robot);
     let mut settings = vec![
         ("kinematic (default)".to_string(), base.clone()),
         (

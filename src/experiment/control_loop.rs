@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 
 use super::error::ExperimentError;
-use super::robot::{Evaluation, RobotKinematics};
+use super::robot::{Evaluation, RobotKinematics, description_of};
 use crate::control::HierarchyKind;
 use crate::control::{
     self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, OrientationHold,
@@ -169,9 +169,15 @@ impl ControlLoop {
             .collect();
         let n = lower.len();
         let relative = s.control.grasp == GraspMode::Relative;
-        let mut robot =
-            RobotKinematics::new(model, s.task, &s.end_effectors(), &s.ellipsoid_joints())?
-                .with_momentum(relative);
+        let description = description_of(s)?;
+        let mut robot = RobotKinematics::new(
+            model,
+            s.task,
+            &description,
+            &s.end_effectors(),
+            &s.ellipsoid_joints(),
+        )?
+        .with_momentum(relative);
         let eval0 = robot.evaluate(first)?;
         let balance = BalanceReference {
             feet: eval0.feet.clone(),

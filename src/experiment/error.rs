@@ -8,6 +8,7 @@ use crate::human::DemonstrationsError;
 use crate::human::synthetic::SyntheticError;
 use crate::kinematics::KinematicsError;
 use crate::learning::LearnError;
+use crate::robot::RobotError;
 use crate::scenario::ScenarioError;
 use crate::sim::SimError;
 use crate::trace::TraceError;
@@ -24,6 +25,20 @@ pub enum ExperimentError {
     /// A joint group named by the scenario does not exist.
     #[error("kinematics: unknown joint group `{0}`")]
     UnknownJointGroup(String),
+    /// Task c5 needs the robot's right and left hands as its end-effectors.
+    #[error(
+        "task c5 holds the load with the right and the left hand, but no end-effector is the {side} hand (`hands.{side}` of {})",
+        file.display()
+    )]
+    MissingHand {
+        /// The side without an end-effector.
+        side: &'static str,
+        /// The robot description.
+        file: PathBuf,
+    },
+    /// The robot description could not be read or does not fit its URDF.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
     /// The demonstrations file could not be read or used.
     #[error("demonstrations: {0}")]
     Demonstrations(#[from] DemonstrationsError),

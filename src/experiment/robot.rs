@@ -1,19 +1,19 @@
 //! The controller's view of the robot at one control step: the kinematic quantities the
 //! tasks need, computed with [`crate::kinematics`] from the state the simulator reports.
 
+use std::borrow::Cow;
+
 use nalgebra::{DVector, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3};
 
 use super::error::ExperimentError;
 use crate::ellipsoid;
 use crate::kinematics::{
-    self, Configuration, Data, JointGroup, KinematicsError, LinkId, Model, center_of_mass,
-    com_jacobian, forward_kinematics, link_pose, point_jacobian,
+    self, Configuration, Data, KinematicsError, LinkId, Model, center_of_mass, com_jacobian,
+    forward_kinematics, link_pose, point_jacobian,
 };
-use crate::scenario::TransferTask;
+use crate::robot::{JointGroup, RobotDescription, Side};
+use crate::scenario::{Scenario, TransferTask};
 use crate::sim::RobotState;
-
-/// Names of the foot (wheel) links, in the simulator's foot order.
-pub const FEET: [&str; 4] = ["wheel_1", "wheel_2", "wheel_3", "wheel_4"];
 
 /// The kinematic model, its workspace, the links and columns a run uses and the
 /// evaluation it fills at every control step (reused: an evaluation allocates nothing).
@@ -23,6 +23,8 @@ pub struct RobotKinematics {
     task: TransferTask,
     feet: Vec<LinkId>,
     hands: Vec<LinkId>,
+    right: usize,
+    left: usize,
     columns: Vec<usize>,
     configuration: Configuration,
     force_j: Matrix6xX<f64>,
@@ -47,8 +49,8 @@ pub struct Evaluation {
     pub com: Vector3<f64>,
     /// Its Jacobian (3 x (6 + n)).
     pub com_jacobian: Matrix3xX<f64>,
-    /// The robot's ellipsoid: velocity manipulability of the right hand (SM) or dual-arm
-    /// force manipulability (C5).
+    /// The robot's ellipsoid: velocity manipulability of the end-effector (SM) or dual-arm
+    /// force manipulability of the right and left hands (C5).
     pub manipulability: Matrix3<f64>,
     /// Its manipulability Jacobian (6 x (6 + n), Mandel rows).
     pub manipulability_jacobian: Matrix6xX<f64>,
@@ -57,20 +59,29 @@ pub struct Evaluation {
     pub momentum_matrix: Matrix6xX<f64>,
 }
 
-fn group(name: &str) -> Option<JointGroup> {
-    JointGroup::ALL.into_iter().find(|g| g.name() == name)
+/// The robot description of scenario `s`: the one read when it was loaded, or read now
+/// from beside its URDF for a scenario that was not loaded through [`crate::scenario`].
+pub(super) fn description_of(s: &Scenario) -> Result<Cow<'_, RobotDescription>, ExperimentError> {
+    Ok(match s.robot_description() {
+        Some(robot) => Cow::Borrowed(robot),
+        None => Cow::Owned(RobotDescription::beside(&s.robot.urdf)?),
+    })
 }
 
 impl RobotKinematics {
-    /// Prepares the evaluation for `task` with the given hand links and ellipsoid joint
-    /// groups.
+    /// Prepares the evaluation for `task` on `robot` (its feet and joint groups) with the
+    /// given end-effector links (`hands`) and ellipsoid joint groups. For C5 the two
+    /// end-effectors must be the robot's right and left hands, in either order: the side of
+    /// each comes from the description.
     pub fn new(
         model: Model,
         task: TransferTask,
+        robot: &RobotDescription,
         hands: &[String],
         groups: &[String],
     ) -> Result<RobotKinematics, ExperimentError> {
-        let feet = FEET
+        let feet = robot
+            .feet
             .iter()
             .map(|f| model.link_id(f))
             .collect::<Result<Vec<_>, _>>()?;
@@ -78,11 +89,29 @@ impl RobotKinematics {
             .iter()
             .map(|h| model.link_id(h))
             .collect::<Result<Vec<_>, _>>()?;
+        let (right, left) = match task {
+            TransferTask::Sm => (0, 0),
+            TransferTask::C5 => {
+                let index = |side: Side| {
+                    hands
+                        .iter()
+                        .position(|h| robot.side_of(h) == Some(side))
+                        .ok_or_else(|| ExperimentError::MissingHand {
+                            side: side.as_str(),
+                            file: robot.file.clone(),
+                        })
+                };
+                (index(Side::Right)?, index(Side::Left)?)
+            }
+        };
         let groups = groups
             .iter()
-            .map(|g| group(g).ok_or_else(|| ExperimentError::UnknownJointGroup(g.clone())))
+            .map(|g| {
+                g.parse::<JointGroup>()
+                    .map_err(|_| ExperimentError::UnknownJointGroup(g.clone()))
+            })
             .collect::<Result<Vec<_>, _>>()?;
-        let columns = kinematics::joint_groups_columns(&model, &groups)?;
+        let columns = robot.joint_groups_columns(&model, &groups)?;
         let nv = model.nv();
         let data = Data::new(&model);
         let evaluation = Evaluation {
@@ -110,6 +139,8 @@ impl RobotKinematics {
             evaluation,
             feet,
             hands: hand_ids,
+            right,
+            left,
             columns,
             model,
         })
@@ -181,6 +212,7 @@ impl RobotKinematics {
                 &mut e.momentum_matrix,
             );
         }
+        let (right, left) = (self.right, self.left);
         e.manipulability = match self.task {
             TransferTask::Sm => {
                 kinematics::manipulability_jacobian(
@@ -194,16 +226,16 @@ impl RobotKinematics {
             }
             TransferTask::C5 => {
                 let velocity = ellipsoid::dual_arm_manipulability(
-                    &e.hand_jacobians[0],
-                    &e.hand_jacobians[1],
+                    &e.hand_jacobians[right],
+                    &e.hand_jacobians[left],
                     &self.columns,
                 );
                 kinematics::dual_manipulability_jacobian(
                     &self.model,
-                    self.hands[0],
-                    &e.hand_jacobians[0],
-                    self.hands[1],
-                    &e.hand_jacobians[1],
+                    self.hands[right],
+                    &e.hand_jacobians[right],
+                    self.hands[left],
+                    &e.hand_jacobians[left],
                     &self.columns,
                     &mut self.force_j,
                 );

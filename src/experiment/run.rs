@@ -8,9 +8,11 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::control_loop::{ControlLoop, ControlStep, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
+use super::robot::description_of;
 use crate::control::HierarchyKind;
 use crate::io::write_atomic;
 use crate::kinematics::{BaseKind, Model, Postures};
+use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
@@ -56,9 +58,9 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), ExperimentError> {
     })
 }
 
-/// The simulator configuration of a scenario, the base starting at `base` when the posture
-/// gives one.
-fn sim_config(s: &Scenario, base: Option<BasePose>) -> SimConfig {
+/// The simulator configuration of a scenario on `robot`, the base starting at `base` when
+/// the posture gives one.
+fn sim_config(s: &Scenario, robot: &RobotDescription, base: Option<BasePose>) -> SimConfig {
     let mut c = SimConfig {
         gravity: s.world.gravity,
         ground: s.world.ground,
@@ -69,7 +71,7 @@ fn sim_config(s: &Scenario, base: Option<BasePose>) -> SimConfig {
         actuation: s.physics.actuation,
         load: s.world.load.clone(),
         props: s.world.props.clone(),
-        ..SimConfig::default()
+        ..SimConfig::for_robot(robot)
     };
     if let Some(n) = s.physics.solver_iterations {
         c.solver_iterations = n;
@@ -115,18 +117,14 @@ pub struct Simulated {
 }
 
 /// Builds what a run of scenario `s` needs before its control loop: the robot model and
-/// the initial posture (`postures.yaml` next to the URDF), the desired profile (learned
+/// the initial posture (from the postures file of the robot's description), the desired
+/// profile (learned
 /// models cached in `cache_dir`), the world and the [`ControlLoop`]. `mantra run` and the
 /// control-step benchmark start from here.
 pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared, ExperimentError> {
     let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating)?;
-    let postures_file = s
-        .robot
-        .urdf
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join("postures.yaml");
-    let postures = Postures::read(&postures_file)?;
+    let robot = description_of(s)?;
+    let postures = Postures::read(&robot.postures)?;
     let q0 = postures.configuration(&model, &s.robot.posture)?;
     let base = postures.has_base(&s.robot.posture).then(|| {
         let p = q0.base_position;
@@ -142,7 +140,8 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
     let steps = (s.control.duration / period).round() as usize;
     let desired = desired_profile(s, steps + 1, cache_dir)?;
 
-    let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), sim_config(s, base))?;
+    let config = sim_config(s, &robot, base);
+    let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), config)?;
     let control = ControlLoop::new(
         s,
         model,

@@ -2,7 +2,7 @@
 //! [`crate::ellipsoid`].
 //!
 //! Ellipsoids use the position rows (0..3) of point Jacobians and a set of columns (the
-//! actuated columns, or a joint group: see [`joint_group_columns`](super::joint_group_columns)).
+//! actuated columns, or a joint group: see [`RobotDescription::joint_group_columns`](crate::robot::RobotDescription::joint_group_columns)).
 //! Manipulability Jacobians keep every one of the `model.nv()` columns: column k is the
 //! Mandel vector `[m11, m22, m33, s m12, s m23, s m13]` (s = sqrt 2) of `dM/dq_k`.
 

@@ -21,7 +21,6 @@ mod data;
 mod error;
 mod forward_kinematics;
 mod jacobian;
-mod joint_groups;
 mod kinematics_derivatives;
 mod manipulability;
 mod model;
@@ -34,7 +33,6 @@ pub use data::Data;
 pub use error::KinematicsError;
 pub use forward_kinematics::{forward_kinematics, link_pose, point_position};
 pub use jacobian::{point_jacobian, world_point_jacobian};
-pub use joint_groups::{JointGroup, joint_group_columns, joint_groups_columns};
 pub use kinematics_derivatives::jacobian_derivative;
 pub use manipulability::{
     dual_manipulability_jacobian, force_manipulability_jacobian, manipulability_jacobian,

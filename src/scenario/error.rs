@@ -5,6 +5,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use super::keys::KeyLines;
+use crate::robot::RobotError;
 
 /// An error in a scenario file.
 #[derive(Debug, thiserror::Error)]
@@ -45,6 +46,20 @@ pub enum ScenarioError {
         set_by: Option<String>,
         /// What is wrong.
         message: String,
+    },
+    /// The robot's description (`robot.yaml` beside the URDF of `robot.urdf`) cannot be read
+    /// or does not fit the URDF.
+    #[error("{}{}: key `robot.urdf`{}: {source}", file.display(), LinePrefix(*line), SetBy(set_by))]
+    Robot {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line of `robot.urdf`, when written in the file.
+        line: Option<u64>,
+        /// The `--set` override that gave `robot.urdf`, when it did not come from the file.
+        set_by: Option<String>,
+        /// What is wrong with the description.
+        #[source]
+        source: RobotError,
     },
     /// A `--set KEY=VALUE` override that cannot be applied.
     #[error("{}: --set `{item}`: {message}", file.display())]

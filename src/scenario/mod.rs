@@ -21,6 +21,7 @@ mod validate;
 use std::path::{Path, PathBuf};
 
 use crate::control::HierarchyKind;
+use crate::robot::RobotDescription;
 
 pub use error::ScenarioError;
 pub use schema::{
@@ -208,20 +209,23 @@ impl Scenario {
             .unwrap_or(Path::new("."))
             .to_path_buf();
         self.resolve(&base);
-        validate::validate(&self, path, origins)?;
+        let (urdf, robot) = validate::robot(&self, path, origins)?;
+        if self.control.end_effectors.is_none() {
+            self.control.end_effectors = Some(self.task.default_end_effectors(&robot));
+        }
+        self.description = Some(robot);
+        validate::validate(&self, &urdf, path, origins)?;
         Ok(self)
     }
 
-    /// Fills in the task-dependent defaults and makes every path absolute (relative paths
-    /// are taken from `base`, the scenario file's folder, itself taken from the current
-    /// folder). Idempotent.
+    /// Fills in the task-dependent defaults but the end-effectors (which come from the
+    /// robot's description) and makes every path absolute (relative paths are taken from
+    /// `base`, the scenario file's folder, itself taken from the current folder).
+    /// Idempotent.
     fn resolve(&mut self, base: &Path) {
         let task = self.task;
         let control = &mut self.control;
         control.hierarchy.get_or_insert(task.default_hierarchy());
-        control
-            .end_effectors
-            .get_or_insert_with(|| task.default_end_effectors());
         control.target.get_or_insert(task.default_target());
         control
             .ellipsoid_joints
@@ -263,10 +267,18 @@ impl Scenario {
 
     /// The end-effector links (resolved).
     pub fn end_effectors(&self) -> Vec<String> {
-        self.control
-            .end_effectors
-            .clone()
-            .unwrap_or_else(|| self.task.default_end_effectors())
+        match (&self.control.end_effectors, &self.description) {
+            (Some(links), _) => links.clone(),
+            (None, Some(robot)) => self.task.default_end_effectors(robot),
+            (None, None) => Vec::new(),
+        }
+    }
+
+    /// The robot's description (`robot.yaml` beside the URDF), read and checked against the
+    /// URDF when the scenario was loaded; `None` only for a scenario deserialized without
+    /// [`Scenario::load`], [`Scenario::from_yaml`] or [`Scenario::from_value`].
+    pub fn robot_description(&self) -> Option<&RobotDescription> {
+        self.description.as_ref()
     }
 
     /// The target (resolved).

@@ -12,6 +12,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::control::{Composition, HierarchyKind};
+use crate::robot::{RobotDescription, Side};
 use crate::sim::{Actuation, BoxProp, LoadConfig};
 
 /// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).
@@ -49,6 +50,10 @@ pub struct Scenario {
     /// Where the outputs go.
     #[serde(default)]
     pub output: OutputConfig,
+    /// The robot's description (`robot.yaml` beside the URDF), read when the scenario is
+    /// loaded; not part of the file.
+    #[serde(skip)]
+    pub(super) description: Option<RobotDescription>,
 }
 
 /// The transfer task.
@@ -70,12 +75,17 @@ impl TransferTask {
         }
     }
 
-    /// Default end-effector links: the right hand for SM, right then left hand for C5.
-    pub fn default_end_effectors(self) -> Vec<String> {
-        match self {
-            TransferTask::Sm => vec!["arm2_8".to_string()],
-            TransferTask::C5 => vec!["arm2_8".to_string(), "arm1_8".to_string()],
-        }
+    /// Default end-effector links of `robot`: the right hand for SM, the right then the
+    /// left hand for C5 (the hands the robot's description lacks are left out).
+    pub fn default_end_effectors(self, robot: &RobotDescription) -> Vec<String> {
+        let sides: &[Side] = match self {
+            TransferTask::Sm => &[Side::Right],
+            TransferTask::C5 => &[Side::Right, Side::Left],
+        };
+        sides
+            .iter()
+            .filter_map(|&side| robot.hand(side).map(str::to_string))
+            .collect()
     }
 
     /// Default actions learned from (method.md section 5): Ca, Pl, Fm for SM; Pi, Ca for C5.
@@ -125,9 +135,10 @@ impl fmt::Display for TransferTask {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotConfig {
-    /// URDF file, relative to the scenario file.
+    /// URDF file, relative to the scenario file; its folder holds the robot's description
+    /// `robot.yaml` ([`crate::robot`]).
     pub urdf: PathBuf,
-    /// Named posture from the postures file next to the URDF (`postures.yaml`).
+    /// Named posture from the postures file the description names.
     pub posture: String,
 }
 
@@ -312,7 +323,8 @@ pub struct ControlConfig {
     pub damping_threshold: f64,
     /// Priority composition.
     pub composition: Composition,
-    /// End-effector links (default per task).
+    /// End-effector links (default per task: the right hand of the robot's description for
+    /// SM, its right and left hands for C5).
     pub end_effectors: Option<Vec<String>>,
     /// Target: a point `[x, y, z]` in the world frame, or `hold` (default per task).
     pub target: Option<Target>,
@@ -445,8 +457,8 @@ pub struct PhysicsConfig {
     /// Solve friction in the position-correcting pass too (the simulator's default when
     /// absent).
     pub friction_in_bias_pass: Option<bool>,
-    /// Actuated joints held at their initial value (the simulator's default list when
-    /// absent: neck, velodyne, wrist force-torque joints; wheels are always locked).
+    /// Actuated joints held at their initial value (the `frozen_joints` of the robot's
+    /// description when absent; wheels are always locked).
     pub frozen_joints: Option<Vec<String>>,
 }
 

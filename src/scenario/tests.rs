@@ -3,7 +3,8 @@ use std::path::PathBuf;
 use super::*;
 use crate::control::{Composition, HierarchyKind};
 
-/// A scenario folder with a tiny URDF that has the two hand links.
+/// A scenario folder with a tiny URDF that has the two hand links, its description and its
+/// postures.
 struct Fixture {
     dir: tempfile::TempDir,
 }
@@ -22,6 +23,12 @@ const URDF: &str = r#"<robot name="tiny">
   </joint>
 </robot>"#;
 
+const ROBOT: &str = "postures: postures.yaml
+feet: [base_link]
+hands: {right: arm2_8, left: arm1_8}
+arms: {right: [j2], left: [j1]}
+";
+
 const GOOD: &str = "name: test
 task: sm
 robot:
@@ -38,6 +45,8 @@ impl Fixture {
     fn new() -> Fixture {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("tiny.urdf"), URDF).unwrap();
+        std::fs::write(dir.path().join("robot.yaml"), ROBOT).unwrap();
+        std::fs::write(dir.path().join("postures.yaml"), "home: {}\n").unwrap();
         Fixture { dir }
     }
 

@@ -5,9 +5,7 @@ use std::path::Path;
 use super::KeyOrigins;
 use super::error::ScenarioError;
 use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
-
-/// The joint groups an ellipsoid can be built from (the kinematics' group names).
-pub const JOINT_GROUPS: [&str; 5] = ["right_arm", "left_arm", "torso", "legs", "all"];
+use crate::robot::{JointGroup, RobotDescription, Side};
 
 /// The actions of each task, in the task's order (method.md section 4).
 pub fn task_actions(task: TransferTask) -> &'static [&'static str] {
@@ -66,21 +64,41 @@ impl Checker<'_> {
     }
 }
 
-/// Checks every value of a resolved scenario; the first problem found is returned.
-pub(super) fn validate(
+/// Checks the name and the robot of a scenario whose paths are resolved: the URDF, read,
+/// and the robot's description beside it, read and checked against it.
+pub(super) fn robot(
     s: &Scenario,
     file: &Path,
     origins: &KeyOrigins,
-) -> Result<(), ScenarioError> {
+) -> Result<(urdf_rs::Robot, RobotDescription), ScenarioError> {
     let c = Checker { file, origins };
     if s.name.trim().is_empty() || s.name.contains(['/', '\\']) {
         return Err(c.err("name", "must be a non-empty name without path separators"));
     }
-
-    // Robot.
     c.exists("robot.urdf", &s.robot.urdf)?;
     let robot = urdf_rs::read_file(&s.robot.urdf)
         .map_err(|e| c.err("robot.urdf", format!("cannot read the URDF: {e}")))?;
+    let description =
+        RobotDescription::beside(&s.robot.urdf).map_err(|source| ScenarioError::Robot {
+            file: file.to_path_buf(),
+            line: origins.line_of("robot.urdf"),
+            set_by: origins.set_by("robot.urdf").map(str::to_string),
+            source,
+        })?;
+    Ok((robot, description))
+}
+
+/// Checks every value of a resolved scenario on its URDF `robot`; the first problem found
+/// is returned.
+pub(super) fn validate(
+    s: &Scenario,
+    robot: &urdf_rs::Robot,
+    file: &Path,
+    origins: &KeyOrigins,
+) -> Result<(), ScenarioError> {
+    let c = Checker { file, origins };
+
+    // Robot.
     if s.robot.posture.trim().is_empty() {
         return Err(c.err("robot.posture", "must name a posture"));
     }
@@ -232,10 +250,40 @@ pub(super) fn validate(
         c.positive("control.reach_time", t)?;
     }
     let effectors = s.end_effectors();
-    let wanted = match s.task {
-        TransferTask::Sm => 1,
-        TransferTask::C5 => 2,
+    let sides: &[Side] = match s.task {
+        TransferTask::Sm => &[Side::Right],
+        TransferTask::C5 => &[Side::Right, Side::Left],
     };
+    let wanted = sides.len();
+    if let Some(description) = s.robot_description() {
+        for side in sides {
+            let name = side.as_str();
+            match description.hand(*side) {
+                None if effectors.len() != wanted => {
+                    return Err(c.err(
+                        "control.end_effectors",
+                        format!(
+                            "task {} uses the {name} hand, but the robot's description {} names none (`hands.{name}`): name it there, or give `control.end_effectors`",
+                            s.task,
+                            description.file.display()
+                        ),
+                    ));
+                }
+                Some(hand)
+                    if s.task == TransferTask::C5 && !effectors.iter().any(|e| e == hand) =>
+                {
+                    return Err(c.err(
+                        "control.end_effectors",
+                        format!(
+                            "task c5 holds the load with the right and the left hand: `{hand}`, the {name} hand of {}, is not an end-effector",
+                            description.file.display()
+                        ),
+                    ));
+                }
+                _ => {}
+            }
+        }
+    }
     if effectors.len() != wanted {
         return Err(c.err(
             "control.end_effectors",
@@ -285,12 +333,13 @@ pub(super) fn validate(
         return Err(c.err("control.ellipsoid_joints", "name at least one joint group"));
     }
     for (i, group) in groups.iter().enumerate() {
-        if !JOINT_GROUPS.contains(&group.as_str()) {
+        if group.parse::<JointGroup>().is_err() {
+            let names: Vec<&str> = JointGroup::ALL.iter().map(|g| g.name()).collect();
             return Err(c.err(
                 &format!("control.ellipsoid_joints.{i}"),
                 format!(
                     "unknown joint group `{group}` (one of {})",
-                    JOINT_GROUPS.join(", ")
+                    names.join(", ")
                 ),
             ));
         }

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SimError;
+use crate::robot::{RobotDescription, Side};
 
 /// How the robot's actuated joints follow the joint-velocity command.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -134,8 +135,9 @@ impl Default for FallLimits {
 }
 
 /// The robot links the simulator gives a role: the feet (wheels, each a ball-shaped contact of
-/// radius [`RobotLinks::wheel_radius`] at the link origin) and the two hands.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// radius [`RobotLinks::wheel_radius`] at the link origin) and the two hands. The default names
+/// none; [`SimConfig::for_robot`] takes them from the robot's description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotLinks {
     /// Wheel links, in the order of [`super::RobotState::foot_forces`]. Their joints to the
@@ -143,16 +145,23 @@ pub struct RobotLinks {
     pub feet: Vec<String>,
     /// Wheel radius, m; `None` takes it from the wheel link's URDF collision cylinder or sphere.
     pub wheel_radius: Option<f64>,
-    /// The left and the right hand link (`None` for a robot without hands).
+    /// The left and the right hand link, in that order (`None` for a robot without two
+    /// hands).
     pub hands: Option<[String; 2]>,
 }
 
-impl Default for RobotLinks {
-    fn default() -> Self {
-        Self {
-            feet: (1..=4).map(|i| format!("wheel_{i}")).collect(),
-            wheel_radius: None,
-            hands: Some(["arm1_8".to_string(), "arm2_8".to_string()]),
+impl From<&RobotDescription> for RobotLinks {
+    /// The feet, the wheel radius and (when the robot has both) the left and right hands of
+    /// the description.
+    fn from(robot: &RobotDescription) -> RobotLinks {
+        let hands = match (robot.hand(Side::Left), robot.hand(Side::Right)) {
+            (Some(left), Some(right)) => Some([left.to_string(), right.to_string()]),
+            _ => None,
+        };
+        RobotLinks {
+            feet: robot.feet.clone(),
+            wheel_radius: robot.wheel_radius,
+            hands,
         }
     }
 }
@@ -217,12 +226,13 @@ pub struct SimConfig {
     /// Motor gains for [`Actuation::Motors`].
     pub motor_gains: MotorGains,
     /// Actuated joints held at their initial value (fixed in the physics, their command
-    /// ignored, their read-back velocity zero). The wheel joints are always added.
+    /// ignored, their read-back velocity zero). The wheel joints are always added. The
+    /// default is none; [`SimConfig::for_robot`] takes the description's `frozen_joints`.
     pub frozen_joints: Vec<String>,
     /// Merge links attached by fixed joints (and frozen joints) into one rigid body each:
     /// fewer links in the multibody, same dynamics.
     pub merge_fixed_links: bool,
-    /// Named robot links: feet and hands.
+    /// Named robot links: feet and hands (none by default; see [`SimConfig::for_robot`]).
     pub links: RobotLinks,
     /// The optional carried box.
     pub load: Option<LoadConfig>,
@@ -254,16 +264,7 @@ impl Default for SimConfig {
             friction_in_bias_pass: true,
             actuation: Actuation::Kinematic,
             motor_gains: MotorGains::default(),
-            frozen_joints: [
-                "neck_yaw",
-                "neck_pitch",
-                "neck_velodyne",
-                "j_ft_1",
-                "j_ft_2",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+            frozen_joints: Vec::new(),
             merge_fixed_links: true,
             links: RobotLinks::default(),
             load: None,
@@ -308,6 +309,15 @@ fn finite(key: &str, value: f64) -> Result<(), SimError> {
 }
 
 impl SimConfig {
+    /// The default settings for `robot`: its feet, hands and frozen joints.
+    pub fn for_robot(robot: &RobotDescription) -> SimConfig {
+        SimConfig {
+            frozen_joints: robot.frozen_joints.clone(),
+            links: RobotLinks::from(robot),
+            ..SimConfig::default()
+        }
+    }
+
     /// Number of physics steps per control period, `round(T / h)`.
     pub fn substeps(&self) -> usize {
         (self.control_period / self.physics_step).round() as usize

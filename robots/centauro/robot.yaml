@@ -1,0 +1,47 @@
+# The roles of Centauro's links and joints (the robot description format: README.md,
+# "File formats"; docs/method.md section 1.4). Names are those of centauro.urdf beside it.
+
+# Named postures, `home` first (the default).
+postures: postures.yaml
+
+# The wheels touch the ground: front left, front right, rear left, rear right. The radius
+# comes from each wheel's collision cylinder (0.078 m).
+feet: [wheel_1, wheel_2, wheel_3, wheel_4]
+
+# The stick end-effectors. arm1 is the left arm, arm2 the right one.
+hands:
+  right: arm2_8
+  left: arm1_8
+
+# The joint groups of the ellipsoid (`right_arm`, `left_arm`, `torso`, `legs`).
+arms:
+  right: [j_arm2_1, j_arm2_2, j_arm2_3, j_arm2_4, j_arm2_5, j_arm2_6, j_arm2_7]
+  left: [j_arm1_1, j_arm1_2, j_arm1_3, j_arm1_4, j_arm1_5, j_arm1_6, j_arm1_7]
+torso: [torso_yaw]
+legs:
+  - hip_yaw_1
+  - hip_pitch_1
+  - knee_pitch_1
+  - ankle_pitch_1
+  - ankle_yaw_1
+  - hip_yaw_2
+  - hip_pitch_2
+  - knee_pitch_2
+  - ankle_pitch_2
+  - ankle_yaw_2
+  - hip_yaw_3
+  - hip_pitch_3
+  - knee_pitch_3
+  - ankle_pitch_3
+  - ankle_yaw_3
+  - hip_yaw_4
+  - hip_pitch_4
+  - knee_pitch_4
+  - ankle_pitch_4
+  - ankle_yaw_4
+# The joints that spin the wheels (part of the `legs` group; the simulator locks them).
+wheels: [j_wheel_1, j_wheel_2, j_wheel_3, j_wheel_4]
+
+# Held at their initial value in the simulator: the neck, the spinning velodyne and the
+# wrist force/torque joints (range [0, 0]).
+frozen_joints: [neck_yaw, neck_pitch, neck_velodyne, j_ft_1, j_ft_2]

@@ -1,0 +1,476 @@
+//! The robot described by data: `robot.yaml` in the robot's folder, beside its URDF.
+//!
+//! The file names the links and joints that the simulator, the balance tasks and the
+//! ellipsoid give a role (docs/method.md section 1.4):
+//!
+//! ```yaml
+//! postures: postures.yaml          # named postures, first one the default
+//! feet: [wheel_1, wheel_2]         # contact links (wheel centres), in foot order
+//! wheel_radius: 0.078              # optional: else the foot link's collision cylinder/sphere
+//! hands: {right: arm2_8, left: arm1_8}   # each side optional
+//! arms: {right: [j_arm2_1], left: [j_arm1_1]}
+//! torso: [torso_yaw]
+//! legs: [hip_pitch_1, knee_pitch_1]
+//! wheels: [j_wheel_1]              # the joints that spin the feet (locked in the simulator)
+//! frozen_joints: [neck_yaw]        # actuated joints held at their initial value
+//! ```
+//!
+//! [`RobotDescription::beside`] reads it once, rejects unknown keys and checks every link
+//! and joint against the URDF; errors name the file, the key and, where known, the line.
+//! The joint groups of the ellipsoid ([`JointGroup`]) are the arms, the torso and the legs
+//! with their wheels of the file; `all` is every actuated joint.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use serde::Deserialize;
+
+use crate::kinematics::{KinematicsError, Model};
+
+/// The file name of a robot description, in the folder of the robot's URDF.
+pub const DESCRIPTION_FILE: &str = "robot.yaml";
+
+/// An error in a robot description: each names the `robot.yaml` file.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    /// The description or its URDF could not be read.
+    #[error("{}: cannot read it: {source}", file.display())]
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The YAML does not fit the format (syntax, unknown key, wrong type, missing key).
+    #[error("{}:{line}:{column}: {message}", file.display())]
+    Parse {
+        /// The description file.
+        file: PathBuf,
+        /// 1-based line (0 when unknown).
+        line: u64,
+        /// 1-based column (0 when unknown).
+        column: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// The URDF beside the description cannot be parsed.
+    #[error("{}: cannot parse the URDF: {message}", file.display())]
+    Urdf {
+        /// The URDF file.
+        file: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value of the description that does not fit the robot (a name the URDF lacks, a
+    /// missing file, an empty list).
+    #[error("{}{}: key `{key}`: {message}", file.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Invalid {
+        /// The description file.
+        file: PathBuf,
+        /// 1-based line of the offending value, when found.
+        line: Option<u64>,
+        /// The key, e.g. `feet[2]` or `hands.right`.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// The hand links by side (`hands:`); a side the robot lacks is absent.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hands {
+    /// The right hand link.
+    #[serde(default)]
+    pub right: Option<String>,
+    /// The left hand link.
+    #[serde(default)]
+    pub left: Option<String>,
+}
+
+/// The arm joints by side (`arms:`): the joint groups `right_arm` and `left_arm`.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arms {
+    /// Joints of the right arm.
+    #[serde(default)]
+    pub right: Vec<String>,
+    /// Joints of the left arm.
+    #[serde(default)]
+    pub left: Vec<String>,
+}
+
+/// `robot.yaml` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DescriptionFile {
+    postures: PathBuf,
+    feet: Vec<String>,
+    #[serde(default)]
+    wheel_radius: Option<f64>,
+    #[serde(default)]
+    hands: Hands,
+    #[serde(default)]
+    arms: Arms,
+    #[serde(default)]
+    torso: Vec<String>,
+    #[serde(default)]
+    legs: Vec<String>,
+    #[serde(default)]
+    wheels: Vec<String>,
+    #[serde(default)]
+    frozen_joints: Vec<String>,
+}
+
+/// A robot's roles of links and joints, read from its `robot.yaml` and checked against its
+/// URDF.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotDescription {
+    /// The description file.
+    pub file: PathBuf,
+    /// The URDF it describes (in the same folder).
+    pub urdf: PathBuf,
+    /// The postures file (relative names are taken from the folder), first posture default.
+    pub postures: PathBuf,
+    /// The foot links, in the simulator's foot order: each touches the ground as a ball of
+    /// [`RobotDescription::wheel_radius`] at the link origin.
+    pub feet: Vec<String>,
+    /// Radius of the foot balls, m; `None` takes it from the first foot's URDF collision.
+    pub wheel_radius: Option<f64>,
+    /// The hand links by side.
+    pub hands: Hands,
+    /// The arm joints by side.
+    pub arms: Arms,
+    /// The torso joints.
+    pub torso: Vec<String>,
+    /// The leg joints (without the wheels).
+    pub legs: Vec<String>,
+    /// The wheel joints (between a leg and its foot; the simulator locks them).
+    pub wheels: Vec<String>,
+    /// Actuated joints the simulator holds at their initial value.
+    pub frozen_joints: Vec<String>,
+}
+
+/// A side of the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The right side.
+    Right,
+    /// The left side.
+    Left,
+}
+
+impl Side {
+    /// The side's name in files (`right`, `left`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Right => "right",
+            Side::Left => "left",
+        }
+    }
+}
+
+/// A named joint group: a set of Jacobian columns that a task may use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointGroup {
+    /// The right arm (`arms.right`).
+    RightArm,
+    /// The left arm (`arms.left`).
+    LeftArm,
+    /// The torso (`torso`).
+    Torso,
+    /// The legs with their wheels (`legs` and `wheels`).
+    Legs,
+    /// Every actuated joint.
+    All,
+}
+
+impl JointGroup {
+    /// Every group, in the order of their names in the documentation.
+    pub const ALL: [JointGroup; 5] = [
+        JointGroup::RightArm,
+        JointGroup::LeftArm,
+        JointGroup::Torso,
+        JointGroup::Legs,
+        JointGroup::All,
+    ];
+
+    /// The group's name (`right_arm`, `left_arm`, `torso`, `legs`, `all`).
+    pub fn name(self) -> &'static str {
+        match self {
+            JointGroup::RightArm => "right_arm",
+            JointGroup::LeftArm => "left_arm",
+            JointGroup::Torso => "torso",
+            JointGroup::Legs => "legs",
+            JointGroup::All => "all",
+        }
+    }
+}
+
+impl fmt::Display for JointGroup {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for JointGroup {
+    type Err = String;
+
+    /// Parses a group name; the error lists the valid names.
+    fn from_str(s: &str) -> Result<JointGroup, String> {
+        JointGroup::ALL
+            .into_iter()
+            .find(|g| g.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown joint group `{s}` (known groups: right_arm, left_arm, torso, legs, all)"
+                )
+            })
+    }
+}
+
+/// The 1-based line of the first whole-word occurrence of `name` in `text`.
+fn line_of(text: &str, name: &str) -> Option<u64> {
+    let word = |c: char| c.is_alphanumeric() || c == '_' || c == '-' || c == '.';
+    text.lines()
+        .position(|line| {
+            line.match_indices(name).any(|(i, _)| {
+                let before = line[..i].chars().next_back();
+                let after = line[i + name.len()..].chars().next();
+                !before.is_some_and(word) && !after.is_some_and(word)
+            })
+        })
+        .map(|i| i as u64 + 1)
+}
+
+impl RobotDescription {
+    /// Reads the `robot.yaml` in the folder of the URDF at `urdf` and checks it against that
+    /// URDF: every link a link of the URDF, every joint an actuated (revolute, continuous or
+    /// prismatic) joint of it, the postures file present, at least one foot, a positive
+    /// wheel radius.
+    pub fn beside(urdf: &Path) -> Result<RobotDescription, RobotError> {
+        let folder = urdf.parent().unwrap_or(Path::new("."));
+        RobotDescription::read(&folder.join(DESCRIPTION_FILE), urdf)
+    }
+
+    /// Reads the description file `file` of the URDF at `urdf` (see
+    /// [`RobotDescription::beside`]).
+    pub fn read(file: &Path, urdf: &Path) -> Result<RobotDescription, RobotError> {
+        let text = std::fs::read_to_string(file).map_err(|source| RobotError::Read {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        let raw: DescriptionFile = serde_saphyr::from_str(&text).map_err(|err| {
+            let plain = err.without_snippet();
+            let (line, column) = plain
+                .location()
+                .map(|l| (l.line(), l.column()))
+                .unwrap_or((0, 0));
+            let mut message = plain.to_string();
+            for suffix in [
+                format!(" at line {line}, column {column}"),
+                format!(" at line {line} column {column}"),
+            ] {
+                if let Some(stripped) = message.strip_suffix(&suffix) {
+                    message = stripped.to_string();
+                }
+            }
+            RobotError::Parse {
+                file: file.to_path_buf(),
+                line,
+                column,
+                message,
+            }
+        })?;
+        let urdf_text = std::fs::read_to_string(urdf).map_err(|source| RobotError::Read {
+            file: urdf.to_path_buf(),
+            source,
+        })?;
+        let robot = urdf_rs::read_from_string(&urdf_text).map_err(|e| RobotError::Urdf {
+            file: urdf.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let folder = file.parent().unwrap_or(Path::new("."));
+        let description = RobotDescription {
+            file: file.to_path_buf(),
+            urdf: urdf.to_path_buf(),
+            postures: folder.join(&raw.postures),
+            feet: raw.feet,
+            wheel_radius: raw.wheel_radius,
+            hands: raw.hands,
+            arms: raw.arms,
+            torso: raw.torso,
+            legs: raw.legs,
+            wheels: raw.wheels,
+            frozen_joints: raw.frozen_joints,
+        };
+        description.check(&text, &robot)?;
+        Ok(description)
+    }
+
+    fn check(&self, text: &str, robot: &urdf_rs::Robot) -> Result<(), RobotError> {
+        let invalid = |key: String, name: Option<&str>, message: String| RobotError::Invalid {
+            file: self.file.clone(),
+            line: name.and_then(|n| line_of(text, n)),
+            key,
+            message,
+        };
+        let urdf = self.urdf.display();
+        if !self.postures.is_file() {
+            return Err(invalid(
+                "postures".into(),
+                None,
+                format!(
+                    "the postures file {} does not exist",
+                    self.postures.display()
+                ),
+            ));
+        }
+        if self.feet.is_empty() {
+            return Err(invalid(
+                "feet".into(),
+                None,
+                "name at least one foot link".into(),
+            ));
+        }
+        if let Some(r) = self.wheel_radius
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(invalid(
+                "wheel_radius".into(),
+                None,
+                format!("must be a finite number > 0, got {r}"),
+            ));
+        }
+        let mut links: Vec<(String, &str)> = self
+            .feet
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (format!("feet[{i}]"), f.as_str()))
+            .collect();
+        for side in [Side::Right, Side::Left] {
+            if let Some(hand) = self.hand(side) {
+                links.push((format!("hands.{}", side.as_str()), hand));
+            }
+        }
+        for (key, link) in links {
+            if !robot.links.iter().any(|l| l.name == link) {
+                return Err(invalid(
+                    key,
+                    Some(link),
+                    format!("the URDF {urdf} has no link `{link}`"),
+                ));
+            }
+        }
+        let lists: [(&str, &[String]); 6] = [
+            ("arms.right", &self.arms.right),
+            ("arms.left", &self.arms.left),
+            ("torso", &self.torso),
+            ("legs", &self.legs),
+            ("wheels", &self.wheels),
+            ("frozen_joints", &self.frozen_joints),
+        ];
+        for (key, joints) in lists {
+            for (i, joint) in joints.iter().enumerate() {
+                let key = format!("{key}[{i}]");
+                match robot.joints.iter().find(|j| &j.name == joint) {
+                    None => {
+                        return Err(invalid(
+                            key,
+                            Some(joint),
+                            format!("the URDF {urdf} has no joint `{joint}`"),
+                        ));
+                    }
+                    Some(j)
+                        if !matches!(
+                            j.joint_type,
+                            urdf_rs::JointType::Revolute
+                                | urdf_rs::JointType::Continuous
+                                | urdf_rs::JointType::Prismatic
+                        ) =>
+                    {
+                        return Err(invalid(
+                            key,
+                            Some(joint),
+                            format!(
+                                "joint `{joint}` of the URDF {urdf} is not actuated (revolute, continuous or prismatic)"
+                            ),
+                        ));
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The hand link of `side`, if the robot has one.
+    pub fn hand(&self, side: Side) -> Option<&str> {
+        match side {
+            Side::Right => self.hands.right.as_deref(),
+            Side::Left => self.hands.left.as_deref(),
+        }
+    }
+
+    /// The side of the hand link `link`, if it is one of the robot's hands.
+    pub fn side_of(&self, link: &str) -> Option<Side> {
+        [Side::Right, Side::Left]
+            .into_iter()
+            .find(|&s| self.hand(s) == Some(link))
+    }
+
+    /// Whether `joint` belongs to `group` (`all` holds every joint).
+    pub fn in_group(&self, group: JointGroup, joint: &str) -> bool {
+        let has = |list: &[String]| list.iter().any(|j| j == joint);
+        match group {
+            JointGroup::RightArm => has(&self.arms.right),
+            JointGroup::LeftArm => has(&self.arms.left),
+            JointGroup::Torso => has(&self.torso),
+            JointGroup::Legs => has(&self.legs) || has(&self.wheels),
+            JointGroup::All => true,
+        }
+    }
+
+    /// The Jacobian columns (joint index plus the base columns) of a group's joints in
+    /// `model`, in coordinate order; an error when the model has none of them.
+    pub fn joint_group_columns(
+        &self,
+        model: &Model,
+        group: JointGroup,
+    ) -> Result<Vec<usize>, KinematicsError> {
+        let columns: Vec<usize> = model
+            .joints()
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| self.in_group(group, &j.name))
+            .map(|(i, _)| model.joint_column(i))
+            .collect();
+        if columns.is_empty() {
+            return Err(KinematicsError::JointGroup {
+                robot: model.name().to_string(),
+                group: group.name().to_string(),
+                reason: "selects no joint of this model".to_string(),
+            });
+        }
+        Ok(columns)
+    }
+
+    /// Columns of several groups together (sorted, without repetition).
+    pub fn joint_groups_columns(
+        &self,
+        model: &Model,
+        groups: &[JointGroup],
+    ) -> Result<Vec<usize>, KinematicsError> {
+        let mut columns = Vec::new();
+        for &g in groups {
+            columns.extend(self.joint_group_columns(model, g)?);
+        }
+        columns.sort_unstable();
+        columns.dedup();
+        Ok(columns)
+    }
+}
+
+#[cfg(test)]
+mod tests;
