@@ -1,7 +1,7 @@
 //! The robot described by data: `robot.yaml` in the robot's folder, beside its URDF.
 //!
 //! The file names the links and joints that the simulator, the balance tasks and the
-//! ellipsoid give a role (docs/method.md section 1.4):
+//! ellipsoid give a role (docs/method.md section 1.5):
 //!
 //! ```yaml
 //! postures: postures.yaml          # named postures, first one the default

@@ -57,9 +57,9 @@ pub enum ScenarioError {
         line: Option<u64>,
         /// The `--set` override that gave `robot.urdf`, when it did not come from the file.
         set_by: Option<String>,
-        /// What is wrong with the description.
+        /// What is wrong with the description (boxed: a scenario error stays small).
         #[source]
-        source: RobotError,
+        source: Box<RobotError>,
     },
     /// A `--set KEY=VALUE` override that cannot be applied.
     #[error("{}: --set `{item}`: {message}", file.display())]

@@ -83,7 +83,7 @@ pub(super) fn robot(
             file: file.to_path_buf(),
             line: origins.line_of("robot.urdf"),
             set_by: origins.set_by("robot.urdf").map(str::to_string),
-            source,
+            source: Box::new(source),
         })?;
     Ok((robot, description))
 }

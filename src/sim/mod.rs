@@ -1,4 +1,4 @@
-//! The Rapier world: the Centauro robot as one multibody with a free-floating root standing on
+//! The Rapier world: the robot (Centauro, or any robot folder) as one multibody with a free-floating root standing on
 //! its (locked) wheels, the ground, an optional carried load and static props; stepping under
 //! a joint-velocity command; state readout; failure detection.
 //!
