@@ -1,11 +1,32 @@
 //! Atomic file output: every file mantra writes goes to a temporary file in the same
 //! folder first and is renamed over the destination, so that a reader (or a resumed
-//! sweep) never sees a half-written file.
+//! sweep) never sees a half-written file. Also the location of a YAML parse error, for the
+//! readers' messages.
 
 use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The 1-based line and column of a YAML parse error (0 when unknown) and its message
+/// without the source snippet and without the location, which the caller puts in front.
+pub fn yaml_error_parts(err: &serde_saphyr::Error) -> (u64, u64, String) {
+    let plain = err.without_snippet();
+    let (line, column) = plain
+        .location()
+        .map(|l| (l.line(), l.column()))
+        .unwrap_or((0, 0));
+    let mut message = plain.to_string();
+    for suffix in [
+        format!(" at line {line}, column {column}"),
+        format!(" at line {line} column {column}"),
+    ] {
+        if let Some(stripped) = message.strip_suffix(&suffix) {
+            message = stripped.to_string();
+        }
+    }
+    (line, column, message)
+}
 
 /// Makes temporary names unique between threads of one process (parallel sweep runs may
 /// write the same file, for instance a cached model, at the same time).

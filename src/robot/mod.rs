@@ -262,20 +262,7 @@ impl RobotDescription {
             source,
         })?;
         let raw: DescriptionFile = serde_saphyr::from_str(&text).map_err(|err| {
-            let plain = err.without_snippet();
-            let (line, column) = plain
-                .location()
-                .map(|l| (l.line(), l.column()))
-                .unwrap_or((0, 0));
-            let mut message = plain.to_string();
-            for suffix in [
-                format!(" at line {line}, column {column}"),
-                format!(" at line {line} column {column}"),
-            ] {
-                if let Some(stripped) = message.strip_suffix(&suffix) {
-                    message = stripped.to_string();
-                }
-            }
+            let (line, column, message) = crate::io::yaml_error_parts(&err);
             RobotError::Parse {
                 file: file.to_path_buf(),
                 line,

@@ -132,21 +132,8 @@ impl ScenarioError {
     /// Turns a serde-saphyr error into a [`ScenarioError::Parse`], locating the key written
     /// on the error's line.
     pub(super) fn from_yaml(file: &Path, lines: &KeyLines, err: &serde_saphyr::Error) -> Self {
-        let plain = err.without_snippet();
-        let (line, column) = plain
-            .location()
-            .map(|l| (l.line(), l.column()))
-            .unwrap_or((0, 0));
-        let mut message = plain.to_string();
         // The location is given once, in front.
-        for suffix in [
-            format!(" at line {line}, column {column}"),
-            format!(" at line {line} column {column}"),
-        ] {
-            if let Some(stripped) = message.strip_suffix(&suffix) {
-                message = stripped.to_string();
-            }
-        }
+        let (line, column, message) = crate::io::yaml_error_parts(err);
         ScenarioError::Parse {
             file: file.to_path_buf(),
             line,
