@@ -247,8 +247,8 @@ fn line_of(text: &str, name: &str) -> Option<u64> {
 impl RobotDescription {
     /// Reads the `robot.yaml` in the folder of the URDF at `urdf` and checks it against that
     /// URDF: every link a link of the URDF, every joint an actuated (revolute, continuous or
-    /// prismatic) joint of it, the postures file present, at least one foot, a positive
-    /// wheel radius.
+    /// prismatic) joint of it, every wheel joint the joint that carries a foot, the postures
+    /// file present, at least one foot, a positive wheel radius.
     pub fn beside(urdf: &Path) -> Result<RobotDescription, RobotError> {
         let folder = urdf.parent().unwrap_or(Path::new("."));
         RobotDescription::read(&folder.join(DESCRIPTION_FILE), urdf)
@@ -382,6 +382,16 @@ impl RobotDescription {
                             Some(joint),
                             format!(
                                 "joint `{joint}` of the URDF {urdf} is not actuated (revolute, continuous or prismatic)"
+                            ),
+                        ));
+                    }
+                    Some(j) if key.starts_with("wheels") && !self.feet.contains(&j.child.link) => {
+                        return Err(invalid(
+                            key,
+                            Some(joint),
+                            format!(
+                                "wheel joint `{joint}` does not carry a foot: its child link `{}` is not in `feet`",
+                                j.child.link
                             ),
                         ));
                     }

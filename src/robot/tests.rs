@@ -59,6 +59,10 @@ fn errors_name_the_file_the_key_and_the_line() {
         "DIR/robot.yaml:3: key `torso[0]`: joint `wrist` of the URDF DIR/tiny.urdf is not actuated (revolute, continuous or prismatic)"
     );
     assert_eq!(
+        error("postures: postures.yaml\nfeet: [hand]\nwheels: [leg]\n"),
+        "DIR/robot.yaml:3: key `wheels[0]`: wheel joint `leg` does not carry a foot: its child link `foot` is not in `feet`"
+    );
+    assert_eq!(
         error("postures: postures.yaml\nfeet: []\n"),
         "DIR/robot.yaml: key `feet`: name at least one foot link"
     );
