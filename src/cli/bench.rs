@@ -5,7 +5,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 
-use crate::sim::{World, measure_step_cost, step_cost_settings};
+use crate::robot::RobotDescription;
+use crate::sim::{SimConfig, World, measure_step_cost, step_cost_settings};
 
 /// Arguments of `mantra bench`.
 #[derive(Debug, clap::Args)]
@@ -50,11 +51,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.repeat == 0 {
         bail!("--repeat must be at least 1");
     }
+    let robot = RobotDescription::beside(&args.urdf)?;
+    let base = SimConfig::for_robot(&robot);
     println!(
         "{:<40} {:>7} {:>5} {:>12} {:>10}",
         "setting", "bodies", "dofs", "step (ms)", "x realtime"
     );
-    for (label, config) in step_cost_settings(args.levers) {
+    for (label, config) in step_cost_settings(&base, args.levers) {
         let mut world = World::from_posture(&args.urdf, &args.postures, &args.posture, config)
             .with_context(|| format!("building the world for `{label}`"))?;
         let cost = measure_step_cost(&mut world, args.seconds, args.repeat)

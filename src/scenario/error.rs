@@ -5,6 +5,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use super::keys::KeyLines;
+use crate::robot::RobotError;
 
 /// An error in a scenario file.
 #[derive(Debug, thiserror::Error)]
@@ -45,6 +46,20 @@ pub enum ScenarioError {
         set_by: Option<String>,
         /// What is wrong.
         message: String,
+    },
+    /// The robot's description (`robot.yaml` beside the URDF of `robot.urdf`) cannot be read
+    /// or does not fit the URDF.
+    #[error("{}{}: key `robot.urdf`{}: {source}", file.display(), LinePrefix(*line), SetBy(set_by))]
+    Robot {
+        /// The scenario file.
+        file: PathBuf,
+        /// 1-based line of `robot.urdf`, when written in the file.
+        line: Option<u64>,
+        /// The `--set` override that gave `robot.urdf`, when it did not come from the file.
+        set_by: Option<String>,
+        /// What is wrong with the description (boxed: a scenario error stays small).
+        #[source]
+        source: Box<RobotError>,
     },
     /// A `--set KEY=VALUE` override that cannot be applied.
     #[error("{}: --set `{item}`: {message}", file.display())]
@@ -117,21 +132,8 @@ impl ScenarioError {
     /// Turns a serde-saphyr error into a [`ScenarioError::Parse`], locating the key written
     /// on the error's line.
     pub(super) fn from_yaml(file: &Path, lines: &KeyLines, err: &serde_saphyr::Error) -> Self {
-        let plain = err.without_snippet();
-        let (line, column) = plain
-            .location()
-            .map(|l| (l.line(), l.column()))
-            .unwrap_or((0, 0));
-        let mut message = plain.to_string();
         // The location is given once, in front.
-        for suffix in [
-            format!(" at line {line}, column {column}"),
-            format!(" at line {line} column {column}"),
-        ] {
-            if let Some(stripped) = message.strip_suffix(&suffix) {
-                message = stripped.to_string();
-            }
-        }
+        let (line, column, message) = crate::io::yaml_error_parts(err);
         ScenarioError::Parse {
             file: file.to_path_buf(),
             line,

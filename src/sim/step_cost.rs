@@ -9,9 +9,10 @@ use super::{Actuation, SimConfig, SimError, World};
 /// and motors actuation; with `levers`, for each actuation mode every lever of
 /// [`SimConfig`] changed alone from the defaults (fixed links not merged, only the wheels
 /// frozen, 2 and 4 solver iterations, 1 and 8 PGS iterations, no stabilization pass,
-/// friction only in the stabilization pass, a 4 ms physics step).
-pub fn step_cost_settings(levers: bool) -> Vec<(String, SimConfig)> {
-    let base = SimConfig::default();
+/// friction only in the stabilization pass, a 4 ms physics step), all from `base` (the
+/// robot's configuration, [`SimConfig::for_robot`]).
+pub fn step_cost_settings(base: &SimConfig, levers: bool) -> Vec<(String, SimConfig)> {
+    let base = base.clone();
     let mut settings = vec![
         ("kinematic (default)".to_string(), base.clone()),
         (
@@ -135,8 +136,12 @@ mod tests {
 
     #[test]
     fn each_lever_setting_differs_from_the_default_of_its_mode_in_one_setting() {
-        assert_eq!(step_cost_settings(false).len(), 2);
-        let settings = step_cost_settings(true);
+        let base = SimConfig {
+            frozen_joints: vec!["neck".to_string()],
+            ..SimConfig::default()
+        };
+        assert_eq!(step_cost_settings(&base, false).len(), 2);
+        let settings = step_cost_settings(&base, true);
         assert_eq!(settings.len(), 2 + 2 * 9);
         let labels: Vec<&str> = settings.iter().map(|(l, _)| l.as_str()).collect();
         let unique: std::collections::BTreeSet<&str> = labels.iter().copied().collect();
@@ -150,7 +155,7 @@ mod tests {
             assert_eq!(config.actuation, mode, "{label}");
             let default = SimConfig {
                 actuation: mode,
-                ..SimConfig::default()
+                ..base.clone()
             };
             let differs = [
                 config.merge_fixed_links != default.merge_fixed_links,
