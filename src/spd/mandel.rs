@@ -20,19 +20,23 @@ pub fn mandel_dim(len: usize) -> Option<usize> {
     (1..=len).find(|&d| mandel_len(d) == len)
 }
 
+/// The upper-triangle elements `(row, col, weight)` of a `dim x dim` matrix in Mandel
+/// order (the module documentation's): weight 1 on the diagonal, `sqrt(2)` off it.
+fn mandel_order(dim: usize) -> impl Iterator<Item = (usize, usize, f64)> {
+    (0..dim).flat_map(move |offset| {
+        let w = if offset == 0 {
+            1.0
+        } else {
+            std::f64::consts::SQRT_2
+        };
+        (0..dim - offset).map(move |i| (i, i + offset, w))
+    })
+}
+
 /// The `(row, col)` element (upper triangle, `row <= col`) behind Mandel component `k` of
 /// a `dim x dim` matrix, in the order of the module documentation.
 pub fn mandel_element(dim: usize, k: usize) -> Option<(usize, usize)> {
-    let mut index = 0;
-    for offset in 0..dim {
-        for i in 0..dim - offset {
-            if index == k {
-                return Some((i, i + offset));
-            }
-            index += 1;
-        }
-    }
-    None
+    mandel_order(dim).nth(k).map(|(row, col, _)| (row, col))
 }
 
 /// Mandel vector of a symmetric matrix (validated by
@@ -44,17 +48,8 @@ where
     check_symmetric(m)?;
     let n = m.nrows();
     let mut v = DVector::zeros(mandel_len(n));
-    let mut k = 0;
-    for offset in 0..n {
-        let w = if offset == 0 {
-            1.0
-        } else {
-            std::f64::consts::SQRT_2
-        };
-        for i in 0..n - offset {
-            v[k] = w * m[(i, i + offset)];
-            k += 1;
-        }
+    for (k, (i, j, w)) in mandel_order(n).enumerate() {
+        v[k] = w * m[(i, j)];
     }
     Ok(v)
 }
@@ -84,19 +79,10 @@ where
     }
     let dim = D::from_usize(n);
     let mut m = OMatrix::<f64, D, D>::zeros_generic(dim, dim);
-    let mut k = 0;
-    for offset in 0..n {
-        let w = if offset == 0 {
-            1.0
-        } else {
-            std::f64::consts::SQRT_2
-        };
-        for i in 0..n - offset {
-            let x = v[k] / w;
-            m[(i, i + offset)] = x;
-            m[(i + offset, i)] = x;
-            k += 1;
-        }
+    for (k, (i, j, w)) in mandel_order(n).enumerate() {
+        let x = v[k] / w;
+        m[(i, j)] = x;
+        m[(j, i)] = x;
     }
     Ok(m)
 }
@@ -133,26 +119,15 @@ where
     let n = a.nrows();
     let m = mandel_len(n);
     let mut t = DMatrix::zeros(m, m);
-    for j in 0..m {
-        let (p, q) = mandel_element(n, j).unwrap_or((0, 0));
+    for (j, (p, q, _)) in mandel_order(n).enumerate() {
         // A E_j A^T with E_j = e_p e_p^T (p = q), or (e_p e_q^T + e_q e_p^T) / sqrt(2).
-        let mut k = 0;
-        for offset in 0..n {
-            for i in 0..n - offset {
-                let c = i + offset;
-                let value = if p == q {
-                    a[(i, p)] * a[(c, p)]
-                } else {
-                    (a[(i, p)] * a[(c, q)] + a[(i, q)] * a[(c, p)])
-                        * std::f64::consts::FRAC_1_SQRT_2
-                };
-                t[(k, j)] = if offset == 0 {
-                    value
-                } else {
-                    value * std::f64::consts::SQRT_2
-                };
-                k += 1;
-            }
+        for (k, (i, c, w)) in mandel_order(n).enumerate() {
+            let value = if p == q {
+                a[(i, p)] * a[(c, p)]
+            } else {
+                (a[(i, p)] * a[(c, q)] + a[(i, q)] * a[(c, p)]) * std::f64::consts::FRAC_1_SQRT_2
+            };
+            t[(k, j)] = w * value;
         }
     }
     t
