@@ -61,7 +61,10 @@ pub enum MvnxError {
         source: std::io::Error,
     },
     /// Malformed XML.
-    #[error("{path}: XML error {}: {message}", After(*last_frame))]
+    #[error(
+        "{path}: XML error {}: {message}",
+        frame_or(*last_frame, "after frame", "before the first frame")
+    )]
     Xml {
         /// The file.
         path: PathBuf,
@@ -73,8 +76,8 @@ pub enum MvnxError {
     /// The file ends before `</mvnx>`.
     #[error(
         "{path}: truncated: the file ends {} ({}); the recording is incomplete, export it again",
-        Inside(*frame),
-        LastComplete(*last_frame)
+        frame_or(*frame, "inside frame", "before </mvnx>"),
+        frame_or(*last_frame, "last complete frame", "no complete frame")
     )]
     Truncated {
         /// The file.
@@ -132,39 +135,13 @@ pub enum MvnxError {
     },
 }
 
-/// `after frame N`, or `before the first frame`.
-struct After(Option<usize>);
-
-impl std::fmt::Display for After {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.0 {
-            Some(frame) => write!(f, "after frame {frame}"),
-            None => f.write_str("before the first frame"),
-        }
-    }
-}
-
-/// `inside frame N`, or `before </mvnx>`.
-struct Inside(Option<usize>);
-
-impl std::fmt::Display for Inside {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.0 {
-            Some(frame) => write!(f, "inside frame {frame}"),
-            None => f.write_str("before </mvnx>"),
-        }
-    }
-}
-
-/// `last complete frame N`, or `no complete frame`.
-struct LastComplete(Option<usize>);
-
-impl std::fmt::Display for LastComplete {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.0 {
-            Some(frame) => write!(f, "last complete frame {frame}"),
-            None => f.write_str("no complete frame"),
-        }
+/// `{some} N` when a frame is known, else `none`: where in a recording an error was found
+/// (`after frame N` / `before the first frame`, `inside frame N` / `before </mvnx>`, `last
+/// complete frame N` / `no complete frame`).
+fn frame_or(frame: Option<usize>, some: &str, none: &str) -> String {
+    match frame {
+        Some(frame) => format!("{some} {frame}"),
+        None => none.to_string(),
     }
 }
 
@@ -497,16 +474,8 @@ pub fn demonstrations_from_mvnx(
 /// the shoulders), which [`read_recording`] reads back: recordings for tests and
 /// benchmarks.
 pub fn mvnx_document(frames: impl ExactSizeIterator<Item = BodyFrame>, rate: f64) -> String {
-    let names = [
-        "Pelvis",
-        "T8",
-        "RightUpperArm",
-        "RightForeArm",
-        "RightHand",
-        "LeftUpperArm",
-        "LeftForeArm",
-        "LeftHand",
-    ];
+    // The pelvis first, a segment the reader skips.
+    let names: Vec<&str> = std::iter::once("Pelvis").chain(SEGMENTS).collect();
     let mut out = String::with_capacity(frames.len() * 700);
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<mvnx version=\"4\">\n");
     out.push_str(&format!(
