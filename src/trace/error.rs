@@ -1,7 +1,9 @@
 //! The errors of the trace module: every one names the file, and where it applies the
 //! row (1-based data row, the header not counted) and the column.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use crate::io::write_atomic;
 
 /// An error reading, writing or building a trace or a summary.
 #[derive(Debug, thiserror::Error)]
@@ -83,6 +85,23 @@ pub enum TraceError {
     /// Statistics of an empty series, or of series of different lengths.
     #[error("error statistics: {0}")]
     Statistics(String),
+}
+
+/// The text of the file at `path`; [`TraceError::Io`] naming it when it cannot be read.
+pub(crate) fn read_text(path: &Path) -> Result<String, TraceError> {
+    std::fs::read_to_string(path).map_err(|source| TraceError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes `text` to `path` atomically ([`write_atomic`]); [`TraceError::Io`] naming the
+/// file when it cannot be written.
+pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), TraceError> {
+    write_atomic(path, text.as_bytes()).map_err(|source| TraceError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 impl From<TraceError> for crate::plot::PlotError {

@@ -4,9 +4,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::error::TraceError;
+use super::error::{TraceError, read_text, write_text};
 use super::table::{ERROR_COLUMNS, Trace};
-use crate::io::write_atomic;
 
 /// Statistics of one error column over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -240,18 +239,12 @@ impl Summary {
 
     /// Writes `summary.json` atomically.
     pub fn write(&self, path: &Path) -> Result<(), TraceError> {
-        write_atomic(path, self.to_json().as_bytes()).map_err(|source| TraceError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        write_text(path, &self.to_json())
     }
 
     /// Reads a `summary.json` file.
     pub fn read(path: &Path) -> Result<Summary, TraceError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TraceError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         serde_json::from_str(&text).map_err(|e| TraceError::Json {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -262,7 +255,7 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::table::{Cell, Priority};
+    use crate::trace::table::{Cell, Priority, STANDARD_COLUMNS};
 
     #[test]
     fn statistics_match_a_hand_computation() {
@@ -314,15 +307,8 @@ mod tests {
     }
 
     fn trace() -> Trace {
-        let mut trace = Trace::new(&[
-            "t",
-            "priority",
-            "manip_dist",
-            "pos_err",
-            "com_err",
-            "feet_drift",
-        ])
-        .unwrap();
+        // The time, the priority and the error columns.
+        let mut trace = Trace::new(&STANDARD_COLUMNS[..6]).unwrap();
         for k in 0..4 {
             let t = 0.1 * (k + 1) as f64;
             let x = k as f64;

@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3};
 
-use super::error::TraceError;
-use crate::io::write_atomic;
+use super::error::{TraceError, read_text, write_text};
 
 pub use crate::control::Priority;
 
@@ -383,18 +382,12 @@ impl Trace {
 
     /// Writes the trace as CSV to `path`, atomically.
     pub fn write_csv(&self, path: &Path) -> Result<(), TraceError> {
-        write_atomic(path, self.to_csv_string().as_bytes()).map_err(|source| TraceError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        write_text(path, &self.to_csv_string())
     }
 
     /// Reads a trace CSV file.
     pub fn read_csv(path: &Path) -> Result<Trace, TraceError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TraceError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         Trace::from_csv_str(&text, path)
     }
 

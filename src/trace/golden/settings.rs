@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::Tolerance;
-use crate::trace::error::TraceError;
+use crate::trace::error::{TraceError, read_text};
 
 /// The settings file of a golden directory.
 pub const GOLDEN_SETTINGS_FILE: &str = "golden.yaml";
@@ -38,10 +38,7 @@ impl GoldenSettings {
     /// Reads `DIR/golden.yaml`.
     pub fn read(dir: &Path) -> Result<GoldenSettings, TraceError> {
         let path = dir.join(GOLDEN_SETTINGS_FILE);
-        let text = std::fs::read_to_string(&path).map_err(|source| TraceError::Io {
-            path: path.clone(),
-            source,
-        })?;
+        let text = read_text(&path)?;
         let settings: GoldenSettings =
             serde_saphyr::from_str(&text).map_err(|e| TraceError::Json {
                 path: path.clone(),
