@@ -19,7 +19,7 @@ use rapier3d::prelude::{Real, SharedShape, Vector};
 use rapier3d_urdf::urdf_rs;
 
 use crate::kinematics::{Configuration, Data, LinkId, Model, forward_kinematics, link_pose};
-use crate::sim::{mesh_vertices, origin_to_iso, resolve_mesh_paths};
+use crate::sim::{MeshError, mesh_vertices, origin_to_iso, resolve_mesh_paths};
 
 /// Length (m) at which the largest half-axis of the ellipsoids of a run is drawn.
 pub const ELLIPSOID_DRAWN_LENGTH: f64 = 0.25;
@@ -36,15 +36,8 @@ pub enum SceneError {
         message: String,
     },
     /// A collision mesh could not be read or has no volume.
-    #[error("link `{link}`: collision mesh {}: {message}", path.display())]
-    Mesh {
-        /// The link.
-        link: String,
-        /// The mesh file.
-        path: PathBuf,
-        /// What went wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
     /// The kinematics refused a configuration or a link name.
     #[error(transparent)]
     Kinematics(#[from] crate::kinematics::KinematicsError),
@@ -291,7 +284,7 @@ impl RobotShapes {
 /// The convex hull of the mesh file at `path` (vertices scaled by `scale`) as a triangle
 /// mesh.
 fn convex_hull_mesh(link: &str, path: &Path, scale: &Vector3<f64>) -> Result<Geometry, SceneError> {
-    let err = |message: String| SceneError::Mesh {
+    let err = |message: String| MeshError {
         link: link.to_string(),
         path: path.to_path_buf(),
         message,

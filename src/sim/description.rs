@@ -15,7 +15,7 @@ use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, V
 use rapier3d::prelude::{Real, SharedShape, Vector};
 use rapier3d_urdf::urdf_rs;
 
-use super::error::SimError;
+use super::error::{MeshError, SimError};
 
 /// The motion type of an actuated joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -239,7 +239,7 @@ fn take_meshes(link: &mut urdf_rs::Link) -> Result<Vec<MeshPoints>, SimError> {
             continue;
         };
         let path = PathBuf::from(filename);
-        let err = |message: String| SimError::Mesh {
+        let err = |message: String| MeshError {
             link: link.name.clone(),
             path: path.clone(),
             message,
@@ -584,7 +584,7 @@ impl Description {
                     Vector::new(q.x as Real, q.y as Real, q.z as Real)
                 })
                 .collect();
-            let flat = || SimError::Mesh {
+            let flat = || MeshError {
                 link: link.clone(),
                 path: path.clone(),
                 message: "its convex hull has no volume (the vertices are flat or fewer than four)"
@@ -592,7 +592,7 @@ impl Description {
             };
             let shape = SharedShape::convex_hull(&in_body).ok_or_else(flat)?;
             if shape.mass_properties(1.0).mass() <= 1e-12 {
-                return Err(flat());
+                return Err(flat().into());
             }
             hulls.push(MeshHull {
                 body: body.clone(),

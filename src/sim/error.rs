@@ -55,6 +55,20 @@ pub enum PhysicsFailure {
     },
 }
 
+/// A `<mesh>` collision of a link that cannot be used: missing, unreadable, in a format
+/// that is not read, or without volume. The simulator and the scene read meshes alike and
+/// share it.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("link `{link}`: collision mesh {}: {message}", path.display())]
+pub struct MeshError {
+    /// The link whose `<collision>` names the mesh.
+    pub link: String,
+    /// The mesh file, resolved.
+    pub path: PathBuf,
+    /// What is wrong, and what to do.
+    pub message: String,
+}
+
 /// Errors of the simulator.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimError {
@@ -66,17 +80,9 @@ pub enum SimError {
         /// What went wrong.
         message: String,
     },
-    /// A `<mesh>` collision of a link cannot be loaded (missing, unreadable, an unsupported
-    /// format, or no volume).
-    #[error("link `{link}`: collision mesh {}: {message}", path.display())]
-    Mesh {
-        /// The link whose `<collision>` names the mesh.
-        link: String,
-        /// The mesh file, resolved.
-        path: PathBuf,
-        /// What is wrong, and what to do.
-        message: String,
-    },
+    /// A `<mesh>` collision of a link cannot be loaded.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
     /// The URDF's structure is not usable (no single root, a loop, a missing link, ...).
     #[error("invalid robot description: {0}")]
     Robot(String),

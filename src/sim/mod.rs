@@ -24,6 +24,6 @@ pub mod world;
 pub use config::{
     Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig,
 };
-pub use error::{PhysicsFailure, SimError};
+pub use error::{MeshError, PhysicsFailure, SimError};
 pub use state::RobotState;
 pub use world::World;

@@ -19,6 +19,15 @@ fn world_groups() -> InteractionGroups {
     )
 }
 
+/// A box collider of full edge lengths `size` (m), centred on its body's origin.
+fn box_collider(size: [f64; 3]) -> ColliderBuilder {
+    ColliderBuilder::cuboid(
+        (size[0] / 2.0) as Real,
+        (size[1] / 2.0) as Real,
+        (size[2] / 2.0) as Real,
+    )
+}
+
 /// Inserts the ground: a fixed slab whose top face is z = 0, with the given friction.
 pub(crate) fn insert_ground(physics: &mut PhysicsWorld, friction: f64) -> ColliderHandle {
     let body = physics.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(
@@ -46,13 +55,9 @@ pub(crate) fn insert_box(physics: &mut PhysicsWorld, prop: &BoxProp) -> RigidBod
     );
     let body = physics.insert_body(RigidBodyBuilder::fixed().pose(to_pose(&pose)));
     physics.insert_collider(
-        ColliderBuilder::cuboid(
-            (prop.size[0] / 2.0) as Real,
-            (prop.size[1] / 2.0) as Real,
-            (prop.size[2] / 2.0) as Real,
-        )
-        .friction(prop.friction as Real)
-        .collision_groups(world_groups()),
+        box_collider(prop.size)
+            .friction(prop.friction as Real)
+            .collision_groups(world_groups()),
         Some(body),
     );
     body
@@ -70,18 +75,14 @@ pub(crate) fn insert_load(
     let load_pose = to_pose(pose);
     let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(load_pose).can_sleep(false));
     physics.insert_collider(
-        ColliderBuilder::cuboid(
-            (load.size[0] / 2.0) as Real,
-            (load.size[1] / 2.0) as Real,
-            (load.size[2] / 2.0) as Real,
-        )
-        .mass(load.mass as Real)
-        .friction(load.friction as Real)
-        .collision_groups(InteractionGroups::new(
-            LOAD_GROUP,
-            WORLD_GROUP,
-            InteractionTestMode::And,
-        )),
+        box_collider(load.size)
+            .mass(load.mass as Real)
+            .friction(load.friction as Real)
+            .collision_groups(InteractionGroups::new(
+                LOAD_GROUP,
+                WORLD_GROUP,
+                InteractionTestMode::And,
+            )),
         Some(body),
     );
     for hand in hands {
