@@ -48,46 +48,40 @@ fn a_missing_file_is_reported_once() {
             missing.display()
         )
     );
-    // Variant: a missing recording of `demos from-mvnx`.
     let labels = dir.path().join("labels.csv");
     std::fs::write(&labels, "start_frame,end_frame,action\n0,10,Ca\n").unwrap();
     let rec = dir.path().join("none.mvnx");
     let out = dir.path().join("d.csv");
-    let (code, _, err) = mantra(&[
-        "demos",
-        "from-mvnx",
-        s(&rec),
-        "--labels",
-        s(&labels),
-        "--task",
-        "SM",
-        "-o",
-        s(&out),
-    ]);
-    assert_eq!(code, 1);
-    assert_eq!(
-        err,
-        format!(
-            "error: {}: No such file or directory (os error 2)\n",
-            rec.display()
-        )
-    );
-    // Zero samples per action is refused like `demos synth` does.
-    let (code, _, err) = mantra(&[
-        "demos",
-        "from-mvnx",
-        s(&rec),
-        "--labels",
-        s(&labels),
-        "--task",
-        "SM",
-        "--samples-per-action",
-        "0",
-        "-o",
-        s(&out),
-    ]);
-    assert_eq!(code, 1);
-    assert_eq!(err, "error: samples per action must be at least 1, got 0\n");
+    // Variants: a missing recording of `demos from-mvnx`, and zero samples per action, which
+    // is refused like `demos synth` does.
+    for (extra, expected) in [
+        (
+            &[][..],
+            format!(
+                "error: {}: No such file or directory (os error 2)\n",
+                rec.display()
+            ),
+        ),
+        (
+            &["--samples-per-action", "0"][..],
+            "error: samples per action must be at least 1, got 0\n".to_string(),
+        ),
+    ] {
+        let mut args = vec![
+            "demos",
+            "from-mvnx",
+            s(&rec),
+            "--labels",
+            s(&labels),
+            "--task",
+            "SM",
+        ];
+        args.extend(extra);
+        args.extend(["-o", s(&out)]);
+        let (code, _, err) = mantra(&args);
+        assert_eq!(code, 1, "{args:?}");
+        assert_eq!(err, expected);
+    }
     assert!(!out.exists());
 }
 
@@ -247,25 +241,30 @@ fn a_joint_whose_lower_limit_is_above_its_upper_one_is_refused() {
     );
 }
 
+/// Writes `dir/name`: a sweep of `scenarios/sm_prescrewing.yaml` whose lines after `base:`
+/// are `rest`.
+fn sweep_of_sm(dir: &Path, name: &str, rest: &str) -> PathBuf {
+    let base = repository().join("scenarios/sm_prescrewing.yaml");
+    let path = dir.join(name);
+    std::fs::write(&path, format!("base: {}\n{rest}", base.display())).unwrap();
+    path
+}
+
 #[test]
 fn a_sweep_larger_than_the_limit_is_refused_before_it_is_expanded() {
     let dir = tempfile::tempdir().unwrap();
-    let base = repository().join("scenarios/sm_prescrewing.yaml");
-    let sweep = dir.path().join("big.yaml");
     // The example: 10^6 runs used to be expanded and validated in memory.
     let values: Vec<String> = (0..1000)
         .map(|i| format!("{}", 0.5 + i as f64 * 1e-4))
         .collect();
-    std::fs::write(
-        &sweep,
-        format!(
-            "base: {}\ngrid:\n  control.switch_time: [{}]\n  control.gains.position: [{}]\n",
-            base.display(),
-            values.join(", "),
-            values.join(", ")
+    let values = values.join(", ");
+    let sweep = sweep_of_sm(
+        dir.path(),
+        "big.yaml",
+        &format!(
+            "grid:\n  control.switch_time: [{values}]\n  control.gains.position: [{values}]\n"
         ),
-    )
-    .unwrap();
+    );
     let started = std::time::Instant::now();
     let (code, _, err) = mantra(&["sweep", s(&sweep), "--out", s(&dir.path().join("o"))]);
     assert!(started.elapsed().as_secs_f64() < 10.0);
@@ -279,15 +278,8 @@ fn a_sweep_larger_than_the_limit_is_refused_before_it_is_expanded() {
         )
     );
     // Variant: a small limit given with `--max-runs`, and a product that overflows.
-    let small = dir.path().join("small.yaml");
-    std::fs::write(
-        &small,
-        format!(
-            "base: {}\ngrid:\n  control.switch_time: [0.5, 1.0]\nrepetitions: 2\n",
-            base.display()
-        ),
-    )
-    .unwrap();
+    let grid = "grid:\n  control.switch_time: [0.5, 1.0]\n";
+    let small = sweep_of_sm(dir.path(), "small.yaml", &format!("{grid}repetitions: 2\n"));
     let (code, _, err) = mantra(&[
         "sweep",
         s(&small),
@@ -305,16 +297,11 @@ fn a_sweep_larger_than_the_limit_is_refused_before_it_is_expanded() {
             small.display()
         )
     );
-    let huge = dir.path().join("huge.yaml");
-    std::fs::write(
-        &huge,
-        format!(
-            "base: {}\ngrid:\n  control.switch_time: [0.5, 1.0]\nrepetitions: {}\n",
-            base.display(),
-            usize::MAX
-        ),
-    )
-    .unwrap();
+    let huge = sweep_of_sm(
+        dir.path(),
+        "huge.yaml",
+        &format!("{grid}repetitions: {}\n", usize::MAX),
+    );
     let (code, _, err) = mantra(&["sweep", s(&huge)]);
     assert_eq!(code, 1);
     assert!(

@@ -127,14 +127,7 @@ fn sm_fine_manipulation_and_screwing_are_short_along_the_hand_axis() {
 fn sm_carrying_is_the_most_isotropic_action() {
     let a = analysis(DemonstratedTask::SM);
     let cond = |act| mean_of(&a.action_stats(act), |s| s.cond_mean);
-    for o in [
-        Action::Re,
-        Action::Pi,
-        Action::Pl,
-        Action::Fm,
-        Action::Sc,
-        Action::Rl,
-    ] {
+    for o in Action::ALL.into_iter().filter(|&act| act != Action::Ca) {
         assert!(
             cond(Action::Ca) < 0.8 * cond(o),
             "Ca cond {:.2} vs {o} {:.2}",

@@ -349,6 +349,17 @@ mod tests {
     use crate::human::demonstrations::{Sample, normalized_times};
     use std::path::Path;
 
+    /// Demonstrations of C5's force ellipsoid, both arms, in the neck frame.
+    fn c5_force(samples: Vec<Sample>) -> Demonstrations {
+        Demonstrations::new(
+            EllipsoidKind::Force,
+            Arms::Dual,
+            Frame::Neck,
+            DemonstratedTask::C5,
+            samples,
+        )
+    }
+
     #[test]
     fn statistics_of_known_groups() {
         // Two trials of Pi (2 samples), diagonal matrices: the Frechet mean of commuting
@@ -367,13 +378,7 @@ mod tests {
                 });
             }
         }
-        let d = Demonstrations::new(
-            EllipsoidKind::Force,
-            Arms::Dual,
-            Frame::Neck,
-            DemonstratedTask::C5,
-            samples,
-        );
+        let d = c5_force(samples);
         let a = analyze(&d).unwrap();
         assert_eq!(a.stats.len(), 2);
         let s = &a.stats[0];
@@ -405,13 +410,7 @@ mod tests {
             t: 0.0,
             m: Matrix3::identity(),
         }];
-        let d = Demonstrations::new(
-            EllipsoidKind::Force,
-            Arms::Dual,
-            Frame::Neck,
-            DemonstratedTask::C5,
-            samples,
-        );
+        let d = c5_force(samples);
         let text = d.to_csv();
         let read = Demonstrations::parse(&text, Path::new("one.csv")).unwrap();
         assert_eq!(

@@ -195,17 +195,11 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
     // H3: Ca closest to isotropic.
     let cond = |a| mean_of(&sm.action_stats(a), |s| s.cond_mean);
     let ca = cond(Action::Ca);
-    let other_min = [
-        Action::Re,
-        Action::Pi,
-        Action::Pl,
-        Action::Fm,
-        Action::Sc,
-        Action::Rl,
-    ]
-    .map(cond)
-    .into_iter()
-    .fold(f64::INFINITY, f64::min);
+    let other_min = Action::ALL
+        .into_iter()
+        .filter(|&a| a != Action::Ca)
+        .map(cond)
+        .fold(f64::INFINITY, f64::min);
     claims.push(Claim {
         id: "H3",
         source,
