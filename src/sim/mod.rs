@@ -26,7 +26,7 @@ pub mod world;
 pub use config::{
     Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig,
 };
-pub use error::{PhysicsFailure, SimError};
+pub use error::{MeshError, PhysicsFailure, SimError};
 pub use state::RobotState;
 pub use step_cost::{StepCost, measure_step_cost, step_cost_settings};
 pub use world::World;
