@@ -210,18 +210,17 @@ fn moving_hands_track_the_carrying_ellipsoids_closer_and_the_robot_stays_up() {
             m.base_tilt
         );
     }
-    // Measured 5-6 % closer (docs/method.md section 8.7); the 20 % hoped for is not reached.
+    // Measured 4.9 % closer (docs/method.md section 8.7); the 20 % hoped for is not reached.
     assert!(
         moving.mean_manip_dist <= 0.97 * fixed.mean_manip_dist,
         "mean manipulability distance {} (relative) against {} (fixed)",
         moving.mean_manip_dist,
         fixed.mean_manip_dist
     );
-    // The welded load's joints hold the hands to within what the fixed grasp also shows
-    // (6 mm, 0.04 rad in the simulator): the relative-pose rows keep the relative motion to
-    // the same order, not to the 5 mm / 0.02 rad hoped for.
+    // The welded load makes the hands' relative pose a constraint of the top level, solved
+    // with the balance task (measured 4.4 mm, 0.016 rad): the 5 mm / 0.02 rad asked for.
     assert!(
-        moving.relative_position <= 0.012 && moving.relative_angle <= 0.04,
+        moving.relative_position <= 0.005 && moving.relative_angle <= 0.02,
         "relative pose off by {} m, {} rad",
         moving.relative_position,
         moving.relative_angle

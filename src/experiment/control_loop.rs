@@ -125,7 +125,10 @@ pub struct ControlLoop {
     task_box: TaskBox,
     carried: Option<CarriedLoad>,
     momentum_rows: nalgebra::Matrix3xX<f64>,
-    balance_momentum: Task,
+    /// The top level when it holds more than the balance task (relative grasp).
+    top_level: Task,
+    /// A task of no rows: the position level of a relative grasp, below its box.
+    no_task: Task,
     lower: Vec<f64>,
     upper: Vec<f64>,
     vmax: Vec<f64>,
@@ -226,7 +229,8 @@ impl ControlLoop {
             task_box: TaskBox::empty(),
             carried,
             momentum_rows: nalgebra::Matrix3xX::zeros(0),
-            balance_momentum: empty_task(),
+            top_level: empty_task(),
+            no_task: empty_task(),
             lower,
             upper,
             vmax,
@@ -368,41 +372,74 @@ impl ControlLoop {
                 };
             }
         }
-        if let (Some(load), Some(load_pose)) = (&self.carried, &state.load_pose) {
-            control::carried_angular_momentum(
-                &eval.momentum_matrix,
-                &eval.hand_jacobians[0],
-                &eval.hands[0],
-                load_pose,
-                load,
-                &eval.com,
-                &mut self.momentum_rows,
-            );
+        // The top level: the balance task, and with a relative grasp the carried angular
+        // momentum held at zero and the relative pose the welded load imposes. The load
+        // makes the relative pose a physical constraint, so it is not traded against
+        // balance below it: at the position task's level, in the balance task's null
+        // space, the hands drifted 10 mm / 0.028 rad apart (4.4 mm / 0.016 rad here).
+        let carried_momentum = match (&self.carried, &state.load_pose) {
+            (Some(load), Some(load_pose)) => {
+                control::carried_angular_momentum(
+                    &eval.momentum_matrix,
+                    &eval.hand_jacobians[0],
+                    &eval.hands[0],
+                    load_pose,
+                    load,
+                    &eval.com,
+                    &mut self.momentum_rows,
+                );
+                true
+            }
+            _ => false,
+        };
+        let stacked = carried_momentum || self.grasp.is_some();
+        if stacked {
             let rows = self.balance_task.velocity.len();
             let dim = self.balance_task.jacobian.ncols();
-            self.balance_momentum.reset(rows + 3, dim);
-            self.balance_momentum
-                .jacobian
+            let momentum = if carried_momentum { 3 } else { 0 };
+            let grasp = if self.grasp.is_some() {
+                self.position_task.velocity.len()
+            } else {
+                0
+            };
+            let top = &mut self.top_level;
+            top.reset(rows + momentum + grasp, dim);
+            top.jacobian
                 .rows_mut(0, rows)
                 .copy_from(&self.balance_task.jacobian);
-            self.balance_momentum
-                .velocity
+            top.velocity
                 .rows_mut(0, rows)
                 .copy_from(&self.balance_task.velocity);
-            self.balance_momentum
-                .jacobian
-                .rows_mut(rows, 3)
-                .copy_from(&self.momentum_rows);
+            if carried_momentum {
+                top.jacobian
+                    .rows_mut(rows, 3)
+                    .copy_from(&self.momentum_rows);
+            }
+            if grasp > 0 {
+                top.jacobian
+                    .rows_mut(rows + momentum, grasp)
+                    .copy_from(&self.position_task.jacobian);
+                top.velocity
+                    .rows_mut(rows + momentum, grasp)
+                    .copy_from(&self.position_task.velocity);
+            }
         }
-        let balance = if self.carried.is_some() {
-            &self.balance_momentum
+        let balance = if stacked {
+            &self.top_level
         } else {
             &self.balance_task
+        };
+        // With a relative grasp the position level holds only the common-pose box.
+        let position = if self.grasp.is_some() {
+            self.no_task.reset(0, self.balance_task.jacobian.ncols());
+            &self.no_task
+        } else {
+            &self.position_task
         };
         let command = self.controller.command_in_box(
             t,
             balance,
-            &self.position_task,
+            position,
             self.grasp.is_some().then_some(&self.task_box),
             &self.manipulability_task,
             &self.bounds,
