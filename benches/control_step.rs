@@ -43,7 +43,8 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(30);
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().sample_size(30).without_plots();
     targets = bench
 }
 criterion_main!(benches);

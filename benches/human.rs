@@ -108,5 +108,10 @@ fn mvnx(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, analysis, mvnx);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = analysis, mvnx
+}
 criterion_main!(benches);

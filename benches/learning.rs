@@ -65,5 +65,10 @@ fn learning(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, learning);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = learning
+}
 criterion_main!(benches);

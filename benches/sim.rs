@@ -49,5 +49,10 @@ fn physics_step(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, physics_step);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = physics_step
+}
 criterion_main!(benches);

@@ -35,5 +35,10 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, kernels);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = kernels
+}
 criterion_main!(benches);

@@ -40,5 +40,10 @@ fn sweep_speedup(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, sweep_speedup);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which CI machines may lack.
+    config = Criterion::default().without_plots();
+    targets = sweep_speedup
+}
 criterion_main!(benches);
