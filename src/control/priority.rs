@@ -99,62 +99,48 @@ impl Default for RecursiveTaskPriority {
 }
 
 /// Lower Cholesky factor of the leading `m x m` block of `a`, in place (the upper triangle
-/// is left as it was); `false` when a pivot is not positive. Left-looking, column by
-/// column: `l_ij = (a_ij - sum_{k<j} l_ik l_jk) / l_jj`, the sum taken in increasing `k`
-/// as a sequence of column updates (contiguous in the column-major storage).
+/// is left as it was); `false` when a pivot is not positive.
 fn cholesky_in_place(a: &mut DMatrix<f64>, m: usize) -> bool {
-    let ld = a.nrows();
-    let data = a.as_mut_slice();
     for j in 0..m {
-        let (done, rest) = data.split_at_mut(j * ld);
-        let column = &mut rest[j..m];
+        let mut d = a[(j, j)];
         for k in 0..j {
-            let previous = &done[k * ld + j..k * ld + m];
-            let ljk = previous[0];
-            for (x, lik) in column.iter_mut().zip(previous) {
-                *x -= lik * ljk;
-            }
+            d -= a[(j, k)] * a[(j, k)];
         }
-        let d = column[0];
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let l = d.sqrt();
-        column[0] = l;
-        for x in &mut column[1..] {
-            *x /= l;
+        a[(j, j)] = l;
+        for i in j + 1..m {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / l;
         }
     }
     true
 }
 
-/// Solves `L z = b` in place, `L` the lower factor in the leading `m x m` block of `l`
-/// (column by column: once `z_k` is known it is removed from the rows below).
+/// Solves `L z = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
 fn forward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
-    let ld = l.nrows();
-    let data = l.as_slice();
-    for k in 0..m {
-        let column = &data[k * ld + k..k * ld + m];
-        b[k] /= column[0];
-        let zk = b[k];
-        for (bi, lik) in b[k + 1..m].iter_mut().zip(&column[1..]) {
-            *bi -= lik * zk;
+    for i in 0..m {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
         }
+        b[i] = s / l[(i, i)];
     }
 }
 
-/// Solves `L^T x = b` in place, `L` the lower factor in the leading `m x m` block of `l`
-/// (row `i` of `L^T` is the contiguous column `i` of `L`).
+/// Solves `L^T x = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
 fn backward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
-    let ld = l.nrows();
-    let data = l.as_slice();
     for i in (0..m).rev() {
-        let column = &data[i * ld + i..i * ld + m];
         let mut s = b[i];
-        for (lki, bk) in column[1..].iter().zip(&b[i + 1..m]) {
-            s -= lki * bk;
+        for k in i + 1..m {
+            s -= l[(k, i)] * b[k];
         }
-        b[i] = s / column[0];
+        b[i] = s / l[(i, i)];
     }
 }
 
@@ -253,13 +239,9 @@ impl RecursiveTaskPriority {
                 return None;
             }
             x.iter_mut().for_each(|v| *v /= norm);
-            // G x column by column (contiguous), each entry summed in increasing k.
             let gx = &mut self.image.as_mut_slice()[..m];
-            gx.fill(-0.0);
-            for (k, xk) in x.iter().enumerate() {
-                for (out, gik) in gx.iter_mut().zip(g.column(k).iter()) {
-                    *out += gik * xk;
-                }
+            for (i, out) in gx.iter_mut().enumerate() {
+                *out = (0..m).map(|k| g[(i, k)] * x[k]).sum();
             }
             let mu: f64 = x.iter().zip(gx.iter()).map(|(a, b)| a * b).sum();
             let r = x
