@@ -89,7 +89,12 @@ pub struct RecursiveTaskPriority {
     iterate: DVector<f64>,
     image: DVector<f64>,
     shifted: DMatrix<f64>,
+    saved_t: DMatrix<f64>,
+    saved_residual: DVector<f64>,
     nu: DVector<f64>,
+    /// Levels solved by the eigendecomposition (the fallback), counted for the tests.
+    #[cfg(test)]
+    eigendecompositions: usize,
 }
 
 impl Default for RecursiveTaskPriority {
@@ -156,6 +161,11 @@ const ROUNDING_RESIDUAL: f64 = 1e-14;
 /// is certified (a factorization closer to it could fail by rounding alone).
 const CERTIFICATE_MARGIN: f64 = 1e-13;
 
+/// Ratio of successive inverse-iteration residuals above which the iteration has stopped
+/// converging (inside a cluster of numerically null eigenvalues, whose members it cannot
+/// tell apart).
+const STAGNATION: f64 = 0.5;
+
 impl RecursiveTaskPriority {
     /// An empty solver; its buffers grow to the problem's size at the first solve.
     pub fn new() -> RecursiveTaskPriority {
@@ -175,7 +185,11 @@ impl RecursiveTaskPriority {
             iterate: DVector::zeros(0),
             image: DVector::zeros(0),
             shifted: DMatrix::zeros(0, 0),
+            saved_t: DMatrix::zeros(0, 0),
+            saved_residual: DVector::zeros(0),
             nu: DVector::zeros(0),
+            #[cfg(test)]
+            eigendecompositions: 0,
         }
     }
 
@@ -191,12 +205,14 @@ impl RecursiveTaskPriority {
         grow(&mut self.aq, rows, dim);
         grow(&mut self.projected, rows, dim);
         grow(&mut self.projected_t, dim, rows);
+        grow(&mut self.saved_t, dim, rows);
         grow(&mut self.gram, rows, rows);
         grow(&mut self.factor, rows, rows);
         for (v, n) in [
             (&mut self.nu_free, dim),
             (&mut self.residual, rows),
             (&mut self.work, rows),
+            (&mut self.saved_residual, rows),
         ] {
             if v.len() < n {
                 *v = DVector::zeros(n);
@@ -218,20 +234,32 @@ impl RecursiveTaskPriority {
 
     /// The smallest eigenvalue `mu` of the Gram matrix `G` (m x m, in `gram`) and the
     /// residual `||G x - mu x||` of its unit eigenvector `x` (left in `iterate`), by inverse
-    /// iteration with the factor `G = L L^T` (left in `factor`); `None` when `G` does not
-    /// factor or the iteration has not reached rounding level (`1e-14 tr G`) after
-    /// [`INVERSE_ITERATIONS`]. `mu` is a Rayleigh quotient, so `mu >= s_min^2`, and some
-    /// eigenvalue lies within the residual of it.
-    fn smallest_eigenpair(&mut self, m: usize) -> Option<(f64, f64)> {
+    /// iteration with the factor `G = L L^T` (left in `factor`; `G + null_low I` when `G`
+    /// itself does not factor, as when it is numerically singular). Returns when the
+    /// residual reaches rounding level (`1e-14 tr G`), or, for a direction inside a cluster
+    /// of numerically null eigenvalues (where the iteration cannot separate the cluster
+    /// and the residual stagnates at the cluster's width), when `mu + r <= null_low` and
+    /// the residual fell by less than [`STAGNATION`] in one iteration. `None` when neither
+    /// factor exists or neither test holds after [`INVERSE_ITERATIONS`]. `mu` is a Rayleigh
+    /// quotient, so `mu >= s_min^2`, and some eigenvalue lies within the residual of it.
+    fn smallest_eigenpair(&mut self, m: usize, null_low: f64) -> Option<(f64, f64)> {
         let g = self.gram.view((0, 0), (m, m));
         self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
         if !cholesky_in_place(&mut self.factor, m) {
-            return None;
+            let mut f = self.factor.view_mut((0, 0), (m, m));
+            f.copy_from(&g);
+            for i in 0..m {
+                f[(i, i)] += null_low;
+            }
+            if !(null_low > 0.0 && cholesky_in_place(&mut self.factor, m)) {
+                return None;
+            }
         }
         let trace: f64 = g.diagonal().sum();
         let x = &mut self.iterate.as_mut_slice()[..m];
         x.fill(1.0 / (m as f64).sqrt());
-        for _ in 0..INVERSE_ITERATIONS {
+        let mut previous = f64::INFINITY;
+        for iteration in 1..=INVERSE_ITERATIONS {
             forward_substitute(&self.factor, m, x);
             backward_substitute(&self.factor, m, x);
             let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -250,9 +278,22 @@ impl RecursiveTaskPriority {
                 .map(|(a, b)| (b - mu * a).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            if r <= ROUNDING_RESIDUAL * trace {
+            let target = ROUNDING_RESIDUAL * trace;
+            if r <= target || (mu + r <= null_low && r > STAGNATION * previous) {
                 return Some((mu, r));
             }
+            // The residual falls geometrically, by the ratio of the two smallest
+            // eigenvalues; stop when that rate cannot reach rounding level in the
+            // iterations left (a cluster of small eigenvalues: the eigendecomposition
+            // separates it at less cost than the iterations would).
+            let rate = r / previous;
+            if iteration >= 2
+                && (rate >= 1.0
+                    || (target / r).ln() / rate.ln() > (INVERSE_ITERATIONS - iteration) as f64)
+            {
+                return None;
+            }
+            previous = r;
         }
         None
     }
@@ -269,22 +310,25 @@ impl RecursiveTaskPriority {
     }
 
     /// The damped level of [`RecursiveTaskPriority::solve`] without an eigendecomposition,
-    /// for the two cases that occur in practice: no direction of `A N` numerically null
-    /// but the smallest singular value below the threshold, or exactly one null direction
-    /// (the balance task's). Adds the increment to `nu_free` and the new basis rows to the
-    /// basis at column `rank`, and returns their count; `None` (nothing changed) when the
-    /// case is not certified, and the eigendecomposition then decides.
+    /// for the cases that occur in practice: no direction of `A N` numerically null but the
+    /// smallest singular value below the threshold, or a few null directions (the balance
+    /// task has one; with the load held, C5's top level has four). Adds the increment to
+    /// `nu_free` and the new basis rows to the basis at column `rank`, and returns their
+    /// count; `None` (nothing changed) when the case is not certified, and the
+    /// eigendecomposition then decides.
     ///
     /// The smallest eigenpair `(mu, x)` of `G` comes from [`Self::smallest_eigenpair`];
     /// `mu` bounds `s_min^2` from above and a factorization of `G - (mu - delta) I` from
     /// below. With no null direction (`mu - delta` above the null level):
     /// `nu += (A N)^T (G + lambda^2 I)^-1 r` and `W = L^-1 (A N)` from `G = L L^T`. With
-    /// one (`mu` below every null level the eigendecomposition could use), the Householder
-    /// reflection `H` that maps `x` to `e_1` splits it off: `B = (H A N)` without its first
-    /// row spans the other directions, `nu += B^T (B B^T + lambda^2 I)^-1 (H r)_(2..m)` and
-    /// `W = L_B^-1 B`, after `B B^T - nu_level I` is certified positive definite. In exact
-    /// arithmetic both equal the eigendecomposition's `sum_j (A N)^T u_j u_j^T r / (s_j^2 +
-    /// lambda^2)` and `(A N)^T u_j / s_j` over the directions above the null level.
+    /// null directions (`mu` below every null level the eigendecomposition could use), the
+    /// Householder reflection `H` that maps `x` to `e_1` splits one off: `B = (H A N)`
+    /// without its first row spans the other directions. This is repeated on `B B^T` while
+    /// its smallest eigenpair is null too, until `B B^T - nu_level I` is certified
+    /// positive definite; then `nu += B^T (B B^T + lambda^2 I)^-1 (H r)_rest` and
+    /// `W = L_B^-1 B`. In exact arithmetic both equal the eigendecomposition's
+    /// `sum_j (A N)^T u_j u_j^T r / (s_j^2 + lambda^2)` and `(A N)^T u_j / s_j` over the
+    /// directions above the null level.
     fn damped_level(
         &mut self,
         m: usize,
@@ -293,11 +337,11 @@ impl RecursiveTaskPriority {
         t2: f64,
         scale2: f64,
     ) -> Option<usize> {
-        let (mu, r) = self.smallest_eigenpair(m)?;
         let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
         // The eigendecomposition's null level lies between these two.
         let null_high = NULL_RELATIVE * trace.max(scale2);
         let null_low = NULL_RELATIVE * (trace / m as f64).max(scale2);
+        let (mu, r) = self.smallest_eigenpair(m, null_low)?;
         let delta = (2.0 * r).max(CERTIFICATE_MARGIN * trace);
         let lambda2 = (t2 - mu).max(0.0);
         if mu - delta > null_high {
@@ -311,49 +355,77 @@ impl RecursiveTaskPriority {
         if mu + r > null_low || m < 2 {
             return None;
         }
-        // H = I - beta w w^T with w = x + sign(x_1) e_1 maps x to -sign(x_1) e_1; applied to
-        // the columns of (A N)^T (the rows of A N) and to the residual.
-        let w = &mut self.iterate.as_mut_slice()[..m];
-        w[0] += if w[0] >= 0.0 { 1.0 } else { -1.0 };
-        self.reflect(m, nf);
-        // Gram of the other m - 1 directions, into `gram`.
+        // Kept to restore the level for the eigendecomposition if the split fails.
+        self.saved_t
+            .view_mut((0, 0), (nf, m))
+            .copy_from(&self.projected_t.view((0, 0), (nf, m)));
+        self.saved_residual
+            .rows_mut(0, m)
+            .copy_from(&self.residual.rows(0, m));
+        let mut split = 0;
+        let certified = loop {
+            // H = I - beta w w^T with w = x + sign(x_1) e_1 maps x to -sign(x_1) e_1; applied
+            // to the remaining rows of A N and of the residual, it leaves x's row first.
+            let k = m - split;
+            let w = &mut self.iterate.as_mut_slice()[..k];
+            w[0] += if w[0] >= 0.0 { 1.0 } else { -1.0 };
+            self.reflect(split, k, nf);
+            split += 1;
+            let k = m - split;
+            if k == 0 {
+                break false;
+            }
+            // Gram of the other k directions, into `gram`.
+            {
+                let b_t = self.projected_t.view((0, split), (nf, k));
+                self.gram
+                    .view_mut((0, 0), (k, k))
+                    .gemm_tr(1.0, &b_t, &b_t, 0.0);
+            }
+            if self.all_eigenvalues_above(k, null_high) {
+                break true;
+            }
+            match self.smallest_eigenpair(k, null_low) {
+                Some((mu_k, r_k)) if mu_k + r_k <= null_low => {}
+                _ => break false,
+            }
+        };
+        if certified
+            && self
+                .damped_increment(m - split, nf, split, lambda2)
+                .is_some()
         {
-            let b_t = self.projected_t.view((0, 1), (nf, m - 1));
-            self.gram
-                .view_mut((0, 0), (m - 1, m - 1))
-                .gemm_tr(1.0, &b_t, &b_t, 0.0);
+            self.append_basis(m - split, nf, split, rank);
+            return Some(m - split);
         }
-        let certified = self.all_eigenvalues_above(m - 1, null_high);
-        if !certified {
-            // Undo (H is an involution) and restore G for the eigendecomposition.
-            self.reflect(m, nf);
-            let pt = self.projected_t.view((0, 0), (nf, m));
-            self.gram
-                .view_mut((0, 0), (m, m))
-                .gemm_tr(1.0, &pt, &pt, 0.0);
-            return None;
-        }
-        self.damped_increment(m - 1, nf, 1, lambda2)?;
-        self.append_basis(m - 1, nf, 1, rank);
-        Some(m - 1)
+        // Restore A N, the residual and G for the eigendecomposition.
+        self.projected_t
+            .view_mut((0, 0), (nf, m))
+            .copy_from(&self.saved_t.view((0, 0), (nf, m)));
+        self.residual
+            .rows_mut(0, m)
+            .copy_from(&self.saved_residual.rows(0, m));
+        let pt = self.projected_t.view((0, 0), (nf, m));
+        self.gram
+            .view_mut((0, 0), (m, m))
+            .gemm_tr(1.0, &pt, &pt, 0.0);
+        None
     }
 
-    /// Applies the Householder reflection `H = I - 2 w w^T / (w^T w)` (`w` in `iterate`) to
-    /// the residual and to the rows of `A N` (the columns of `projected_t`).
-    fn reflect(&mut self, m: usize, nf: usize) {
-        let w = &self.iterate.as_slice()[..m];
+    /// Applies the Householder reflection `H = I - 2 w w^T / (w^T w)` (`w` the first `k`
+    /// entries of `iterate`) to the `k` residual rows from `first` and to the same rows of
+    /// `A N` (the columns of `projected_t` from `first`).
+    fn reflect(&mut self, first: usize, k: usize, nf: usize) {
+        let w = &self.iterate.as_slice()[..k];
         let beta = 2.0 / w.iter().map(|v| v * v).sum::<f64>();
-        let wr: f64 = w
-            .iter()
-            .zip(&self.residual.as_slice()[..m])
-            .map(|(a, b)| a * b)
-            .sum();
-        for (ri, wi) in self.residual.as_mut_slice()[..m].iter_mut().zip(w) {
+        let residual = &mut self.residual.as_mut_slice()[first..first + k];
+        let wr: f64 = w.iter().zip(residual.iter()).map(|(a, b)| a * b).sum();
+        for (ri, wi) in residual.iter_mut().zip(w) {
             *ri -= beta * wr * wi;
         }
         // z = (A N)^T w, then column j -= beta w_j z.
         let ld = self.projected_t.nrows();
-        let data = self.projected_t.as_mut_slice();
+        let data = &mut self.projected_t.as_mut_slice()[first * ld..];
         let z = &mut self.image.as_mut_slice()[..nf];
         z.fill(0.0);
         for (j, wj) in w.iter().enumerate() {
@@ -517,6 +589,10 @@ impl RecursiveTaskPriority {
             } else {
                 // G = U diag(s^2) U^T: nu += (A N)^T U diag(1 / (s^2 + lambda^2)) U^T r over
                 // the directions above the null level, Q <- [Q, (A N)^T u / s].
+                #[cfg(test)]
+                {
+                    self.eigendecompositions += 1;
+                }
                 let eig = SymmetricEigen::new(self.gram.view((0, 0), (m, m)).clone_owned());
                 let s2_min = eig.eigenvalues.min().max(0.0);
                 let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
@@ -736,16 +812,26 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let n = 12;
         let t = 0.045;
-        // Damping on with no null direction; damping on because of one null direction.
+        // Damping on with no null direction; damping on because of one null direction, of
+        // a cluster of three (exactly null, so that G itself does not factor) and of two
+        // (numerically null, 1e-9 and 1e-10 against 3).
         for s in [
             vec![2.0, 1.0, 0.5, 0.3, 0.02],
             vec![2.0, 1.0, 0.5, 0.3, 0.02, 1e-9],
             vec![3.0, 1.0, 0.4, 0.1, 0.2, 0.0],
+            vec![2.0, 1.0, 0.5, 0.02, 0.0, 0.0, 0.0],
+            vec![3.0, 1.0, 0.4, 0.03, 1e-9, 1e-10],
         ] {
             let high = task_with_singular_values(&mut rng, &s, n);
             let low = random_task(&mut rng, 4, n);
-            let p0 = DMatrix::identity(n, n);
-            let nu = recursive_task_priority(&[high.clone(), low.clone()], &p0, t);
+            let mut solver = RecursiveTaskPriority::new();
+            let nu = solver
+                .solve(&[&high, &low], &[false; 12], &DVector::zeros(n), t)
+                .clone();
+            assert_eq!(
+                solver.eigendecompositions, 0,
+                "{s:?}: the fallback was used"
+            );
             // Level 1 by the eigen-based inverse; level 2 in the exact null space of level 1.
             let nu1 = damped_pinv(&high.jacobian, t) * &high.velocity;
             let null = DMatrix::identity(n, n) - row_space_projector(&high.jacobian);
