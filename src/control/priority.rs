@@ -63,9 +63,9 @@ impl Task {
 /// the inverse, `(A_k N)^+ r = W^T L^-1 r` with `W = L^-1 (A_k N)`, and the new basis rows
 /// `W` (orthonormal: `W W^T = I`). When the damping is on, the smallest eigenvalue of `G`
 /// is found by inverse iteration and certified by a second factorization, and the damped
-/// inverse and the basis again come from Cholesky factors; a single numerically null
-/// direction (the balance task has one) is split off first by a Householder reflection.
-/// Only the remaining cases (several null directions, or an eigenvalue that inverse
+/// inverse and the basis again come from Cholesky factors; numerically null directions
+/// (the balance task has one, C5's top level four) are split off first, one by one, by
+/// Householder reflections. Only the remaining cases (an eigenvalue that inverse
 /// iteration cannot certify) go through the symmetric eigendecomposition of `G`, which
 /// applies the damping and the null level of [`damped_pinv`] direction by direction. All
 /// paths compute the same quantity; they differ by rounding, amplified in directions
