@@ -240,8 +240,10 @@ impl RecursiveTaskPriority {
     /// of numerically null eigenvalues (where the iteration cannot separate the cluster
     /// and the residual stagnates at the cluster's width), when `mu + r <= null_low` and
     /// the residual fell by less than [`STAGNATION`] in one iteration. `None` when neither
-    /// factor exists or neither test holds after [`INVERSE_ITERATIONS`]. `mu` is a Rayleigh
-    /// quotient, so `mu >= s_min^2`, and some eigenvalue lies within the residual of it.
+    /// factor exists, when the residual's rate of decrease cannot reach rounding level in
+    /// the iterations left of [`INVERSE_ITERATIONS`], or when neither test holds after
+    /// them. `mu` is a Rayleigh quotient, so `mu >= s_min^2`, and some eigenvalue lies
+    /// within the residual of it.
     fn smallest_eigenpair(&mut self, m: usize, null_low: f64) -> Option<(f64, f64)> {
         let g = self.gram.view((0, 0), (m, m));
         self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
@@ -324,7 +326,7 @@ impl RecursiveTaskPriority {
     /// null directions (`mu` below every null level the eigendecomposition could use), the
     /// Householder reflection `H` that maps `x` to `e_1` splits one off: `B = (H A N)`
     /// without its first row spans the other directions. This is repeated on `B B^T` while
-    /// its smallest eigenpair is null too, until `B B^T - nu_level I` is certified
+    /// its smallest eigenpair is null too, until `B B^T - null_level I` is certified
     /// positive definite; then `nu += B^T (B B^T + lambda^2 I)^-1 (H r)_rest` and
     /// `W = L_B^-1 B`. In exact arithmetic both equal the eigendecomposition's
     /// `sum_j (A N)^T u_j u_j^T r / (s_j^2 + lambda^2)` and `(A N)^T u_j / s_j` over the
