@@ -17,23 +17,6 @@ pub(crate) fn limited_velocity(joint: &ActuatedJoint, q: f64, qdot: f64, period:
     qdot.clamp(low, high)
 }
 
-/// Sets the generalized velocity of every unfrozen kinematic joint to `qdot`.
-pub(crate) fn set_kinematic_velocities(
-    robot: &RobotMultibody,
-    physics: &mut PhysicsWorld,
-    qdot: &DVector<f64>,
-) {
-    for (k, slot) in robot.slots.iter().enumerate() {
-        let Some(slot) = slot else { continue };
-        if let Some((multibody, link_id)) = physics.multibody_joints.get_mut(slot.handle) {
-            let assembly = multibody.link(link_id).map(|l| l.assembly_id());
-            if let Some(assembly) = assembly {
-                multibody.generalized_velocity_mut()[assembly] = qdot[k] as Real;
-            }
-        }
-    }
-}
-
 /// Advances the motor references by one physics step `h`: `q_ref <- clamp(q_ref + h qdot,
 /// lower, upper)`, feed-forward velocity `qdot` (zero where the reference is clamped), and
 /// writes them into the joint motors.

@@ -7,12 +7,14 @@
 //!
 //! Modules: [`config`] (the plain, serde-readable settings), `description` (the URDF as the
 //! simulator uses it: frozen joints, merged fixed links), `robot` (the multibody), `props`
-//! (ground, boxes, load), `actuation` (kinematic joints or motors), [`state`] (readout),
+//! (ground, boxes, load), `actuation` (kinematic joints or motors), `contact_motion` (the
+//! prescribed joint motion at the contacts, kinematic mode), [`state`] (readout),
 //! `failure` (checks), [`error`], [`world`] and `step_cost` (the cost of the physics step
 //! that `mantra bench sim` measures).
 
 mod actuation;
 pub mod config;
+mod contact_motion;
 mod description;
 pub(crate) use description::{mesh_vertices, origin_to_iso, resolve_mesh_paths};
 pub mod error;

@@ -18,6 +18,15 @@ pub(crate) const LOAD_GROUP: Group = Group::GROUP_2;
 /// Collision group of the ground and the props.
 pub(crate) const WORLD_GROUP: Group = Group::GROUP_3;
 
+/// The contact hooks of the robot's colliders: in kinematic mode their contacts get the
+/// prescribed joint motion (`sim::contact_motion`).
+pub(crate) fn contact_hooks(actuation: Actuation) -> ActiveHooks {
+    match actuation {
+        Actuation::Kinematic => ActiveHooks::MODIFY_SOLVER_CONTACTS,
+        Actuation::Motors => ActiveHooks::empty(),
+    }
+}
+
 /// Converts a nalgebra pose to Rapier's f32 pose.
 pub(crate) fn to_pose(iso: &Isometry3<f64>) -> Pose {
     let t = iso.translation.vector;
@@ -49,6 +58,32 @@ pub(crate) struct JointSlot {
     pub coordinate: usize,
     /// The Rapier axis.
     pub axis: JointAxis,
+    /// The joint's link in the multibody.
+    pub link_id: usize,
+    /// The joint's frame on its parent as the URDF gives it (kinematic mode rewrites the
+    /// frame of the prescribed joint from it, see [`RobotMultibody::set_prescribed_positions`]).
+    pub frame1: Pose,
+}
+
+/// The velocity a link has from the prescribed joint motion alone (world axes), on top of
+/// the rigid motion of the whole robot (see [`RobotMultibody::joint_motion`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LinkMotion {
+    /// The link's body.
+    pub body: RigidBodyHandle,
+    /// The link origin.
+    pub origin: Vector,
+    /// The link origin's velocity.
+    pub linear: Vector,
+    /// The link's angular velocity.
+    pub angular: Vector,
+}
+
+impl LinkMotion {
+    /// The velocity of the point `p` of the link.
+    pub fn at(&self, p: Vector) -> Vector {
+        self.linear + self.angular.cross(p - self.origin)
+    }
 }
 
 /// The inserted robot.
@@ -60,13 +95,21 @@ pub(crate) struct RobotMultibody {
     pub bodies: HashMap<String, RigidBodyHandle>,
     /// Per joint in kinematics order: its multibody slot, `None` for frozen joints.
     pub slots: Vec<Option<JointSlot>>,
+    /// Per multibody link: the kinematics index of the joint that moves it, `None` for the
+    /// root and for links attached by fixed joints.
+    link_joints: Vec<Option<usize>>,
+    /// The actuation mode the multibody was built for.
+    actuation: Actuation,
 }
 
 impl RobotMultibody {
     /// Inserts the prepared robot with its root at `base`, its joints at `q0` (kinematics
-    /// order), every body unable to sleep, self-contacts disabled. In kinematic mode the URDF
-    /// limits and motors are cleared (a kinematic joint carrying them panics in rapier 0.36);
-    /// in motor mode every joint gets a motor holding `q0` within its effort limit.
+    /// order), every body unable to sleep, self-contacts disabled. In kinematic mode every
+    /// actuated joint is a *prescribed* joint: a fixed (0-DoF) multibody joint whose frame is
+    /// rewritten from the commanded trajectory ([`Self::set_prescribed_positions`]), so the
+    /// multibody has only the 6 DoF of its free root and Rapier's mass matrix is the robot's
+    /// composite inertia (6 x 6) instead of the full DoF x DoF matrix. In motor mode every
+    /// joint gets a motor holding `q0` within its effort limit.
     pub(crate) fn insert(
         description: &Description,
         base: &Isometry3<f64>,
@@ -90,7 +133,8 @@ impl RobotMultibody {
                     ROBOT_GROUP,
                     WORLD_GROUP,
                     InteractionTestMode::And,
-                )),
+                ))
+                .active_hooks(contact_hooks(actuation)),
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             squeeze_empty_fixed_links: false,
             ..UrdfLoaderOptions::default()
@@ -103,8 +147,9 @@ impl RobotMultibody {
             .enumerate()
             .map(|(k, j)| (j.name.as_str(), k))
             .collect();
-        // Kinematics index of every joint of `urdf.joints`.
+        // Kinematics index of every joint of `urdf.joints`, and its frame on the parent.
         let mut kin_index = Vec::with_capacity(urdf.joints.len());
+        let mut frames = Vec::with_capacity(urdf.joints.len());
         for joint in &mut urdf.joints {
             let name = &description.robot.joints[joint.urdf_joint_index].name;
             // Frozen joints are fixed joints of the prepared robot: no coordinate, no motor.
@@ -121,6 +166,7 @@ impl RobotMultibody {
                 let data = &mut joint.joint;
                 match actuation {
                     Actuation::Kinematic => {
+                        data.locked_axes = JointAxesMask::LOCKED_FIXED_AXES;
                         data.limit_axes = JointAxesMask::empty();
                         data.motor_axes = JointAxesMask::empty();
                     }
@@ -137,24 +183,18 @@ impl RobotMultibody {
                 }
             }
             kin_index.push(k);
+            frames.push(joint.joint.local_frame1);
         }
         let link_names: Vec<String> = urdf
             .links
             .iter()
             .map(|l| description.robot.links[l.urdf_link_index].name.clone())
             .collect();
-        let flags = match actuation {
-            Actuation::Kinematic => {
-                UrdfMultibodyOptions::JOINTS_ARE_KINEMATIC
-                    | UrdfMultibodyOptions::DISABLE_SELF_CONTACTS
-            }
-            Actuation::Motors => UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        };
         let handles = urdf.insert_using_multibody_joints(
             &mut physics.bodies,
             &mut physics.colliders,
             &mut physics.multibody_joints,
-            flags,
+            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
         );
         let bodies: HashMap<String, RigidBodyHandle> = link_names
             .into_iter()
@@ -164,7 +204,8 @@ impl RobotMultibody {
             SimError::Robot(format!("root link `{}` has no body", description.root))
         })?;
         let mut slots = vec![None; description.joints.len()];
-        for (joint, k) in handles.joints.iter().zip(kin_index) {
+        let mut link_joints = Vec::new();
+        for ((joint, k), frame1) in handles.joints.iter().zip(kin_index).zip(frames) {
             let Some(k) = k else { continue };
             let handle = joint.joint.ok_or_else(|| {
                 SimError::Robot(format!(
@@ -176,16 +217,29 @@ impl RobotMultibody {
                 JointKind::Revolute => (JointAxis::AngX, 3),
                 JointKind::Prismatic => (JointAxis::LinX, 0),
             };
+            let link_id = physics
+                .multibody_joints
+                .get(handle)
+                .map(|(_, link_id)| link_id)
+                .ok_or_else(|| SimError::Robot("a multibody joint is missing".to_string()))?;
+            if link_joints.len() <= link_id {
+                link_joints.resize(link_id + 1, None);
+            }
+            link_joints[link_id] = Some(k);
             slots[k] = Some(JointSlot {
                 handle,
                 coordinate,
                 axis,
+                link_id,
+                frame1,
             });
         }
         let robot = Self {
             root,
             bodies,
             slots,
+            link_joints,
+            actuation,
         };
         robot.set_configuration(q0, physics)?;
         Ok(robot)
@@ -194,6 +248,9 @@ impl RobotMultibody {
     /// Puts the joints at `q` (kinematics order; frozen entries ignored) and the bodies where
     /// the multibody's forward kinematics places them, the root at its body's pose.
     fn set_configuration(&self, q: &[f64], physics: &mut PhysicsWorld) -> Result<(), SimError> {
+        if self.actuation == Actuation::Kinematic {
+            return self.set_prescribed_positions(q, physics);
+        }
         let Some(first) = self.slots.iter().flatten().next() else {
             return Ok(());
         };
@@ -222,6 +279,83 @@ impl RobotMultibody {
         multibody.forward_kinematics(&physics.bodies, true);
         multibody.update_rigid_bodies(&mut physics.bodies, true);
         Ok(())
+    }
+
+    /// Kinematic mode: puts every prescribed joint at `q` (kinematics order; frozen entries
+    /// ignored) by rewriting its frame on the parent, `F1(q) = F1 R_x(q)` for a revolute joint
+    /// and `F1 T_x(q)` for a prismatic one (Rapier's joint axis is the frame's x axis, so the
+    /// fixed joint then places the child exactly where the free joint at coordinate `q` would),
+    /// and moves the bodies to the new forward kinematics, their world inertias with them.
+    pub(crate) fn set_prescribed_positions(
+        &self,
+        q: &[f64],
+        physics: &mut PhysicsWorld,
+    ) -> Result<(), SimError> {
+        let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
+        for (k, slot) in self.slots.iter().enumerate() {
+            let Some(slot) = slot else { continue };
+            let Some(link) = multibody.link_mut(slot.link_id) else {
+                continue;
+            };
+            let motion = match slot.axis {
+                JointAxis::LinX => Pose::from_translation(Vector::new(q[k] as Real, 0.0, 0.0)),
+                _ => Pose::from_rotation(Rotation::from_rotation_x(q[k] as Real)),
+            };
+            link.joint.data.local_frame1 = slot.frame1 * motion;
+        }
+        // The first call (at insertion) turns the root into a free joint at its body's pose.
+        multibody.forward_kinematics(&physics.bodies, true);
+        multibody.update_rigid_bodies(&mut physics.bodies, true);
+        Ok(())
+    }
+
+    /// Kinematic mode: the motion that the prescribed joint rates `qdot` (kinematics order)
+    /// give every link on top of the rigid motion of the whole robot that Rapier simulates,
+    /// by the forward velocity recursion `w_i = w_p + a_i qdot_i`,
+    /// `v_i = v_p + w_p x (o_i - o_p) + a_i qdot_i x (o_i - j_i)` (revolute; `+ a_i qdot_i`
+    /// for a prismatic joint), with `a_i` the joint axis and `j_i` the joint origin in world
+    /// axes, `o_i` the link origin, from zero at the root.
+    pub(crate) fn joint_motion(&self, physics: &PhysicsWorld, qdot: &[f64]) -> Vec<LinkMotion> {
+        let Some(multibody) = self.multibody(physics) else {
+            return Vec::new();
+        };
+        let mut out: Vec<LinkMotion> = Vec::with_capacity(multibody.num_links());
+        for (i, link) in multibody.links().enumerate() {
+            let origin = link.local_to_world().translation;
+            let Some(parent) = link.parent_id().and_then(|p| out.get(p).copied()) else {
+                out.push(LinkMotion {
+                    body: link.rigid_body_handle(),
+                    origin,
+                    linear: Vector::ZERO,
+                    angular: Vector::ZERO,
+                });
+                continue;
+            };
+            let mut linear = parent.linear + parent.angular.cross(origin - parent.origin);
+            let mut angular = parent.angular;
+            if let Some(k) = self.link_joints.get(i).copied().flatten()
+                && let Some(slot) = &self.slots[k]
+                && let Some(parent_link) = link.parent_id().and_then(|p| multibody.link(p))
+            {
+                let frame = parent_link.local_to_world();
+                let axis = frame.rotation * (slot.frame1.rotation * Vector::X);
+                let rate = qdot[k] as Real;
+                if slot.axis == JointAxis::LinX {
+                    linear += axis * rate;
+                } else {
+                    let joint_origin = frame.rotation * slot.frame1.translation + frame.translation;
+                    angular += axis * rate;
+                    linear += (axis * rate).cross(origin - joint_origin);
+                }
+            }
+            out.push(LinkMotion {
+                body: link.rigid_body_handle(),
+                origin,
+                linear,
+                angular,
+            });
+        }
+        out
     }
 
     /// The generalized velocity of the free root: the linear velocity of the root body's

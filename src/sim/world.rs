@@ -15,15 +15,16 @@ use crate::kinematics::{
     forward_kinematics,
 };
 
-use super::actuation::{advance_motor_targets, limited_velocity, set_kinematic_velocities};
+use super::actuation::{advance_motor_targets, limited_velocity};
 use super::config::{Actuation, BasePose, SimConfig};
+use super::contact_motion::ContactMotion;
 use super::description::{
     Description, actuated_joint_names, mesh_wheel_radius, resolve_mesh_paths,
 };
 use super::error::{PhysicsFailure, SimError};
 use super::failure::{Snapshot, check};
 use super::props::{insert_box, insert_ground, insert_load};
-use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, to_iso, to_pose};
+use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, contact_hooks, to_iso, to_pose};
 use super::state::RobotState;
 
 /// How far a given start pose may put a wheel below the ground, m.
@@ -62,6 +63,11 @@ pub struct World {
     q0: DVector<f64>,
     command: DVector<f64>,
     motor_reference: DVector<f64>,
+    /// Kinematic mode: the prescribed joint positions and rates (kinematics order).
+    prescribed: (DVector<f64>, DVector<f64>),
+    /// Kinematic mode: the momentum the robot carries, `[p; L_O]` (angular part about the
+    /// world origin), once the first step has read it from the state.
+    carried: Option<Vector6<f64>>,
     initial_height: f64,
     physics_steps: u64,
     failure: Option<PhysicsFailure>,
@@ -359,7 +365,8 @@ impl World {
                         ROBOT_GROUP,
                         WORLD_GROUP,
                         InteractionTestMode::And,
-                    )),
+                    ))
+                    .active_hooks(contact_hooks(config.actuation)),
                 Some(body),
             );
         }
@@ -375,7 +382,8 @@ impl World {
                         ROBOT_GROUP,
                         WORLD_GROUP,
                         InteractionTestMode::And,
-                    )),
+                    ))
+                    .active_hooks(contact_hooks(config.actuation)),
                 Some(f.body),
             );
             feet.push(Foot { collider });
@@ -428,6 +436,8 @@ impl World {
             wheel_radius,
             command: DVector::zeros(n),
             motor_reference: q0.clone(),
+            prescribed: (q0.clone(), DVector::zeros(n)),
+            carried: None,
             q0,
             initial_height,
             physics_steps: 0,
@@ -559,19 +569,21 @@ impl World {
     }
 
     fn joint_state(&self) -> (DVector<f64>, DVector<f64>) {
+        if self.config.actuation == Actuation::Kinematic {
+            return self.prescribed.clone();
+        }
         let mut q = self.q0.clone();
         let mut qdot = DVector::zeros(q.len());
         self.robot.read_joints(&self.physics, &mut q, &mut qdot);
         (q, qdot)
     }
 
-    /// The current state: base pose and twist (the linear velocity is that of the base link
-    /// origin), joint positions and velocities, hand and load poses, foot contact forces.
-    pub fn read_state(&self) -> RobotState {
+    /// The base pose and twist (base link origin's linear velocity, angular velocity, world
+    /// axes), from the multibody's generalized velocity (current after a step, unlike the
+    /// rigid body's), moved from the root's centre of mass to its origin.
+    fn base_twist(&self) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
         let root = &self.physics.bodies[self.robot.root];
         let base_pose = to_iso(root.position());
-        // The base twist from the multibody's generalized velocity (current after a step,
-        // unlike the rigid body's), moved from the root's centre of mass to its origin.
         let (v_com, w) = self.robot.root_velocity(&self.physics).unwrap_or_else(|| {
             let (v, w) = (root.linvel(), root.angvel());
             (
@@ -579,9 +591,20 @@ impl World {
                 Vector3::new(w.x as f64, w.y as f64, w.z as f64),
             )
         });
-        let local = root.local_center_of_mass();
-        let r = base_pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
-        let v = v_com - w.cross(&r);
+        let r = base_pose.rotation * self.root_centre_of_mass();
+        (base_pose, v_com - w.cross(&r), w)
+    }
+
+    /// The root body's centre of mass in its own frame.
+    fn root_centre_of_mass(&self) -> Vector3<f64> {
+        let local = self.physics.bodies[self.robot.root].local_center_of_mass();
+        Vector3::new(local.x as f64, local.y as f64, local.z as f64)
+    }
+
+    /// The current state: base pose and twist (the linear velocity is that of the base link
+    /// origin), joint positions and velocities, hand and load poses, foot contact forces.
+    pub fn read_state(&self) -> RobotState {
+        let (base_pose, v, w) = self.base_twist();
         let (q, qdot) = self.joint_state();
         let h = self.config.physics_step;
         let mut foot_forces = Vec::with_capacity(self.feet.len());
@@ -665,90 +688,167 @@ impl World {
         if let Some(failure) = &self.failure {
             return Err(failure.clone().into());
         }
-        let period = self.config.control_period;
-        let h = self.config.physics_step;
-        let kinematic = self.config.actuation == Actuation::Kinematic;
-        let velocities = if kinematic {
-            let (q, _) = self.joint_state();
-            DVector::from_iterator(
-                q.len(),
-                self.description
-                    .joints
-                    .iter()
-                    .enumerate()
-                    .map(|(k, j)| limited_velocity(j, q[k], self.command[k], period)),
-            )
-        } else {
-            self.command.clone()
-        };
-        if kinematic {
-            self.apply_joint_reaction(&velocities)?;
+        if self.config.actuation == Actuation::Kinematic {
+            return self.step_prescribed();
         }
+        let h = self.config.physics_step;
+        let velocities = self.command.clone();
         for _ in 0..self.config.substeps() {
-            if kinematic {
-                set_kinematic_velocities(&self.robot, &mut self.physics, &velocities);
-            } else {
-                advance_motor_targets(
-                    &self.robot,
-                    &mut self.physics,
-                    &self.description.joints,
-                    &mut self.motor_reference,
-                    &velocities,
-                    h,
-                    self.config.motor_gains,
-                );
-            }
-            self.physics.step();
-            self.physics_steps += 1;
-            self.robot.correct_root_drift(&mut self.physics, h)?;
-            let root = &self.physics.bodies[self.robot.root];
-            let base = to_iso(root.position());
-            let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
-            let (q, qdot) = self.joint_state();
-            let snapshot = Snapshot {
-                step: self.physics_steps,
-                time: self.time(),
-                base: &base,
-                twist_finite,
-                q: &q,
-                qdot: &qdot,
-            };
-            if let Some(failure) = check(
-                &snapshot,
+            advance_motor_targets(
+                &self.robot,
+                &mut self.physics,
                 &self.description.joints,
-                self.initial_height,
-                &self.config.fall,
-                self.config.joint_limit_tolerance,
-            ) {
-                self.failure = Some(failure.clone());
-                return Err(failure.into());
-            }
+                &mut self.motor_reference,
+                &velocities,
+                h,
+                self.config.motor_gains,
+            );
+            self.physics.step();
+            self.after_physics_step()?;
         }
         Ok(())
     }
 
-    /// The centroidal momentum matrix at the current state (left in the momentum model) and
-    /// the current generalized velocity.
-    fn momentum_state(&mut self) -> Result<(RobotState, DVector<f64>), SimError> {
-        let state = self.read_state();
-        let m = &mut self.momentum;
-        forward_kinematics(&m.model, &mut m.data, &state.configuration())
-            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
-        centroidal_momentum_matrix(&m.model, &mut m.data, &mut m.a_g);
-        let nu = state.generalized_velocity();
-        Ok((state, nu))
+    /// One control period in kinematic mode. The joints follow the command exactly,
+    /// `q <- q + h qdot` per physics step with `qdot` limited so that no joint leaves its range
+    /// within the period, as prescribed joints ([`RobotMultibody::set_prescribed_positions`]):
+    /// Rapier simulates the robot as one rigid body of the current shape under gravity and the
+    /// contacts, whose contact points carry the joint motion (`sim::contact_motion`). The
+    /// floating base obeys the momentum balance of the articulated robot: the momentum
+    /// `h_O = [p; L_O]` (angular part about the world origin) changes only by the external
+    /// impulses, read as the change Rapier's rigid step gives the rigid momentum `A_b nu_b`,
+    /// and after every step the base velocity is set so that the robot at its new
+    /// configuration, joints moving at `qdot`, carries it:
+    /// `nu_b = A_b^-1 (h_G - A_j qdot)` with `h_G = [p; L_O - c x p]`
+    /// ([`base_velocity_for_momentum`]). At a change of `qdot` this is the impulse form of
+    /// `M_bb a_b + M_bj qddot_j = 0`; between changes it gives the velocity-product terms of
+    /// the floating-base equations of motion.
+    fn step_prescribed(&mut self) -> Result<(), SimError> {
+        let period = self.config.control_period;
+        let h = self.config.physics_step;
+        let q = self.prescribed.0.clone();
+        let qdot = DVector::from_iterator(
+            q.len(),
+            self.description
+                .joints
+                .iter()
+                .enumerate()
+                .map(|(k, j)| limited_velocity(j, q[k], self.command[k], period)),
+        );
+        let mut carried = match self.carried {
+            Some(carried) => carried,
+            None => {
+                let (pose, v, w) = self.base_twist();
+                let com = self.momentum_matrix(&pose, &q)?;
+                let mut nu = DVector::zeros(6 + q.len());
+                nu.fixed_rows_mut::<3>(0).copy_from(&v);
+                nu.fixed_rows_mut::<3>(3).copy_from(&w);
+                nu.rows_mut(6, q.len()).copy_from(&self.prescribed.1);
+                let centroidal: Vector6<f64> = &self.momentum.a_g * nu;
+                about_origin(&centroidal, &com)
+            }
+        };
+        self.prescribed.1 = qdot;
+        let (pose, _, _) = self.base_twist();
+        let mut rigid = self.carry_momentum(&pose, &carried)?;
+        for _ in 0..self.config.substeps() {
+            let hooks = ContactMotion {
+                step: h as Real,
+                links: self
+                    .robot
+                    .joint_motion(&self.physics, self.prescribed.1.as_slice()),
+            };
+            self.physics.step_with_events(&hooks, &());
+            self.robot.correct_root_drift(&mut self.physics, h)?;
+            // The external impulses: what Rapier's step did to the rigid momentum.
+            let (pose, v, w) = self.base_twist();
+            let q = self.prescribed.0.clone();
+            let com = self.momentum_matrix(&pose, &q)?;
+            let base = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            let after: Vector6<f64> = self.momentum.a_g.fixed_columns::<6>(0) * base;
+            carried += about_origin(&after, &com) - rigid;
+            // The joints advance; the base answers.
+            let q = q + &self.prescribed.1 * h;
+            self.robot
+                .set_prescribed_positions(q.as_slice(), &mut self.physics)?;
+            self.prescribed.0 = q;
+            rigid = self.carry_momentum(&pose, &carried)?;
+            if let Err(e) = self.after_physics_step() {
+                self.carried = Some(carried);
+                return Err(e);
+            }
+        }
+        self.carried = Some(carried);
+        Ok(())
     }
 
-    /// Sets the base velocity so that the robot, its joints moving at `qdot`, carries the
-    /// centroidal momentum `h` at the configuration of the last [`World::momentum_state`]:
-    /// `nu_b = A_b^-1 (h - A_j qdot)` (see [`base_velocity_for_momentum`]).
-    fn set_base_momentum(
+    /// Counts a physics step and checks its state: on the first failure the world keeps it
+    /// and returns it.
+    fn after_physics_step(&mut self) -> Result<(), SimError> {
+        self.physics_steps += 1;
+        if self.config.actuation == Actuation::Motors {
+            self.robot
+                .correct_root_drift(&mut self.physics, self.config.physics_step)?;
+        }
+        let root = &self.physics.bodies[self.robot.root];
+        let base = to_iso(root.position());
+        let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
+        let (q, qdot) = self.joint_state();
+        let snapshot = Snapshot {
+            step: self.physics_steps,
+            time: self.time(),
+            base: &base,
+            twist_finite,
+            q: &q,
+            qdot: &qdot,
+        };
+        if let Some(failure) = check(
+            &snapshot,
+            &self.description.joints,
+            self.initial_height,
+            &self.config.fall,
+            self.config.joint_limit_tolerance,
+        ) {
+            self.failure = Some(failure.clone());
+            return Err(failure.into());
+        }
+        Ok(())
+    }
+
+    /// Computes the centroidal momentum matrix of the robot with its base at `pose` and its
+    /// joints at `q` into the momentum model, and returns the centre of mass.
+    fn momentum_matrix(
         &mut self,
-        state: &RobotState,
-        h: &Vector6<f64>,
-        qdot: &DVector<f64>,
-    ) -> Result<(), SimError> {
-        let Some(base) = base_velocity_for_momentum(&self.momentum.a_g, h, qdot) else {
+        pose: &Isometry3<f64>,
+        q: &DVector<f64>,
+    ) -> Result<Vector3<f64>, SimError> {
+        let m = &mut self.momentum;
+        let configuration = crate::kinematics::Configuration {
+            base_position: pose.translation.vector,
+            base_orientation: pose.rotation,
+            joints: q.clone(),
+        };
+        forward_kinematics(&m.model, &mut m.data, &configuration)
+            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+        centroidal_momentum_matrix(&m.model, &mut m.data, &mut m.a_g);
+        Ok(m.data.com)
+    }
+
+    /// Sets the base velocity so that the robot, base at `pose`, joints at the prescribed
+    /// positions and moving at the prescribed rates, carries the momentum `carried`
+    /// (`[p; L_O]`), and returns the rigid momentum `A_b nu_b` of the new base velocity in the
+    /// same form.
+    fn carry_momentum(
+        &mut self,
+        pose: &Isometry3<f64>,
+        carried: &Vector6<f64>,
+    ) -> Result<Vector6<f64>, SimError> {
+        let q = self.prescribed.0.clone();
+        let com = self.momentum_matrix(pose, &q)?;
+        let centroidal = about_centre(carried, &com);
+        let Some(base) =
+            base_velocity_for_momentum(&self.momentum.a_g, &centroidal, &self.prescribed.1)
+        else {
             return Err(SimError::Robot(
                 "the base's composite inertia is singular (massless robot?)".to_string(),
             ));
@@ -756,21 +856,25 @@ impl World {
         let v_origin = Vector3::new(base[0], base[1], base[2]);
         let w = Vector3::new(base[3], base[4], base[5]);
         // Rapier's free root joint carries the velocity of the root body's centre of mass.
-        let local = self.physics.bodies[self.robot.root].local_center_of_mass();
-        let r =
-            state.base_pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
+        let r = pose.rotation * self.root_centre_of_mass();
         self.robot
-            .set_root_velocity(&mut self.physics, &(v_origin + w.cross(&r)), &w)
+            .set_root_velocity(&mut self.physics, &(v_origin + w.cross(&r)), &w)?;
+        let rigid: Vector6<f64> = self.momentum.a_g.fixed_columns::<6>(0) * base;
+        Ok(about_origin(&rigid, &com))
     }
+}
 
-    /// Gives the floating base the reaction of a change of the kinematic joint rates to
-    /// `qdot`: the base velocity jumps so that the robot's centroidal momentum is the same
-    /// before and after the change, the impulse form of the floating-base equation
-    /// `M_bb a_b + M_bj qddot_j = 0` under prescribed joint motion. Rapier's kinematic
-    /// multibody joints move their links without this term.
-    fn apply_joint_reaction(&mut self, qdot: &DVector<f64>) -> Result<(), SimError> {
-        let (state, nu) = self.momentum_state()?;
-        let h = &self.momentum.a_g * nu;
-        self.set_base_momentum(&state, &h, qdot)
-    }
+/// Centroidal momentum `[p; L_c]` about the centre of mass `c` as `[p; L_O]` about the world
+/// origin: `L_O = L_c + c x p`.
+fn about_origin(h: &Vector6<f64>, c: &Vector3<f64>) -> Vector6<f64> {
+    let p = h.fixed_rows::<3>(0).into_owned();
+    let l = h.fixed_rows::<3>(3) + c.cross(&p);
+    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
+}
+
+/// The inverse of [`about_origin`]: `L_c = L_O - c x p`.
+fn about_centre(h: &Vector6<f64>, c: &Vector3<f64>) -> Vector6<f64> {
+    let p = h.fixed_rows::<3>(0).into_owned();
+    let l = h.fixed_rows::<3>(3) - c.cross(&p);
+    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
 }
