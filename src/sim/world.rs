@@ -878,3 +878,75 @@ fn about_centre(h: &Vector6<f64>, c: &Vector3<f64>) -> Vector6<f64> {
     let l = h.fixed_rows::<3>(3) - c.cross(&p);
     Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::robot::RobotDescription;
+
+    fn centauro(actuation: Actuation) -> World {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/centauro");
+        let urdf = dir.join("centauro.urdf");
+        let config = SimConfig {
+            actuation,
+            ..SimConfig::for_robot(&RobotDescription::beside(&urdf).unwrap())
+        };
+        World::from_posture(&urdf, &dir.join("postures.yaml"), "home", config).unwrap()
+    }
+
+    /// The joint motion that the contact hook applies is the derivative of the link poses:
+    /// every link's origin velocity and angular velocity from `joint_motion` match central
+    /// differences of the poses the prescribed joints give at `q -/+ e qdot`.
+    #[test]
+    fn joint_motion_is_the_derivative_of_the_link_poses() {
+        let mut world = centauro(Actuation::Kinematic);
+        assert_eq!(world.robot_dof_count(), 6);
+        let q = world.prescribed.0.clone();
+        let n = q.len();
+        let frozen = world.frozen_joints();
+        let qdot = DVector::from_fn(n, |k, _| {
+            if frozen[k] {
+                0.0
+            } else {
+                0.3 * ((k as f64) * 1.7).sin() + 0.1
+            }
+        });
+        let motion = world.robot.joint_motion(&world.physics, qdot.as_slice());
+        assert_eq!(motion.len(), world.robot.bodies.len());
+        let e = 1e-3;
+        let poses = |world: &mut World, sign: f64| {
+            let q = &q + &qdot * (sign * e);
+            world
+                .robot
+                .set_prescribed_positions(q.as_slice(), &mut world.physics)
+                .unwrap();
+            motion
+                .iter()
+                .map(|m| to_iso(world.physics.bodies[m.body].position()))
+                .collect::<Vec<_>>()
+        };
+        let (minus, plus) = (poses(&mut world, -1.0), poses(&mut world, 1.0));
+        let mut moving = 0;
+        for ((m, a), b) in motion.iter().zip(&minus).zip(&plus) {
+            let linear = (b.translation.vector - a.translation.vector) / (2.0 * e);
+            let angular = (b.rotation * a.rotation.inverse()).scaled_axis() / (2.0 * e);
+            let v = Vector3::new(m.linear.x as f64, m.linear.y as f64, m.linear.z as f64);
+            let w = Vector3::new(m.angular.x as f64, m.angular.y as f64, m.angular.z as f64);
+            // f32 poses: differences of 2e-3 rad resolve rates to about 1e-4 relative.
+            assert!(
+                (linear - v).norm() < 2e-3 * (1.0 + v.norm()),
+                "{linear} vs {v}"
+            );
+            assert!(
+                (angular - w).norm() < 2e-3 * (1.0 + w.norm()),
+                "{angular} vs {w}"
+            );
+            if w.norm() > 0.1 {
+                moving += 1;
+            }
+        }
+        assert!(moving > 20, "only {moving} links turn");
+    }
+}
