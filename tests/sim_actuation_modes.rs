@@ -127,6 +127,37 @@ fn straight_legged_reach_keeps_the_feet() {
     assert!(last(&r, "pos_err") < 0.02);
 }
 
+/// The same reach in motors mode completes: a joint motor's overshoot of a limit is a
+/// saturation, not a run failure (it once aborted with `joint j_arm1_4 beyond its limit`).
+/// The feet are not yet held within 1 cm here: near the edge of the reach (t > 1.5 s) the
+/// motors and the controller exchange an oscillation of the hand (pos_err up to 8 cm) and the
+/// base (3 cm), and the feet drift up to 2.5 cm (measured 2026-12-18); the test bounds them at
+/// 3 cm so that a worse balance shows.
+#[test]
+fn straight_legged_reach_completes_in_motors_mode() {
+    let path = scenarios().join("sm_position_first.yaml");
+    let (r, _dir) = run(
+        &path,
+        &[
+            ("physics.actuation", json!("motors")),
+            ("robot.posture", json!("straight_legs")),
+            ("control.target", json!([1.0, -0.05, 1.15])),
+            (
+                "desired",
+                json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
+            ),
+        ],
+    );
+    let feet = max(&r, "feet_drift");
+    eprintln!(
+        "reach, motors: feet {:.2} mm, CoM {:.2} mm, pos_err {:.2} mm",
+        feet * 1e3,
+        max(&r, "com_err") * 1e3,
+        last(&r, "pos_err") * 1e3
+    );
+    assert!(feet < 0.03, "feet drift {feet} m");
+}
+
 /// Members of each ensemble in the convergence study.
 const MEMBERS: usize = 5;
 
