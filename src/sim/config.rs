@@ -10,10 +10,14 @@ use crate::robot::{RobotDescription, Side};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Actuation {
-    /// The joints are Rapier kinematic multibody joints: over every control period of length
-    /// `T` a joint moves exactly `q <- q + T qdot_cmd` (the command clamped so that `q` stays
-    /// inside its URDF limits). The base and the load are dynamic and answer contacts and
-    /// gravity.
+    /// The joints are prescribed: over every control period of length `T` a joint moves
+    /// exactly `q <- q + T qdot_cmd` (the command clamped so that `q` stays inside its URDF
+    /// limits), as a fixed multibody joint whose frame is rewritten every physics step, so
+    /// Rapier's multibody has only the 6 DoF of its free root. The base follows the
+    /// articulated robot's momentum balance and the contacts see the joint motion
+    /// (`docs/method.md` 9.4). The base and the load are dynamic and answer contacts and
+    /// gravity. Trade-off: 0.08 ms per 2 ms physics step against 0.48 ms for motors (2026-12-18),
+    /// but no joint compliance and no torque limits.
     #[default]
     Kinematic,
     /// The joints are dynamic and driven by Rapier joint motors that track the integrated
