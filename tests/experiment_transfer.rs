@@ -1,41 +1,18 @@
 //! Transfer experiments on the shipped scenarios with the real robot and physics (issue 7,
 //! item 5): the SM hierarchies, C5 carrying, and bad scenario files.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-use mantra::experiment::{self, RunOptions, RunReport};
-use mantra::scenario::{self, Scenario};
-use mantra::trace::summary::RunStatus;
+use mantra::experiment::RunReport;
 
-fn scenarios() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
-}
+mod common;
+
+use common::scenarios;
 
 /// Runs a shipped scenario with some keys changed, into a temporary folder.
 fn run(file: &str, keys: &[(&str, serde_json::Value)]) -> (RunReport, tempfile::TempDir) {
-    let path = scenarios().join(file);
-    let mut value = scenario::load_value(&path).unwrap();
-    for (k, v) in keys {
-        scenario::set_key(&mut value, k, v.clone()).unwrap();
-    }
-    let s = Scenario::from_value(value, &path).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out: dir.path().join("run"),
-        joints: false,
-        progress: false,
-        cache_dir: Some(dir.path().join("cache")),
-        record: false,
-    };
-    let report = experiment::run(&s, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
-    assert_eq!(
-        report.summary.status,
-        RunStatus::Completed,
-        "{file}: {:?}",
-        report.summary.error
-    );
-    (report, dir)
+    common::run_scenario(&scenarios().join(file), keys)
 }
 
 fn column<'a>(r: &'a RunReport, name: &str) -> &'a [f64] {

@@ -3,44 +3,14 @@
 //! the command exactly, the base gets the reaction of their motion) and the motors mode
 //! (Rapier's joint motors, every joint dynamic) must tell the same story about balance.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use mantra::experiment::{self, RunOptions, RunReport};
-use mantra::scenario::{self, Scenario};
-use mantra::trace::summary::RunStatus;
+use mantra::experiment::RunReport;
 use serde_json::json;
 
-fn scenarios() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
-}
+mod common;
 
-/// Runs the scenario file `path` with some keys changed, into a temporary folder; it must
-/// complete.
-fn run(path: &Path, keys: &[(&str, serde_json::Value)]) -> (RunReport, tempfile::TempDir) {
-    let mut value = scenario::load_value(path).unwrap();
-    for (k, v) in keys {
-        scenario::set_key(&mut value, k, v.clone()).unwrap();
-    }
-    let s = Scenario::from_value(value, path).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out: dir.path().join("run"),
-        joints: false,
-        progress: false,
-        cache_dir: Some(dir.path().join("cache")),
-        record: false,
-    };
-    let report =
-        experiment::run(&s, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        report.summary.status,
-        RunStatus::Completed,
-        "{} {keys:?}: {:?}",
-        path.display(),
-        report.summary.error
-    );
-    (report, dir)
-}
+use common::{run_scenario as run, scenarios};
 
 fn max(r: &RunReport, column: &str) -> f64 {
     r.trace
@@ -97,16 +67,14 @@ fn c5_kinematic_and_motors_agree() {
     modes_agree("c5_carrying.yaml", 0.01);
 }
 
-/// From the straight-legged stance, the right hand to (1.0, -0.05, 1.15) under position
-/// first with a constant desired ellipsoid: a lowest-priority task must not move the feet.
-/// Before the base received the reaction of the joint motion, the feet drifted 21-38 mm on
-/// this reach in kinematic mode.
-#[test]
-fn straight_legged_reach_keeps_the_feet() {
-    let path = scenarios().join("sm_position_first.yaml");
-    let (r, _dir) = run(
-        &path,
+/// The straight-legged reach in the actuation mode `actuation`: from the posture
+/// `straight_legs`, the right hand to (1.0, -0.05, 1.15) under position first with a constant
+/// desired ellipsoid.
+fn straight_legged_reach(actuation: &str) -> (RunReport, tempfile::TempDir) {
+    run(
+        &scenarios().join("sm_position_first.yaml"),
         &[
+            ("physics.actuation", json!(actuation)),
             ("robot.posture", json!("straight_legs")),
             ("control.target", json!([1.0, -0.05, 1.15])),
             (
@@ -114,7 +82,16 @@ fn straight_legged_reach_keeps_the_feet() {
                 json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
             ),
         ],
-    );
+    )
+}
+
+/// From the straight-legged stance, the right hand to (1.0, -0.05, 1.15) under position
+/// first with a constant desired ellipsoid: a lowest-priority task must not move the feet.
+/// Before the base received the reaction of the joint motion, the feet drifted 21-38 mm on
+/// this reach in kinematic mode.
+#[test]
+fn straight_legged_reach_keeps_the_feet() {
+    let (r, _dir) = straight_legged_reach("kinematic");
     let feet = max(&r, "feet_drift");
     let com = max(&r, "com_err");
     eprintln!(
@@ -135,19 +112,7 @@ fn straight_legged_reach_keeps_the_feet() {
 /// 3 cm so that a worse balance shows.
 #[test]
 fn straight_legged_reach_completes_in_motors_mode() {
-    let path = scenarios().join("sm_position_first.yaml");
-    let (r, _dir) = run(
-        &path,
-        &[
-            ("physics.actuation", json!("motors")),
-            ("robot.posture", json!("straight_legs")),
-            ("control.target", json!([1.0, -0.05, 1.15])),
-            (
-                "desired",
-                json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
-            ),
-        ],
-    );
+    let (r, _dir) = straight_legged_reach("motors");
     let feet = max(&r, "feet_drift");
     eprintln!(
         "reach, motors: feet {:.2} mm, CoM {:.2} mm, pos_err {:.2} mm",

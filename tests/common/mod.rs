@@ -1,5 +1,5 @@
-//! Helpers shared by the integration tests: running the `mantra` binary, and comparing sweep
-//! summaries. Each test crate that includes this module uses a part of it.
+//! Helpers shared by the integration tests: running the `mantra` binary, running a shipped
+//! scenario through the library, and comparing sweep summaries. Each test crate that includes this module uses a part of it.
 //!
 //! The test files are named `<area>_<concern>.rs`: the area is `cli` for the tests that run
 //! the `mantra` binary (`cli_<command>[_<concern>]`, e.g. `cli_sweep_slurm_cluster.rs`), the
@@ -70,4 +70,42 @@ pub fn deterministic_rows(summary_csv: &str) -> Vec<Vec<String>> {
                 .collect()
         })
         .collect()
+}
+
+/// The shipped scenarios folder.
+pub fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
+}
+
+/// Runs the scenario file `path` through the library with some keys changed (dotted keys, as
+/// `--set` takes them), into a temporary folder with its own model cache; the run must
+/// complete. The folder lives as long as the returned handle.
+pub fn run_scenario(
+    path: &Path,
+    keys: &[(&str, serde_json::Value)],
+) -> (mantra::experiment::RunReport, tempfile::TempDir) {
+    use mantra::{experiment, scenario};
+    let mut value = scenario::load_value(path).unwrap();
+    for (k, v) in keys {
+        scenario::set_key(&mut value, k, v.clone()).unwrap();
+    }
+    let s = scenario::Scenario::from_value(value, path).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let options = experiment::RunOptions {
+        out: dir.path().join("run"),
+        joints: false,
+        progress: false,
+        cache_dir: Some(dir.path().join("cache")),
+        record: false,
+    };
+    let report =
+        experiment::run(&s, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(
+        report.summary.status,
+        mantra::trace::summary::RunStatus::Completed,
+        "{} {keys:?}: {:?}",
+        path.display(),
+        report.summary.error
+    );
+    (report, dir)
 }
