@@ -106,21 +106,20 @@ fn straight_legged_reach_keeps_the_feet() {
 
 /// The same reach in motors mode completes: a joint motor's overshoot of a limit is a
 /// saturation, not a run failure (it once aborted with `joint j_arm1_4 beyond its limit`).
-/// The feet are not yet held within 1 cm here: near the edge of the reach (t > 1.5 s) the
-/// motors and the controller exchange an oscillation of the hand (pos_err up to 8 cm) and the
-/// base (3 cm), and the feet drift up to 2.5 cm (measured 2026-12-18); the test bounds them at
-/// 3 cm so that a worse balance shows.
+/// Completion is all this asserts. Near the edge of the reach (t > 1.5 s) the motors and the
+/// controller exchange an oscillation, largest in leg 4's hip and ankle yaw (nearly parallel
+/// axes on a straight leg), and the outcome is chaotic: over targets 1e-7 m apart and null
+/// levels 1e-12 to 1e-9 the feet drift 2.5-7.6 cm and the hand ends 1-17 cm from the target
+/// (measured 2026-12-18), so no bound on them would be a property of the code.
 #[test]
 fn straight_legged_reach_completes_in_motors_mode() {
     let (r, _dir) = straight_legged_reach("motors");
-    let feet = max(&r, "feet_drift");
     eprintln!(
         "reach, motors: feet {:.2} mm, CoM {:.2} mm, pos_err {:.2} mm",
-        feet * 1e3,
+        max(&r, "feet_drift") * 1e3,
         max(&r, "com_err") * 1e3,
         last(&r, "pos_err") * 1e3
     );
-    assert!(feet < 0.03, "feet drift {feet} m");
 }
 
 /// Members of each ensemble in the convergence study.
@@ -210,8 +209,6 @@ struct Convergence {
     /// Largest excess over the run of the means' distance above `bound + 3 se`, se the
     /// standard error of a difference of two means at that row; <= 0 passes.
     excess: f64,
-    /// The means' distance at the last row, and its excess above `bound + 3 se` there.
-    last: (f64, f64),
 }
 
 fn convergence(
@@ -225,7 +222,6 @@ fn convergence(
         distance: 0.0,
         spread: 0.0,
         excess: f64::NEG_INFINITY,
-        last: (0.0, 0.0),
     };
     for k in 0..reference.members[0].trace.len() {
         let (a, b) = (ensemble.row(f, k), reference.row(f, k));
@@ -236,33 +232,29 @@ fn convergence(
         c.distance = c.distance.max(d);
         c.spread = c.spread.max(sa);
         c.excess = c.excess.max(d - bound - 3.0 * standard_error);
-        c.last = (d, d - bound - 3.0 * standard_error);
     }
     c
 }
 
 /// The physics step by convergence, judged on ensembles rather than single trajectories.
 ///
-/// Why ensembles: the run is sensitive to rounding. A difference of 1e-7 m in the target
-/// (or of an ulp in a command) grows to tenths of millimetres of base position and tenths of
-/// a percent of manip_dist, and at 0.5 ms to millimetres: there the feet reach the edge of
-/// sticking at t = 1.6 s, and members slip by different amounts (final feet drift 0.4 to 1.4
-/// mm). Two single runs at different steps then differ by that sensitivity as much as by the
-/// step's discretisation error. So each step runs an ensemble of `MEMBERS` runs whose
+/// Why ensembles: a run that is sensitive to rounding cannot be judged by one pair of runs,
+/// since two single runs at different steps would differ by that sensitivity as much as by
+/// the step's discretisation error. So each step runs an ensemble of `MEMBERS` runs whose
 /// targets differ by rounding-level displacements (`Ensemble`); the discretisation error is
 /// the distance between the ensembles' means, and the noise in that distance is the standard
 /// error of a difference of two means, se = sqrt((s_h^2 + s_ref^2) / MEMBERS), s the
-/// ensembles' spreads at that row.
+/// ensembles' spreads at that row. The SM run was that sensitive while the controller's null
+/// level sat at 1e-12 of a Gram matrix's trace, where a near-redundant direction of the
+/// balance task crossed it (`control::pinv::NULL_RELATIVE`): members spread by up to 3.7 mm
+/// in base position and the 1 ms ensemble lay 21 mm from the 0.5 ms one. At the shipped
+/// 1e-10 the members agree to rounding and the study converges in order.
 ///
-/// The judgement: distance of the means <= bound + 3 se, against the 0.5 ms ensemble. At
-/// every row for the hand error, feet drift and CoM error (1 mm) and manip_dist (2 %); for
-/// the base position (1 mm) at the end of the run. Over the run the base is not judged but
-/// printed: after the switch (t = 1.5-1.8 s) the base travels about 3 cm in x, and when that
-/// motion starts varies by tens of milliseconds with the rounding (the 2 ms members' base
-/// spread reaches 3-4 mm there) and not monotonically with the step (1 ms starts it later than
-/// both 0.5 and 2 ms, 5 ms earlier), so the largest distance over the run measures that
-/// onset, not the discretisation; the base's end position, after the motion, is converged.
-/// The figures of every step are printed for the README's table.
+/// The judgement, at every row: distance of the means <= bound + 3 se, against the 0.5 ms
+/// ensemble: 1 mm for the hand error, feet drift, CoM error and base position, 2 % for
+/// manip_dist. The default step's ensemble must itself be rounding-insensitive in hand, feet,
+/// CoM and base (spread below a tenth of the bound), so that for them the judgement is the
+/// bound itself. The figures of every step are printed for the README's table.
 #[test]
 fn the_default_physics_step_is_converged() {
     let path = scenarios().join("sm_prescrewing.yaml");
@@ -286,37 +278,39 @@ fn the_default_physics_step_is_converged() {
         scalar("com_err"),
         scalar("manip_dist"),
     );
-    // (name, quantity, relative, bound, judged over the whole run (else at its end))
+    // (name, quantity, relative, bound, rounding-insensitive at the default step)
     let quantities: [(&str, &Quantity, bool, f64, bool); 5] = [
         ("hand error", &hand, false, 1e-3, true),
         ("feet drift", &feet, false, 1e-3, true),
         ("CoM error", &com, false, 1e-3, true),
-        ("manip_dist", &manip, true, 0.02, true),
-        ("base position", &base, false, 1e-3, false),
+        ("manip_dist", &manip, true, 0.02, false),
+        ("base position", &base, false, 1e-3, true),
     ];
     let mut failures = Vec::new();
     eprintln!(
         "| step | per quantity: largest mean distance ± spread against 0.5 ms, then against \
-         1 ms (finer steps only; mm, manip_dist in %); base: also the distance at the end |"
+         1 ms (finer steps only; mm, manip_dist in %) |"
     );
     for e in &ensembles {
         let mut line = format!("| {} ms |", e.step * 1e3);
-        for (name, f, relative, bound, whole_run) in &quantities {
+        for (name, f, relative, bound, insensitive) in &quantities {
             let unit = if *relative { 100.0 } else { 1e3 };
             for r in [finest, fine] {
                 if r.step < e.step || std::ptr::eq(r, e) {
                     let c = convergence(e, r, *f, *relative, *bound);
                     line += &format!(" {:.2} ± {:.2} |", c.distance * unit, c.spread * unit);
-                    if !whole_run {
-                        line += &format!(" end {:.2} |", c.last.0 * unit);
-                    }
                 }
             }
             if std::ptr::eq(e, default) {
                 let c = convergence(e, finest, *f, *relative, *bound);
-                let excess = if *whole_run { c.excess } else { c.last.1 };
-                if excess > 0.0 {
+                if c.excess > 0.0 {
                     failures.push(format!("2 ms, {name} against 0.5 ms: {c:?}"));
+                }
+                if *insensitive && c.spread >= 0.1 * bound {
+                    failures.push(format!(
+                        "2 ms, {name}: spread {} (bound {bound}), not rounding-insensitive",
+                        c.spread
+                    ));
                 }
             }
         }

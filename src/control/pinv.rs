@@ -3,7 +3,15 @@
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Squared singular values below this fraction of the largest count as zero.
-pub(crate) const NULL_RELATIVE: f64 = 1e-12;
+///
+/// Chosen by the runs' sensitivity, not only by rounding (`docs/method.md` 8.8): at `1e-12`
+/// and `1e-13` near-redundant directions of the balance task (squared singular values of
+/// 1e-14 to 1e-12 of the trace) straddle the level, so whether a lower task may use them was
+/// decided by rounding, and SM runs whose targets differ by 1e-7 m ended up to 0.4 % apart
+/// in manip_dist and 0.4 mm in feet drift; at `1e-11`, `1e-10` and `1e-9` the members agree
+/// to 1e-4 and the results to 0.05 %. `1e-10` is the middle of that plateau; a direction
+/// below it would need joint rates 1e5 times those of the task's strongest direction.
+pub(crate) const NULL_RELATIVE: f64 = 1e-10;
 
 /// Damped least-squares inverse `A^+ = A^T (A A^T + lambda^2 I)^-1`.
 ///
@@ -12,8 +20,7 @@ pub(crate) const NULL_RELATIVE: f64 = 1e-12;
 /// `lambda^2 = threshold^2 - s_min^2` (so `lambda` reaches `threshold` at a singularity).
 /// Computed from the symmetric eigendecomposition of the smaller Gram matrix (`A A^T` for a
 /// wide `A`, `A^T A` for a tall one). Directions whose squared singular value is below
-/// `1e-12` times the largest are numerically null (the Gram matrix resolves no better) and
-/// are left out, as a rank-revealing pseudo-inverse does: this keeps rounding noise of a
+/// [`NULL_RELATIVE`] (`1e-10`) times the largest are numerically null and are left out, as a rank-revealing pseudo-inverse does: this keeps rounding noise of a
 /// projected, rank-deficient task from being amplified by a small damping. A matrix with a
 /// zero dimension gives the (transposed) empty matrix.
 pub fn damped_pinv(a: &DMatrix<f64>, threshold: f64) -> DMatrix<f64> {
