@@ -86,6 +86,19 @@ impl LinkMotion {
     }
 }
 
+/// Moves the free root of `multibody` by `shift` (world axes) in its coordinates; the
+/// links follow at the next forward kinematics.
+fn shift_root(multibody: &mut Multibody, shift: &nalgebra::Vector3<f64>) {
+    if shift.iter().all(|s| *s == 0.0) || multibody.ndofs() < 6 {
+        return;
+    }
+    let mut displacement: Vec<Real> = vec![0.0; multibody.ndofs()];
+    for a in 0..3 {
+        displacement[a] = shift[a] as Real;
+    }
+    multibody.apply_displacements(&displacement);
+}
+
 /// The inserted robot.
 #[derive(Debug, Clone)]
 pub(crate) struct RobotMultibody {
@@ -291,7 +304,34 @@ impl RobotMultibody {
         q: &[f64],
         physics: &mut PhysicsWorld,
     ) -> Result<(), SimError> {
+        // The first call (at insertion) turns the root into a free joint at its body's pose.
+        self.prescribe(q, None, physics)
+    }
+
+    /// [`Self::set_prescribed_positions`] after moving the root by `shift` (world axes), with
+    /// one forward kinematics for both: the kinematic mode's step applies the correction of
+    /// [`Self::correct_root_drift`] this way.
+    pub(crate) fn set_prescribed_positions_and_shift_root(
+        &self,
+        q: &[f64],
+        shift: &nalgebra::Vector3<f64>,
+        physics: &mut PhysicsWorld,
+    ) -> Result<(), SimError> {
+        self.prescribe(q, Some(shift), physics)
+    }
+
+    /// The prescribed joints at `q`; with `shift`, the root moved by it in its joint
+    /// coordinates, otherwise the root put at its body's pose.
+    fn prescribe(
+        &self,
+        q: &[f64],
+        shift: Option<&nalgebra::Vector3<f64>>,
+        physics: &mut PhysicsWorld,
+    ) -> Result<(), SimError> {
         let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
+        if let Some(shift) = shift {
+            shift_root(multibody, shift);
+        }
         for (k, slot) in self.slots.iter().enumerate() {
             let Some(slot) = slot else { continue };
             let Some(link) = multibody.link_mut(slot.link_id) else {
@@ -303,8 +343,9 @@ impl RobotMultibody {
             };
             link.joint.data.local_frame1 = slot.frame1 * motion;
         }
-        // The first call (at insertion) turns the root into a free joint at its body's pose.
-        multibody.forward_kinematics(&physics.bodies, true);
+        // Reading the root's pose from its body (which also re-sets the root's coordinates)
+        // would undo the shift.
+        multibody.forward_kinematics(&physics.bodies, shift.is_none());
         multibody.update_rigid_bodies(&mut physics.bodies, true);
         Ok(())
     }
@@ -378,6 +419,12 @@ impl RobotMultibody {
         ))
     }
 
+    /// The pose of the root link as the multibody holds it (current after a step, while the
+    /// root rigid body's may lag until the next forward kinematics writes it back).
+    pub(crate) fn root_pose(&self, physics: &PhysicsWorld) -> Option<Pose> {
+        Some(*self.multibody(physics)?.link(0)?.local_to_world())
+    }
+
     /// Moves the root back to where its twist takes it. Rapier's free root joint carries the
     /// velocity of the root body's centre of mass, `v_c`, and its integrator adds `h v_c` to
     /// the root *origin*, whose velocity is `v_c - w x r` (`r` the centre of mass from the
@@ -389,23 +436,25 @@ impl RobotMultibody {
         physics: &mut PhysicsWorld,
         h: f64,
     ) -> Result<(), SimError> {
+        let shift = self.root_drift(physics, h);
+        let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
+        shift_root(multibody, &shift);
+        multibody.forward_kinematics(&physics.bodies, false);
+        multibody.update_rigid_bodies(&mut physics.bodies, false);
+        Ok(())
+    }
+
+    /// The correction `-h w x r` of [`Self::correct_root_drift`] after a step `h` (zero for a
+    /// robot without a free root).
+    pub(crate) fn root_drift(&self, physics: &PhysicsWorld, h: f64) -> nalgebra::Vector3<f64> {
         let Some((_, w)) = self.root_velocity(physics) else {
-            return Ok(());
+            return nalgebra::Vector3::zeros();
         };
         let root = &physics.bodies[self.root];
         let local = root.local_center_of_mass();
         let rotation = to_iso(root.position()).rotation;
         let r = rotation * nalgebra::Vector3::new(local.x as f64, local.y as f64, local.z as f64);
-        let shift = -w.cross(&r) * h;
-        let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
-        let mut displacement: Vec<Real> = vec![0.0; multibody.ndofs()];
-        for a in 0..3 {
-            displacement[a] = shift[a] as Real;
-        }
-        multibody.apply_displacements(&displacement);
-        multibody.forward_kinematics(&physics.bodies, false);
-        multibody.update_rigid_bodies(&mut physics.bodies, false);
-        Ok(())
+        -w.cross(&r) * h
     }
 
     /// Sets the generalized velocity of the free root: the linear velocity of the root body's

@@ -5,7 +5,8 @@ use std::collections::HashSet;
 use std::path::Path;
 
 use nalgebra::{
-    DVector, Isometry3, Matrix6xX, Quaternion, Translation3, UnitQuaternion, Vector3, Vector6,
+    DVector, Isometry3, Matrix3, Matrix6xX, Quaternion, Translation3, UnitQuaternion, Vector3,
+    Vector6,
 };
 use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
@@ -579,11 +580,17 @@ impl World {
     }
 
     /// The base pose and twist (base link origin's linear velocity, angular velocity, world
-    /// axes), from the multibody's generalized velocity (current after a step, unlike the
-    /// rigid body's), moved from the root's centre of mass to its origin.
+    /// axes), from the multibody's root link and generalized velocity (current after a step,
+    /// unlike the rigid body's), the velocity moved from the root's centre of mass to its
+    /// origin.
     fn base_twist(&self) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
         let root = &self.physics.bodies[self.robot.root];
-        let base_pose = to_iso(root.position());
+        let base_pose = to_iso(
+            &self
+                .robot
+                .root_pose(&self.physics)
+                .unwrap_or(*root.position()),
+        );
         let (v_com, w) = self.robot.root_velocity(&self.physics).unwrap_or_else(|| {
             let (v, w) = (root.linvel(), root.angvel());
             (
@@ -750,7 +757,7 @@ impl World {
         };
         self.prescribed.1 = qdot;
         let (pose, _, _) = self.base_twist();
-        let mut rigid = self.carry_momentum(&pose, &carried)?;
+        let (mut rigid, mut composite) = self.carry_momentum(&pose, &carried)?;
         for _ in 0..self.config.substeps() {
             let hooks = ContactMotion {
                 step: h as Real,
@@ -759,20 +766,23 @@ impl World {
                     .joint_motion(&self.physics, self.prescribed.1.as_slice()),
             };
             self.physics.step_with_events(&hooks, &());
-            self.robot.correct_root_drift(&mut self.physics, h)?;
-            // The external impulses: what Rapier's step did to the rigid momentum.
-            let (pose, v, w) = self.base_twist();
-            let q = self.prescribed.0.clone();
-            let com = self.momentum_matrix(&pose, &q)?;
-            let base = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-            let after: Vector6<f64> = self.momentum.a_g.fixed_columns::<6>(0) * base;
-            carried += about_origin(&after, &com) - rigid;
+            // The root's drift correction (`correct_root_drift`), applied below with the
+            // joints' advance in one forward kinematics.
+            let shift = self.robot.root_drift(&self.physics, h);
+            // The external impulses: what Rapier's step did to the rigid momentum (the
+            // robot moved rigidly, so its composite inertia moved with it).
+            let (mut pose, v, w) = self.base_twist();
+            pose.translation.vector += shift;
+            carried += composite.moved_to(&pose).momentum(&v, &w) - rigid;
             // The joints advance; the base answers.
-            let q = q + &self.prescribed.1 * h;
-            self.robot
-                .set_prescribed_positions(q.as_slice(), &mut self.physics)?;
+            let q = &self.prescribed.0 + &self.prescribed.1 * h;
+            self.robot.set_prescribed_positions_and_shift_root(
+                q.as_slice(),
+                &shift,
+                &mut self.physics,
+            )?;
             self.prescribed.0 = q;
-            rigid = self.carry_momentum(&pose, &carried)?;
+            (rigid, composite) = self.carry_momentum(&pose, &carried)?;
             if let Err(e) = self.after_physics_step() {
                 self.carried = Some(carried);
                 return Err(e);
@@ -837,12 +847,12 @@ impl World {
     /// Sets the base velocity so that the robot, base at `pose`, joints at the prescribed
     /// positions and moving at the prescribed rates, carries the momentum `carried`
     /// (`[p; L_O]`), and returns the rigid momentum `A_b nu_b` of the new base velocity in the
-    /// same form.
+    /// same form, and the robot's composite rigid body.
     fn carry_momentum(
         &mut self,
         pose: &Isometry3<f64>,
         carried: &Vector6<f64>,
-    ) -> Result<Vector6<f64>, SimError> {
+    ) -> Result<(Vector6<f64>, Composite), SimError> {
         let q = self.prescribed.0.clone();
         let com = self.momentum_matrix(pose, &q)?;
         let centroidal = about_centre(carried, &com);
@@ -860,7 +870,48 @@ impl World {
         self.robot
             .set_root_velocity(&mut self.physics, &(v_origin + w.cross(&r)), &w)?;
         let rigid: Vector6<f64> = self.momentum.a_g.fixed_columns::<6>(0) * base;
-        Ok(about_origin(&rigid, &com))
+        // A_b's rotation columns: linear rows M e_a x (c - o), angular rows I_G e_a.
+        let composite = Composite {
+            mass: self.momentum.a_g[(0, 0)],
+            centre: com,
+            inertia: self.momentum.a_g.fixed_view::<3, 3>(3, 3).into_owned(),
+            pose: *pose,
+        };
+        Ok((about_origin(&rigid, &com), composite))
+    }
+}
+
+/// The robot as one rigid body at its current shape: mass, centre of mass, inertia about
+/// it (world axes), and the base pose they belong to.
+#[derive(Debug, Clone, Copy)]
+struct Composite {
+    mass: f64,
+    centre: Vector3<f64>,
+    inertia: Matrix3<f64>,
+    pose: Isometry3<f64>,
+}
+
+impl Composite {
+    /// The same body after a rigid motion that takes the base to `pose`: the centre moves
+    /// with the base, `c' = o' + R' R^T (c - o)`, and the inertia turns, `R' R^T I (R' R^T)^T`.
+    fn moved_to(&self, pose: &Isometry3<f64>) -> Composite {
+        let turn = (pose.rotation * self.pose.rotation.inverse()).to_rotation_matrix();
+        let arm = turn * (self.centre - self.pose.translation.vector);
+        Composite {
+            mass: self.mass,
+            centre: pose.translation.vector + arm,
+            inertia: turn.matrix() * self.inertia * turn.matrix().transpose(),
+            pose: *pose,
+        }
+    }
+
+    /// The momentum `[p; L_O]` (angular part about the world origin) of the body moving
+    /// with the base twist `(v, w)` (`v` the base origin's velocity):
+    /// `p = M (v + w x (c - o))`, `L_O = I w + c x p`.
+    fn momentum(&self, v: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
+        let p = (v + w.cross(&(self.centre - self.pose.translation.vector))) * self.mass;
+        let l = self.inertia * w + self.centre.cross(&p);
+        Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
     }
 }
 
