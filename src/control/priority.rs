@@ -372,17 +372,12 @@ impl RecursiveTaskPriority {
             let w = &mut self.iterate.as_mut_slice()[..k];
             w[0] += if w[0] >= 0.0 { 1.0 } else { -1.0 };
             self.reflect(split, k, nf);
+            // Gram of the other k - 1 directions, into `gram`: the trailing block of H G H.
+            self.reflect_gram(k);
             split += 1;
             let k = m - split;
             if k == 0 {
                 break false;
-            }
-            // Gram of the other k directions, into `gram`.
-            {
-                let b_t = self.projected_t.view((0, split), (nf, k));
-                self.gram
-                    .view_mut((0, 0), (k, k))
-                    .gemm_tr(1.0, &b_t, &b_t, 0.0);
             }
             if self.all_eigenvalues_above(k, null_high) {
                 break true;
@@ -438,6 +433,30 @@ impl RecursiveTaskPriority {
         for (j, wj) in w.iter().enumerate() {
             for (ak, zk) in data[j * ld..j * ld + nf].iter_mut().zip(z.iter()) {
                 *ak -= beta * wj * zk;
+            }
+        }
+    }
+
+    /// Replaces the `k x k` Gram matrix `G` in `gram` by the trailing `(k - 1) x (k - 1)`
+    /// block of `H G H` (`H = I - beta w w^T`, `w` the first `k` entries of `iterate`,
+    /// `beta = 2 / w^T w`), moved to the top left: the Gram matrix of the rows that
+    /// [`Self::reflect`] leaves after the first. A rank-two update,
+    /// `H G H = G - beta (w u^T + u w^T) + beta^2 (w^T u) w w^T` with `u = G w`, in O(k^2)
+    /// instead of the O(k^2 n) of recomputing it from the rows.
+    fn reflect_gram(&mut self, k: usize) {
+        let w = &self.iterate.as_slice()[..k];
+        let beta = 2.0 / w.iter().map(|v| v * v).sum::<f64>();
+        let u = &mut self.image.as_mut_slice()[..k];
+        for (i, ui) in u.iter_mut().enumerate() {
+            *ui = (0..k).map(|j| self.gram[(i, j)] * w[j]).sum();
+        }
+        let gamma: f64 = w.iter().zip(u.iter()).map(|(a, b)| a * b).sum();
+        let c = beta * beta * gamma;
+        // Row-major in increasing order, so every entry is read before it is overwritten.
+        for i in 1..k {
+            for j in 1..k {
+                let g = self.gram[(i, j)] - beta * (w[i] * u[j] + u[i] * w[j]) + c * w[i] * w[j];
+                self.gram[(i - 1, j - 1)] = g;
             }
         }
     }
