@@ -110,7 +110,11 @@ fn straight_legged_reach_keeps_the_feet() {
 /// controller exchange an oscillation, largest in leg 4's hip and ankle yaw (nearly parallel
 /// axes on a straight leg), and the outcome is chaotic: over targets 1e-7 m apart and null
 /// levels 1e-12 to 1e-9 the feet drift 2.5-7.6 cm and the hand ends 1-17 cm from the target
-/// (measured 2026-12-18), so no bound on them would be a property of the code.
+/// (measured 2026-12-18), so no bound on them would be a property of the code. Completion
+/// itself holds for the default motor gains only: with the exact critical damping (632.46
+/// instead of 632) a shoulder ends 14 mrad past its limit at t = 1.64 s (`docs/method.md`
+/// 8.5), so a change of the physics or the controller that breaks this test may be the same
+/// chaos rather than a regression.
 #[test]
 fn straight_legged_reach_completes_in_motors_mode() {
     let (r, _dir) = straight_legged_reach("motors");

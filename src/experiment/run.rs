@@ -85,6 +85,9 @@ fn sim_config(s: &Scenario, robot: &RobotDescription, base: Option<BasePose>) ->
     if let Some(frozen) = &s.physics.frozen_joints {
         c.frozen_joints = frozen.clone();
     }
+    if let Some(gains) = &s.physics.motor_gains {
+        c.motor_gains = gains.gains();
+    }
     c
 }
 

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::control::{Composition, HierarchyKind};
 use crate::robot::{RobotDescription, Side};
-use crate::sim::{Actuation, BoxProp, LoadConfig};
+use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
 
 /// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).
 pub const MAX_CONTROL_STEPS: u64 = 100_000;
@@ -460,6 +460,38 @@ pub struct PhysicsConfig {
     /// Actuated joints held at their initial value (the `frozen_joints` of the robot's
     /// description when absent; wheels are always locked).
     pub frozen_joints: Option<Vec<String>>,
+    /// Gains of the joint motors in motors mode (the simulator's when absent; ignored in
+    /// kinematic mode).
+    pub motor_gains: Option<MotorGainsConfig>,
+}
+
+/// `physics.motor_gains:` the joint motors' gains ([`crate::sim::MotorGains`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct MotorGainsConfig {
+    /// Position gain `w^2`, 1/s^2 (the simulator's, `1e5`, when absent).
+    pub stiffness: Option<f64>,
+    /// Velocity gain, 1/s (critical damping `2 sqrt(stiffness)` when absent).
+    pub damping: Option<f64>,
+}
+
+impl MotorGainsConfig {
+    /// The gains: a missing stiffness is the simulator's default, a missing damping the
+    /// critical one for the stiffness given, `2 sqrt(stiffness)` (the simulator's default
+    /// when neither is given).
+    pub fn gains(&self) -> MotorGains {
+        let default = MotorGains::default();
+        match self.stiffness {
+            None => MotorGains {
+                stiffness: default.stiffness,
+                damping: self.damping.unwrap_or(default.damping),
+            },
+            Some(stiffness) => MotorGains {
+                stiffness,
+                damping: self.damping.unwrap_or(2.0 * stiffness.sqrt()),
+            },
+        }
+    }
 }
 
 impl Default for PhysicsConfig {
@@ -471,6 +503,7 @@ impl Default for PhysicsConfig {
             pgs_iterations: None,
             friction_in_bias_pass: None,
             frozen_joints: None,
+            motor_gains: None,
         }
     }
 }

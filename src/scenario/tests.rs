@@ -214,6 +214,18 @@ fn out_of_range_values_are_rejected_with_line_and_key() {
             "at least 1",
         ),
         (
+            format!("{GOOD}physics:\n  motor_gains: {{stiffness: 0}}\n"),
+            12,
+            "physics.motor_gains.stiffness",
+            "positive number, got 0",
+        ),
+        (
+            format!("{GOOD}physics:\n  motor_gains: {{stiffness: 4.0e4, damping: -1}}\n"),
+            12,
+            "physics.motor_gains.damping",
+            "zero or positive, got -1",
+        ),
+        (
             format!("{GOOD}desired:\n  constant: [[1, 0, 0], [0, -2, 0], [0, 0, 3]]\n"),
             12,
             "desired.constant",
@@ -481,4 +493,25 @@ control:
     assert_eq!(s.control.grasp, GraspMode::Relative);
     assert_eq!(s.control.grasp_rotation_bound, 0.3);
     assert_eq!(f.load(GOOD).unwrap().control.grasp, GraspMode::Fixed);
+}
+
+#[test]
+fn motor_gains_default_to_the_simulator_and_to_critical_damping() {
+    let f = Fixture::new();
+    let gains = |text: &str| {
+        f.load(&format!("{GOOD}{text}"))
+            .unwrap()
+            .physics
+            .motor_gains
+    };
+    assert_eq!(gains(""), None);
+    let only_stiffness = gains("physics:\n  motor_gains: {stiffness: 4.0e4}\n").unwrap();
+    assert_eq!(only_stiffness.gains().stiffness, 4.0e4);
+    assert_eq!(only_stiffness.gains().damping, 400.0);
+    let both = gains("physics:\n  motor_gains: {stiffness: 4.0e4, damping: 100}\n").unwrap();
+    assert_eq!(both.gains().damping, 100.0);
+    let neither = gains("physics:\n  motor_gains: {}\n").unwrap();
+    assert_eq!(neither.gains(), crate::sim::MotorGains::default());
+    let msg = f.error(&format!("{GOOD}physics:\n  motor_gains: {{stiffnes: 1}}\n"));
+    assert!(msg.contains("stiffnes"), "{msg}");
 }

@@ -370,6 +370,14 @@ pub(super) fn validate(
     if s.physics.solver_iterations == Some(0) {
         return Err(c.err("physics.solver_iterations", "must be at least 1"));
     }
+    if let Some(gains) = &s.physics.motor_gains {
+        if let Some(k) = gains.stiffness {
+            c.positive("physics.motor_gains.stiffness", k)?;
+        }
+        if let Some(d) = gains.damping {
+            c.non_negative("physics.motor_gains.damping", d)?;
+        }
+    }
     for (i, joint) in s.physics.frozen_joints.iter().flatten().enumerate() {
         if !robot.joints.iter().any(|j| &j.name == joint) {
             return Err(c.err(

@@ -27,7 +27,7 @@ pub enum Actuation {
     Motors,
 }
 
-/// Gains of the joint motors used by [`Actuation::Motors`].
+/// Gains of the joint motors used by [`Actuation::Motors`] (a scenario's `physics.motor_gains`).
 ///
 /// Rapier's acceleration-based motor model is used: the motor is an implicit (soft-constraint)
 /// spring-damper that asks for the joint acceleration `stiffness (q_ref - q) + damping
