@@ -226,6 +226,12 @@ fn out_of_range_values_are_rejected_with_line_and_key() {
             "zero or positive, got -1",
         ),
         (
+            format!("{GOOD}physics:\n  motor_gains: {{stiffness: 1e300}}\n"),
+            12,
+            "physics.motor_gains.stiffness",
+            "at most 1e12",
+        ),
+        (
             format!("{GOOD}desired:\n  constant: [[1, 0, 0], [0, -2, 0], [0, 0, 3]]\n"),
             12,
             "desired.constant",

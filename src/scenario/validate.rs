@@ -7,6 +7,11 @@ use super::error::ScenarioError;
 use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
 use crate::robot::{JointGroup, RobotDescription, Side};
 
+/// The largest motor gain a scenario may give (`physics.motor_gains`): the physics engine
+/// computes in single precision, and a gain of 1e300 reaches it as infinity (the run then
+/// fails at its first control step with a joint far past its limit).
+const MAX_MOTOR_GAIN: f64 = 1e12;
+
 /// The actions of each task, in the task's order (method.md section 4).
 pub fn task_actions(task: TransferTask) -> &'static [&'static str] {
     match task {
@@ -371,11 +376,26 @@ pub(super) fn validate(
         return Err(c.err("physics.solver_iterations", "must be at least 1"));
     }
     if let Some(gains) = &s.physics.motor_gains {
+        let at_most = |key: &str, v: f64| {
+            if v > MAX_MOTOR_GAIN {
+                Err(c.err(
+                    key,
+                    format!(
+                        "must be at most {MAX_MOTOR_GAIN:e} (the physics engine computes in \
+                         single precision), got {v}"
+                    ),
+                ))
+            } else {
+                Ok(())
+            }
+        };
         if let Some(k) = gains.stiffness {
             c.positive("physics.motor_gains.stiffness", k)?;
+            at_most("physics.motor_gains.stiffness", k)?;
         }
         if let Some(d) = gains.damping {
             c.non_negative("physics.motor_gains.damping", d)?;
+            at_most("physics.motor_gains.damping", d)?;
         }
     }
     for (i, joint) in s.physics.frozen_joints.iter().flatten().enumerate() {
