@@ -65,13 +65,16 @@ impl Task {
 /// is found by inverse iteration and certified by a second factorization, and the damped
 /// inverse and the basis again come from Cholesky factors; numerically null directions
 /// (the balance task has one, C5's top level four) are split off first, one by one, by
-/// Householder reflections. Only the remaining cases (an eigenvalue that inverse
-/// iteration cannot certify) go through the symmetric eigendecomposition of `G`, which
+/// Householder reflections. A cluster of small eigenvalues that one-vector inverse
+/// iteration cannot separate (C5's top level has four) is iterated as a block, its null
+/// members split off at once, and the cluster starts the level's next solve (the
+/// saturation's re-solves and the next control step). Only the remaining cases (an
+/// eigenvalue that neither can certify) go through the symmetric eigendecomposition of `G`, which
 /// applies the damping and the null level of [`damped_pinv`] direction by direction. All
 /// paths compute the same quantity; they differ by rounding, amplified in directions
 /// whose singular value is within a few orders of magnitude of the null level. A reused
 /// solver allocates nothing outside the eigendecomposition once its buffers have their
-/// size.
+/// size, except for the block's Rayleigh-Ritz step (a `b x b` eigendecomposition, `b <= 6`).
 #[derive(Debug, Clone)]
 pub struct RecursiveTaskPriority {
     free: Vec<usize>,
@@ -92,9 +95,20 @@ pub struct RecursiveTaskPriority {
     saved_t: DMatrix<f64>,
     saved_residual: DVector<f64>,
     nu: DVector<f64>,
+    block: DMatrix<f64>,
+    block_image: DMatrix<f64>,
+    block_next: DMatrix<f64>,
+    ritz: Vec<(f64, f64)>,
+    clusters: Vec<Cluster>,
+    /// Whether `factor` holds the Cholesky factor of `G` itself (not shifted), as
+    /// [`RecursiveTaskPriority::factor_for_inverse_iteration`] left it.
+    factor_is_gram: bool,
     /// Levels solved by the eigendecomposition (the fallback), counted for the tests.
     #[cfg(test)]
     eigendecompositions: usize,
+    /// Levels solved by block inverse iteration from a level's previous cluster.
+    #[cfg(test)]
+    warm_clusters: usize,
 }
 
 impl Default for RecursiveTaskPriority {
@@ -166,6 +180,64 @@ const CERTIFICATE_MARGIN: f64 = 1e-13;
 /// tell apart).
 const STAGNATION: f64 = 0.5;
 
+/// Largest number of eigenpairs [`RecursiveTaskPriority`] iterates on at once, for a
+/// cluster of small eigenvalues that one-vector inverse iteration cannot separate (C5's
+/// top level has four numerically null ones, and the block keeps one more as a guard).
+const BLOCK: usize = 6;
+
+/// Block inverse iterations from a cluster found at the level's previous solve (the
+/// cluster moves little from one solve to the next: a held joint removes a column, which
+/// leaves a null direction null, and a control step moves the robot a little).
+const WARM_ITERATIONS: usize = 4;
+
+/// Block inverse iterations from a fixed start, when one-vector inverse iteration failed.
+const COLD_ITERATIONS: usize = 12;
+
+/// Residual, relative to `tr G`, at which the smallest Ritz value of a block with no null
+/// direction is settled: the certificate then bounds `s_min^2` within `2e-12 tr G` of it,
+/// and the damping `lambda^2 = t^2 - s_min^2` moves by at most as much (the other Ritz
+/// values of such a block are not used once they are clearly above the null level).
+const RITZ_RESIDUAL: f64 = 1e-12;
+
+/// Eigenvalues below this fraction of `tr G` belong to a level's cluster of small
+/// eigenvalues, whose eigenvectors start the level's next solve.
+const CLUSTER_RELATIVE: f64 = 1e-6;
+
+/// One level of a solve: its row count, the free coordinates, the basis size before it and
+/// its index in the hierarchy.
+#[derive(Debug, Clone, Copy)]
+struct Level {
+    rows: usize,
+    free: usize,
+    rank: usize,
+    index: usize,
+}
+
+/// The null levels between which the eigendecomposition's lies (relative to the level's
+/// scale): a Ritz value below `low` (with its residual) is null for it, one above `high`
+/// is not.
+#[derive(Debug, Clone, Copy)]
+struct NullLevels {
+    low: f64,
+    high: f64,
+}
+
+/// What a level's last solve found, from which its next solve starts: whether its
+/// smallest eigenvalue was below the damping threshold, and the invariant subspace of a
+/// cluster of small eigenvalues.
+#[derive(Debug, Clone)]
+struct Cluster {
+    /// Rows of the level (the memory is used only when the level keeps its size).
+    rows: usize,
+    /// The smallest eigenvalue of `G` was below the damping threshold (the undamped
+    /// Cholesky path is then not tried first).
+    damped: bool,
+    /// Eigenvectors kept (the cluster and one guard), 0 when there is no cluster.
+    size: usize,
+    /// The eigenvectors, in the first `size` columns.
+    vectors: DMatrix<f64>,
+}
+
 impl RecursiveTaskPriority {
     /// An empty solver; its buffers grow to the problem's size at the first solve.
     pub fn new() -> RecursiveTaskPriority {
@@ -188,8 +260,16 @@ impl RecursiveTaskPriority {
             saved_t: DMatrix::zeros(0, 0),
             saved_residual: DVector::zeros(0),
             nu: DVector::zeros(0),
+            block: DMatrix::zeros(0, 0),
+            block_image: DMatrix::zeros(0, 0),
+            block_next: DMatrix::zeros(0, 0),
+            ritz: Vec::with_capacity(BLOCK),
+            clusters: Vec::new(),
+            factor_is_gram: false,
             #[cfg(test)]
             eigendecompositions: 0,
+            #[cfg(test)]
+            warm_clusters: 0,
         }
     }
 
@@ -227,9 +307,30 @@ impl RecursiveTaskPriority {
             }
         }
         grow(&mut self.shifted, rows, rows);
+        grow(&mut self.block, rows, BLOCK);
+        grow(&mut self.block_image, rows, BLOCK);
+        grow(&mut self.block_next, rows, BLOCK);
         if self.free.capacity() < dim {
             self.free.reserve(dim);
         }
+    }
+
+    /// The factor `L L^T` of `G` (the leading `m x m` block of `gram`) into `factor`, or of
+    /// `G + null_low I` when `G` itself does not factor (numerically singular); `false`
+    /// when neither does. Records which in `factor_is_gram`.
+    fn factor_for_inverse_iteration(&mut self, m: usize, null_low: f64) -> bool {
+        let g = self.gram.view((0, 0), (m, m));
+        self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
+        self.factor_is_gram = cholesky_in_place(&mut self.factor, m);
+        if self.factor_is_gram {
+            return true;
+        }
+        let mut f = self.factor.view_mut((0, 0), (m, m));
+        f.copy_from(&g);
+        for i in 0..m {
+            f[(i, i)] += null_low;
+        }
+        null_low > 0.0 && cholesky_in_place(&mut self.factor, m)
     }
 
     /// The smallest eigenvalue `mu` of the Gram matrix `G` (m x m, in `gram`) and the
@@ -245,18 +346,10 @@ impl RecursiveTaskPriority {
     /// them. `mu` is a Rayleigh quotient, so `mu >= s_min^2`, and some eigenvalue lies
     /// within the residual of it.
     fn smallest_eigenpair(&mut self, m: usize, null_low: f64) -> Option<(f64, f64)> {
-        let g = self.gram.view((0, 0), (m, m));
-        self.factor.view_mut((0, 0), (m, m)).copy_from(&g);
-        if !cholesky_in_place(&mut self.factor, m) {
-            let mut f = self.factor.view_mut((0, 0), (m, m));
-            f.copy_from(&g);
-            for i in 0..m {
-                f[(i, i)] += null_low;
-            }
-            if !(null_low > 0.0 && cholesky_in_place(&mut self.factor, m)) {
-                return None;
-            }
+        if !self.factor_for_inverse_iteration(m, null_low) {
+            return None;
         }
+        let g = self.gram.view((0, 0), (m, m));
         let trace: f64 = g.diagonal().sum();
         let x = &mut self.iterate.as_mut_slice()[..m];
         x.fill(1.0 / (m as f64).sqrt());
@@ -331,39 +424,77 @@ impl RecursiveTaskPriority {
     /// `W = L_B^-1 B`. In exact arithmetic both equal the eigendecomposition's
     /// `sum_j (A N)^T u_j u_j^T r / (s_j^2 + lambda^2)` and `(A N)^T u_j / s_j` over the
     /// directions above the null level.
-    fn damped_level(
-        &mut self,
-        m: usize,
-        nf: usize,
-        rank: usize,
-        t2: f64,
-        scale2: f64,
-    ) -> Option<usize> {
+    ///
+    /// Where one-vector inverse iteration cannot separate a cluster of small eigenvalues,
+    /// block inverse iteration ([`Self::smallest_eigenspace`]) finds them together and all
+    /// the null ones are split off at once; the cluster then starts the level's next solve,
+    /// which skips the one-vector attempt.
+    fn damped_level(&mut self, level: Level, t2: f64, scale2: f64) -> Option<usize> {
+        let m = level.rows;
         let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
         // The eigendecomposition's null level lies between these two.
-        let null_high = NULL_RELATIVE * trace.max(scale2);
-        let null_low = NULL_RELATIVE * (trace / m as f64).max(scale2);
+        let nulls = NullLevels {
+            high: NULL_RELATIVE * trace.max(scale2),
+            low: NULL_RELATIVE * (trace / m as f64).max(scale2),
+        };
+        if self
+            .clusters
+            .get(level.index)
+            .is_some_and(|c| c.rows == m && c.size >= 2)
+        {
+            if let Some(added) = self.clustered_level(level, t2, nulls, true) {
+                #[cfg(test)]
+                {
+                    self.warm_clusters += 1;
+                }
+                return Some(added);
+            }
+            self.clusters[level.index].size = 0;
+        }
+        if let Some(added) = self.single_direction_level(level, t2, nulls) {
+            return Some(added);
+        }
+        self.clustered_level(level, t2, nulls, false)
+    }
+
+    /// Records whether a level's smallest eigenvalue `mu` is below the damping threshold.
+    fn remember_damping(&mut self, level: Level, mu: f64, t2: f64) {
+        self.memory(level.index, level.rows).damped = mu < t2;
+    }
+
+    /// [`Self::damped_level`] with one-vector inverse iteration
+    /// ([`Self::smallest_eigenpair`]), splitting null directions off one by one.
+    fn single_direction_level(
+        &mut self,
+        level: Level,
+        t2: f64,
+        nulls: NullLevels,
+    ) -> Option<usize> {
+        let Level {
+            rows: m,
+            free: nf,
+            rank,
+            ..
+        } = level;
+        let (null_low, null_high) = (nulls.low, nulls.high);
+        let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
         let (mu, r) = self.smallest_eigenpair(m, null_low)?;
         let delta = (2.0 * r).max(CERTIFICATE_MARGIN * trace);
         let lambda2 = (t2 - mu).max(0.0);
+        self.remember_damping(level, mu, t2);
         if mu - delta > null_high {
             if !self.all_eigenvalues_above(m, mu - delta) {
                 return None;
             }
             self.damped_increment(m, nf, 0, lambda2)?;
-            self.append_basis(m, nf, 0, rank);
+            let factored = self.factor_is_gram;
+            self.append_basis(m, nf, 0, rank, factored);
             return Some(m);
         }
         if mu + r > null_low || m < 2 {
             return None;
         }
-        // Kept to restore the level for the eigendecomposition if the split fails.
-        self.saved_t
-            .view_mut((0, 0), (nf, m))
-            .copy_from(&self.projected_t.view((0, 0), (nf, m)));
-        self.saved_residual
-            .rows_mut(0, m)
-            .copy_from(&self.residual.rows(0, m));
+        self.save_level(m, nf);
         let mut split = 0;
         let certified = loop {
             // H = I - beta w w^T with w = x + sign(x_1) e_1 maps x to -sign(x_1) e_1; applied
@@ -392,10 +523,26 @@ impl RecursiveTaskPriority {
                 .damped_increment(m - split, nf, split, lambda2)
                 .is_some()
         {
-            self.append_basis(m - split, nf, split, rank);
+            self.append_basis(m - split, nf, split, rank, false);
             return Some(m - split);
         }
-        // Restore A N, the residual and G for the eigendecomposition.
+        self.restore_level(m, nf);
+        None
+    }
+
+    /// Keeps `A N` and the residual of an `m`-row level, for [`Self::restore_level`] to
+    /// undo a split that fails.
+    fn save_level(&mut self, m: usize, nf: usize) {
+        self.saved_t
+            .view_mut((0, 0), (nf, m))
+            .copy_from(&self.projected_t.view((0, 0), (nf, m)));
+        self.saved_residual
+            .rows_mut(0, m)
+            .copy_from(&self.residual.rows(0, m));
+    }
+
+    /// Restores `A N`, the residual and `G` as [`Self::save_level`] kept them.
+    fn restore_level(&mut self, m: usize, nf: usize) {
         self.projected_t
             .view_mut((0, 0), (nf, m))
             .copy_from(&self.saved_t.view((0, 0), (nf, m)));
@@ -406,7 +553,287 @@ impl RecursiveTaskPriority {
         self.gram
             .view_mut((0, 0), (m, m))
             .gemm_tr(1.0, &pt, &pt, 0.0);
+    }
+
+    /// [`Self::damped_level`] with block inverse iteration ([`Self::smallest_eigenspace`]),
+    /// from the level's cluster at its previous solve (`warm`) or from a fixed start. The
+    /// Ritz pairs below the null level are split off at once, each by the Householder
+    /// reflection that maps it to the first of the remaining rows (the other Ritz vectors,
+    /// orthogonal to it, reflected with them); the rest is certified and solved as in
+    /// [`Self::single_direction_level`]. On success the cluster (the Ritz vectors below
+    /// [`CLUSTER_RELATIVE`] of `tr G`, and one more) is kept for the next solve.
+    fn clustered_level(
+        &mut self,
+        level: Level,
+        t2: f64,
+        nulls: NullLevels,
+        warm: bool,
+    ) -> Option<usize> {
+        let Level {
+            rows: m,
+            free: nf,
+            rank,
+            index,
+        } = level;
+        let b = if warm {
+            self.clusters[index].size
+        } else {
+            BLOCK.min(m)
+        };
+        if b < 2 {
+            return None;
+        }
+        let iterations = if warm {
+            WARM_ITERATIONS
+        } else {
+            COLD_ITERATIONS
+        };
+        let start = warm.then_some(index);
+        let (mu, r, split) = self.smallest_eigenspace(m, nulls, b, start, iterations)?;
+        let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
+        let small = self.ritz[..b - 1]
+            .iter()
+            .take_while(|(theta, _)| *theta <= CLUSTER_RELATIVE * trace)
+            .count();
+        let keep = if small == 0 { 0 } else { (small + 1).min(b) };
+        let delta = (2.0 * r).max(CERTIFICATE_MARGIN * trace);
+        let lambda2 = (t2 - mu).max(0.0);
+        self.remember_damping(level, mu, t2);
+        let added = if split == 0 {
+            if !(mu - delta > nulls.high && self.all_eigenvalues_above(m, mu - delta)) {
+                return None;
+            }
+            self.damped_increment(m, nf, 0, lambda2)?;
+            let factored = self.factor_is_gram;
+            self.append_basis(m, nf, 0, rank, factored);
+            m
+        } else {
+            if split >= m {
+                return None;
+            }
+            self.keep_cluster(index, m, keep);
+            self.save_level(m, nf);
+            self.split_ritz_vectors(m, nf, split);
+            let k = m - split;
+            if !(self.all_eigenvalues_above(k, nulls.high)
+                && self.damped_increment(k, nf, split, lambda2).is_some())
+            {
+                self.restore_level(m, nf);
+                self.clusters[index].size = 0;
+                return None;
+            }
+            self.append_basis(k, nf, split, rank, false);
+            k
+        };
+        if split == 0 {
+            self.keep_cluster(index, m, keep);
+        }
+        Some(added)
+    }
+
+    /// The memory of level `index`, emptied when the level had another size.
+    fn memory(&mut self, index: usize, m: usize) -> &mut Cluster {
+        while self.clusters.len() <= index {
+            self.clusters.push(Cluster {
+                rows: 0,
+                damped: false,
+                size: 0,
+                vectors: DMatrix::zeros(0, 0),
+            });
+        }
+        let memory = &mut self.clusters[index];
+        if memory.rows != m {
+            memory.rows = m;
+            memory.damped = false;
+            memory.size = 0;
+        }
+        memory
+    }
+
+    /// Copies the first `size` columns of `block` into the cluster of level `index`.
+    fn keep_cluster(&mut self, index: usize, m: usize, size: usize) {
+        self.memory(index, m);
+        let cluster = &mut self.clusters[index];
+        if cluster.vectors.nrows() < m || cluster.vectors.ncols() < BLOCK {
+            cluster.vectors = DMatrix::zeros(m.max(cluster.vectors.nrows()), BLOCK);
+        }
+        cluster.size = size;
+        cluster
+            .vectors
+            .view_mut((0, 0), (m, size))
+            .copy_from(&self.block.view((0, 0), (m, size)));
+    }
+
+    /// Splits the first `count` Ritz vectors (columns of `block`, orthonormal) off the
+    /// `m`-row level: for each in turn, the Householder reflection that maps it to the
+    /// first remaining row is applied to the rows of `A N`, the residual and `G`
+    /// ([`Self::reflect`], [`Self::reflect_gram`]) and to the Ritz vectors still to split,
+    /// which lose their first entry (zero up to rounding, by orthogonality).
+    fn split_ritz_vectors(&mut self, m: usize, nf: usize, count: usize) {
+        let ld = self.block.nrows();
+        for s in 0..count {
+            let k = m - s;
+            let data = self.block.as_mut_slice();
+            let x = &data[s * ld..s * ld + k];
+            let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let w = &mut self.iterate.as_mut_slice()[..k];
+            for (wi, xi) in w.iter_mut().zip(x) {
+                *wi = xi / norm;
+            }
+            w[0] += if w[0] >= 0.0 { 1.0 } else { -1.0 };
+            let beta = 2.0 / w.iter().map(|v| v * v).sum::<f64>();
+            for j in s + 1..count {
+                let col = &mut data[j * ld..j * ld + k];
+                let t = beta * w.iter().zip(col.iter()).map(|(a, b)| a * b).sum::<f64>();
+                for (ci, wi) in col.iter_mut().zip(w.iter()) {
+                    *ci -= t * wi;
+                }
+                col.copy_within(1..k, 0);
+            }
+            self.reflect(s, k, nf);
+            self.reflect_gram(k);
+        }
+    }
+
+    /// The `b` smallest eigenpairs of `G` (the leading `m x m` block of `gram`) by block
+    /// inverse iteration with Rayleigh-Ritz: `Y = G^-1 X` (with the factor of
+    /// [`Self::factor_for_inverse_iteration`]), orthonormalized, `H = Y^T G Y = V Theta
+    /// V^T`, `X <- Y V`. Starts from the cluster of level `start` or, without one, from
+    /// the first `b` cosine vectors `x_j(i) = cos(pi j (i + 1/2) / m)`. Leaves the Ritz
+    /// vectors in the first `b` columns of `block`, ascending, and their values and
+    /// residuals `||G x - theta x||` in `ritz`. Returns `(theta_1, r_1, nulls)`, `nulls`
+    /// the leading Ritz pairs with `theta + r <= null_low`, once every pair but the last
+    /// (the guard, which converges slowest) has its residual at rounding level
+    /// (`1e-14 tr G`) or is null and no longer converging (as in
+    /// [`Self::smallest_eigenpair`]); `None` when the factor does not exist or the
+    /// iterations run out first.
+    fn smallest_eigenspace(
+        &mut self,
+        m: usize,
+        nulls: NullLevels,
+        b: usize,
+        start: Option<usize>,
+        iterations: usize,
+    ) -> Option<(f64, f64, usize)> {
+        let null_low = nulls.low;
+        let trace: f64 = self.gram.view((0, 0), (m, m)).diagonal().sum();
+        let ld = self.block.nrows();
+        match start {
+            Some(index) => self
+                .block
+                .view_mut((0, 0), (m, b))
+                .copy_from(&self.clusters[index].vectors.view((0, 0), (m, b))),
+            None => {
+                for j in 0..b {
+                    for i in 0..m {
+                        self.block[(i, j)] =
+                            (std::f64::consts::PI * j as f64 * (i as f64 + 0.5) / m as f64).cos();
+                    }
+                }
+            }
+        }
+        let mut previous = [f64::INFINITY; BLOCK];
+        if !self.factor_for_inverse_iteration(m, null_low) {
+            return None;
+        }
+        for _ in 0..iterations {
+            let data = self.block.as_mut_slice();
+            for j in 0..b {
+                let col = &mut data[j * ld..j * ld + m];
+                forward_substitute(&self.factor, m, col);
+                backward_substitute(&self.factor, m, col);
+            }
+            if self.rayleigh_ritz(m, b, trace, nulls, &mut previous)? {
+                return Some(self.ritz_summary(b, null_low));
+            }
+        }
         None
+    }
+
+    /// `(theta_1, r_1, nulls)` of the Ritz pairs in `ritz` (see
+    /// [`Self::smallest_eigenspace`]).
+    fn ritz_summary(&self, b: usize, null_low: f64) -> (f64, f64, usize) {
+        let nulls = self.ritz[..b - 1]
+            .iter()
+            .take_while(|(theta, r)| theta + r <= null_low)
+            .count();
+        let (theta, r) = self.ritz[0];
+        (theta, r, nulls)
+    }
+
+    /// One Rayleigh-Ritz step of [`Self::smallest_eigenspace`] on the first `b` columns of
+    /// `block`: orthonormalizes them (modified Gram-Schmidt, twice, as the columns of
+    /// `G^-1 X` are nearly parallel), rotates them onto the Ritz vectors, ascending, and
+    /// records the Ritz values and residuals in `ritz` (and the residuals in `previous`).
+    /// `Some(true)` when every pair that must settle has; `None` when a column vanishes.
+    fn rayleigh_ritz(
+        &mut self,
+        m: usize,
+        b: usize,
+        trace: f64,
+        nulls: NullLevels,
+        previous: &mut [f64; BLOCK],
+    ) -> Option<bool> {
+        let ld = self.block.nrows();
+        let data = self.block.as_mut_slice();
+        for _ in 0..2 {
+            for j in 0..b {
+                let (done, rest) = data.split_at_mut(j * ld);
+                let col = &mut rest[..m];
+                for i in 0..j {
+                    let qi = &done[i * ld..i * ld + m];
+                    let d: f64 = qi.iter().zip(col.iter()).map(|(a, c)| a * c).sum();
+                    for (c, a) in col.iter_mut().zip(qi) {
+                        *c -= d * a;
+                    }
+                }
+                let norm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return None;
+                }
+                col.iter_mut().for_each(|v| *v /= norm);
+            }
+        }
+        let y = self.block.view((0, 0), (m, b));
+        let mut gy = self.block_image.view_mut((0, 0), (m, b));
+        gy.gemm(1.0, &self.gram.view((0, 0), (m, m)), &y, 0.0);
+        let h = y.tr_mul(&gy);
+        let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
+        let mut order: [usize; BLOCK] = std::array::from_fn(|j| j);
+        order[..b].sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let mut v = DMatrix::<f64>::zeros(b, b);
+        for (jj, &j) in order[..b].iter().enumerate() {
+            v.set_column(jj, &eig.eigenvectors.column(j));
+        }
+        let mut x = self.block_next.view_mut((0, 0), (m, b));
+        x.gemm(1.0, &y, &v, 0.0);
+        self.block.view_mut((0, 0), (m, b)).copy_from(&x);
+        let mut gx = self.block_next.view_mut((0, 0), (m, b));
+        gx.gemm(1.0, &self.block_image.view((0, 0), (m, b)), &v, 0.0);
+        self.block_image.view_mut((0, 0), (m, b)).copy_from(&gx);
+        self.ritz.clear();
+        let mut converged = true;
+        for (jj, &j) in order[..b].iter().enumerate() {
+            let theta = eig.eigenvalues[j];
+            let r = self
+                .block_image
+                .column(jj)
+                .rows(0, m)
+                .iter()
+                .zip(self.block.column(jj).rows(0, m).iter())
+                .map(|(g, x)| (g - theta * x).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            self.ritz.push((theta, r));
+            let settled = r <= ROUNDING_RESIDUAL * trace
+                || (theta + r <= nulls.low && r > STAGNATION * previous[jj])
+                || (theta - 2.0 * r > nulls.high && (jj > 0 || r <= RITZ_RESIDUAL * trace));
+            if jj + 1 < b && (jj == 0 || theta <= CLUSTER_RELATIVE * trace) && !settled {
+                converged = false;
+            }
+            previous[jj] = r;
+        }
+        Some(converged)
     }
 
     /// Applies the Householder reflection `H = I - 2 w w^T / (w^T w)` (`w` the first `k`
@@ -486,12 +913,15 @@ impl RecursiveTaskPriority {
 
     /// Appends `W^T = B^T L^-T` (`B B^T = L L^T`, `B^T` the `k` columns of `projected_t` from
     /// `first` on, its Gram matrix in `gram`) to the basis at column `rank`; `W` has
-    /// orthonormal rows spanning the row space of `B`.
-    fn append_basis(&mut self, k: usize, nf: usize, first: usize, rank: usize) {
-        let mut f = self.factor.view_mut((0, 0), (k, k));
-        f.copy_from(&self.gram.view((0, 0), (k, k)));
-        let factored = cholesky_in_place(&mut self.factor, k);
-        debug_assert!(factored, "certified positive definite before");
+    /// orthonormal rows spanning the row space of `B`. `factored`: `factor` holds `L`
+    /// already.
+    fn append_basis(&mut self, k: usize, nf: usize, first: usize, rank: usize, factored: bool) {
+        if !factored {
+            let mut f = self.factor.view_mut((0, 0), (k, k));
+            f.copy_from(&self.gram.view((0, 0), (k, k)));
+            let factored = cholesky_in_place(&mut self.factor, k);
+            debug_assert!(factored, "certified positive definite before");
+        }
         let l = &self.factor;
         let ld = self.projected_t.nrows();
         let data = &mut self.projected_t.as_mut_slice()[first * ld..];
@@ -532,7 +962,7 @@ impl RecursiveTaskPriority {
         self.nu_free.fill(0.0);
         let mut rank = 0;
         let t2 = threshold * threshold;
-        for task in tasks {
+        for (index, task) in tasks.iter().enumerate() {
             let m = task.velocity.len();
             if m == 0 || nf == 0 {
                 continue;
@@ -564,7 +994,11 @@ impl RecursiveTaskPriority {
             let trace: f64 = g.diagonal().sum();
             let null_level = NULL_RELATIVE * trace.max(scale2).max(0.0);
             let mut factored = false;
-            if t2 > null_level {
+            // A level damped at its last solve is tried undamped only when it no longer is
+            // (the damped paths compute the undamped solution too, with lambda = 0).
+            let damped = self.memory(index, m).damped;
+            let g = self.gram.view((0, 0), (m, m));
+            if t2 > null_level && !damped {
                 let mut f = self.factor.view_mut((0, 0), (m, m));
                 f.copy_from(&g);
                 for i in 0..m {
@@ -576,6 +1010,7 @@ impl RecursiveTaskPriority {
                 }
             }
             if factored {
+                self.memory(index, m).damped = false;
                 // W = L^-1 (A N), z = L^-1 r: nu += W^T z, Q <- [Q, W^T]. Forward
                 // substitution on the columns of W^T = (A N)^T L^-T (contiguous).
                 let l = &self.factor;
@@ -605,7 +1040,16 @@ impl RecursiveTaskPriority {
                 self.basis.view_mut((0, rank), (nf, m)).copy_from(&wt);
                 wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (m, nf)));
                 rank += m;
-            } else if let Some(added) = self.damped_level(m, nf, rank, t2, scale2) {
+            } else if let Some(added) = self.damped_level(
+                Level {
+                    rows: m,
+                    free: nf,
+                    rank,
+                    index,
+                },
+                t2,
+                scale2,
+            ) {
                 rank += added;
             } else {
                 // G = U diag(s^2) U^T: nu += (A N)^T U diag(1 / (s^2 + lambda^2)) U^T r over
@@ -616,6 +1060,7 @@ impl RecursiveTaskPriority {
                 }
                 let eig = SymmetricEigen::new(self.gram.view((0, 0), (m, m)).clone_owned());
                 let s2_min = eig.eigenvalues.min().max(0.0);
+                self.memory(index, m).damped = s2_min < t2;
                 let null_level = NULL_RELATIVE * eig.eigenvalues.max().max(scale2).max(0.0);
                 let lambda2 = if s2_min < t2 { t2 - s2_min } else { 0.0 };
                 let mut coeff = self.work.rows_mut(0, m);
@@ -863,6 +1308,98 @@ mod tests {
                 "{s:?}: {}",
                 (&nu - &expected).norm()
             );
+        }
+    }
+
+    /// `A^+ r` damped as [`damped_pinv`] damps it, and the projector onto the row space of
+    /// `A`, both from the singular value decomposition of `A` itself (accurate to
+    /// `eps ||A|| / s`, where Gram-based bases are accurate to `eps cond(A A^T)`).
+    fn damped_solve_by_svd(
+        a: &DMatrix<f64>,
+        r: &DVector<f64>,
+        t: f64,
+    ) -> (DVector<f64>, DMatrix<f64>) {
+        let svd = a.clone().svd(true, true);
+        let (u, v_t) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let s = &svd.singular_values;
+        let mut s2_min = s.iter().fold(f64::INFINITY, |m, x| m.min(x * x));
+        if a.nrows() > s.len() {
+            s2_min = 0.0;
+        }
+        let lambda2 = (t * t - s2_min).max(0.0);
+        let level = NULL_RELATIVE * s.max().powi(2).max(a.norm_squared());
+        let mut x = DVector::zeros(a.ncols());
+        let mut projector = DMatrix::zeros(a.ncols(), a.ncols());
+        for j in 0..s.len() {
+            if s[j] * s[j] > level {
+                let vj = v_t.row(j).transpose();
+                x += &vj * (s[j] / (s[j] * s[j] + lambda2) * u.column(j).dot(r));
+                projector += &vj * vj.transpose();
+            }
+        }
+        (x, projector)
+    }
+
+    /// Two levels with the coordinates where `held` is true held still, from singular value
+    /// decompositions ([`damped_solve_by_svd`]).
+    fn two_levels_by_svd(high: &Task, low: &Task, held: &[bool], t: f64) -> DVector<f64> {
+        let n = held.len();
+        let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
+            n,
+            held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
+        ));
+        let (nu1, projector) = damped_solve_by_svd(&(&high.jacobian * &p0), &high.velocity, t);
+        let null = &p0 - projector;
+        let a2 = &low.jacobian * &null;
+        let (nu2, _) = damped_solve_by_svd(&a2, &(&low.velocity - &low.jacobian * &nu1), t);
+        nu1 + nu2
+    }
+
+    #[test]
+    fn clusters_of_small_singular_values_are_solved_by_block_iteration_and_restart_from_it() {
+        // Four small singular values (C5's top level has such a cluster): numerically null
+        // (s^2 about 1e-13 tr G), which one-vector inverse iteration splits off one by
+        // one, and above the null level but damped (about 1e-9 tr G) and 1 % apart, which
+        // it cannot separate: block iteration solves it, and the two solves after the
+        // first start from its cluster.
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let n = 14;
+        let t = 0.045;
+        for (cluster, warm) in [
+            ([1.0e-6, 0.9e-6, 0.75e-6, 0.6e-6], 0),
+            ([1.0e-4, 0.99e-4, 0.98e-4, 0.97e-4], 2),
+        ] {
+            let mut s = vec![3.0, 1.0, 0.4, 0.03];
+            s.extend(cluster);
+            let high = task_with_singular_values(&mut rng, &s, n);
+            let low = random_task(&mut rng, 4, n);
+            let mut solver = RecursiveTaskPriority::new();
+            let mut held = vec![false; n];
+            for round in 0..3 {
+                if round > 0 {
+                    // The saturation's next solve: one more coordinate held.
+                    held[round + 5] = true;
+                }
+                let nu = solver
+                    .solve(&[&high, &low], &held, &DVector::zeros(n), t)
+                    .clone();
+                let expected = two_levels_by_svd(&high, &low, &held, t);
+                // Gram-based bases are accurate to eps cond(A A^T), 6e-7 for the second
+                // cluster; the eigendecomposition's fallback is no closer.
+                assert!(
+                    (&nu - &expected).norm() < 1e-6 * expected.norm(),
+                    "{cluster:?}, round {round}: {}",
+                    (&nu - &expected).norm()
+                );
+                for (c, _) in held.iter().enumerate().filter(|(_, h)| **h) {
+                    assert_eq!(nu[c], 0.0);
+                }
+            }
+            assert_eq!(
+                solver.eigendecompositions, 0,
+                "{cluster:?}: the fallback was used"
+            );
+            assert_eq!(solver.warm_clusters, warm, "{cluster:?}");
         }
     }
 }
