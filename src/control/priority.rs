@@ -232,6 +232,9 @@ struct Cluster {
     /// The smallest eigenvalue of `G` was below the damping threshold (the undamped
     /// Cholesky path is then not tried first).
     damped: bool,
+    /// One-vector inverse iteration split two or more null directions off (the block is
+    /// then tried first).
+    several_nulls: bool,
     /// Eigenvectors kept (the cluster and one guard), 0 when there is no cluster.
     size: usize,
     /// The eigenvectors, in the first `size` columns.
@@ -450,6 +453,16 @@ impl RecursiveTaskPriority {
                 return Some(added);
             }
             self.clusters[level.index].size = 0;
+        } else if m > 2 * BLOCK && self.memory(level.index, m).several_nulls {
+            // The one-vector path split several null directions off at the last solve,
+            // one inverse iteration and one failed certificate each: on a level this
+            // large the block takes them at once for less (from the fixed start, as null
+            // eigenvalues are far below the rest) and leaves its cluster for the next
+            // solve.
+            if let Some(added) = self.clustered_level(level, t2, nulls, false) {
+                return Some(added);
+            }
+            self.clusters[level.index].several_nulls = false;
         }
         if let Some(added) = self.single_direction_level(level, t2, nulls) {
             return Some(added);
@@ -524,6 +537,7 @@ impl RecursiveTaskPriority {
                 .is_some()
         {
             self.append_basis(m - split, nf, split, rank, false);
+            self.memory(level.index, m).several_nulls = split >= 2;
             return Some(m - split);
         }
         self.restore_level(m, nf);
@@ -637,6 +651,7 @@ impl RecursiveTaskPriority {
             self.clusters.push(Cluster {
                 rows: 0,
                 damped: false,
+                several_nulls: false,
                 size: 0,
                 vectors: DMatrix::zeros(0, 0),
             });
@@ -645,6 +660,7 @@ impl RecursiveTaskPriority {
         if memory.rows != m {
             memory.rows = m;
             memory.damped = false;
+            memory.several_nulls = false;
             memory.size = 0;
         }
         memory
@@ -1362,14 +1378,20 @@ mod tests {
         // one, and above the null level but damped (about 1e-9 tr G) and 1 % apart, which
         // it cannot separate: block iteration solves it, and the two solves after the
         // first start from its cluster.
+        // On a level of more than 12 rows, null directions that one-vector iteration split
+        // off one by one at a solve go to the block at the next (the third solve starts
+        // from its cluster).
         let mut rng = ChaCha8Rng::seed_from_u64(17);
-        let n = 14;
+        let n = 24;
         let t = 0.045;
-        for (cluster, warm) in [
-            ([1.0e-6, 0.9e-6, 0.75e-6, 0.6e-6], 0),
-            ([1.0e-4, 0.99e-4, 0.98e-4, 0.97e-4], 2),
+        let few = vec![3.0, 1.0, 0.4, 0.03];
+        let many = vec![3.0, 2.0, 1.5, 1.0, 0.8, 0.6, 0.4, 0.3, 0.2, 0.1, 0.05, 0.03];
+        for (rows, cluster, warm) in [
+            (&few, [1.0e-6, 0.9e-6, 0.75e-6, 0.6e-6], 0),
+            (&few, [1.0e-4, 0.99e-4, 0.98e-4, 0.97e-4], 2),
+            (&many, [1.0e-6, 0.9e-6, 0.75e-6, 0.6e-6], 1),
         ] {
-            let mut s = vec![3.0, 1.0, 0.4, 0.03];
+            let mut s = rows.clone();
             s.extend(cluster);
             let high = task_with_singular_values(&mut rng, &s, n);
             let low = random_task(&mut rng, 4, n);
