@@ -496,13 +496,7 @@ impl RecursiveTaskPriority {
         let lambda2 = (t2 - mu).max(0.0);
         self.remember_damping(level, mu, t2);
         if mu - delta > null_high {
-            if !self.all_eigenvalues_above(m, mu - delta) {
-                return None;
-            }
-            self.damped_increment(m, nf, 0, lambda2)?;
-            let factored = self.factor_is_gram;
-            self.append_basis(m, nf, 0, rank, factored);
-            return Some(m);
+            return self.undivided_level(m, nf, rank, mu - delta, lambda2);
         }
         if mu + r > null_low || m < 2 {
             return None;
@@ -613,36 +607,53 @@ impl RecursiveTaskPriority {
         let delta = (2.0 * r).max(CERTIFICATE_MARGIN * trace);
         let lambda2 = (t2 - mu).max(0.0);
         self.remember_damping(level, mu, t2);
-        let added = if split == 0 {
-            if !(mu - delta > nulls.high && self.all_eigenvalues_above(m, mu - delta)) {
-                return None;
-            }
-            self.damped_increment(m, nf, 0, lambda2)?;
-            let factored = self.factor_is_gram;
-            self.append_basis(m, nf, 0, rank, factored);
-            m
-        } else {
-            if split >= m {
-                return None;
-            }
-            self.keep_cluster(index, m, keep);
-            self.save_level(m, nf);
-            self.split_ritz_vectors(m, nf, split);
-            let k = m - split;
-            if !(self.all_eigenvalues_above(k, nulls.high)
-                && self.damped_increment(k, nf, split, lambda2).is_some())
-            {
-                self.restore_level(m, nf);
-                self.clusters[index].size = 0;
-                return None;
-            }
-            self.append_basis(k, nf, split, rank, false);
-            k
-        };
         if split == 0 {
+            if mu - delta <= nulls.high {
+                return None;
+            }
+            let added = self.undivided_level(m, nf, rank, mu - delta, lambda2)?;
             self.keep_cluster(index, m, keep);
+            return Some(added);
         }
-        Some(added)
+        if split >= m {
+            return None;
+        }
+        // Kept before the split reflects the Ritz vectors.
+        self.keep_cluster(index, m, keep);
+        self.save_level(m, nf);
+        self.split_ritz_vectors(m, nf, split);
+        let k = m - split;
+        if !(self.all_eigenvalues_above(k, nulls.high)
+            && self.damped_increment(k, nf, split, lambda2).is_some())
+        {
+            self.restore_level(m, nf);
+            self.clusters[index].size = 0;
+            return None;
+        }
+        self.append_basis(k, nf, split, rank, false);
+        Some(k)
+    }
+
+    /// A damped level with no null direction: certified by a factorization of
+    /// `G - sigma I` (`sigma` below the smallest eigenvalue's bound and above the null
+    /// level), then `nu += (A N)^T (G + lambda^2 I)^-1 r` and `W = L^-1 (A N)` from
+    /// `G = L L^T` (the inverse iteration's factor when it was `G`'s own). Returns the rows
+    /// added to the basis, `None` (nothing changed) when the certificate fails.
+    fn undivided_level(
+        &mut self,
+        m: usize,
+        nf: usize,
+        rank: usize,
+        sigma: f64,
+        lambda2: f64,
+    ) -> Option<usize> {
+        if !self.all_eigenvalues_above(m, sigma) {
+            return None;
+        }
+        self.damped_increment(m, nf, 0, lambda2)?;
+        let factored = self.factor_is_gram;
+        self.append_basis(m, nf, 0, rank, factored);
+        Some(m)
     }
 
     /// The memory of level `index`, emptied when the level had another size.
