@@ -99,7 +99,8 @@ pub struct RecursiveTaskPriority {
     block_image: DMatrix<f64>,
     block_next: DMatrix<f64>,
     ritz: Vec<(f64, f64)>,
-    clusters: Vec<Cluster>,
+    /// What each level's last solve found, by level index.
+    levels: Vec<LevelMemory>,
     /// Whether `factor` holds the Cholesky factor of `G` itself (not shifted), as
     /// [`RecursiveTaskPriority::factor_for_inverse_iteration`] left it.
     factor_is_gram: bool,
@@ -226,7 +227,7 @@ struct NullLevels {
 /// smallest eigenvalue was below the damping threshold, and the invariant subspace of a
 /// cluster of small eigenvalues.
 #[derive(Debug, Clone)]
-struct Cluster {
+struct LevelMemory {
     /// Rows of the level (the memory is used only when the level keeps its size).
     rows: usize,
     /// The smallest eigenvalue of `G` was below the damping threshold (the undamped
@@ -267,7 +268,7 @@ impl RecursiveTaskPriority {
             block_image: DMatrix::zeros(0, 0),
             block_next: DMatrix::zeros(0, 0),
             ritz: Vec::with_capacity(BLOCK),
-            clusters: Vec::new(),
+            levels: Vec::new(),
             factor_is_gram: false,
             #[cfg(test)]
             eigendecompositions: 0,
@@ -441,7 +442,7 @@ impl RecursiveTaskPriority {
             low: NULL_RELATIVE * (trace / m as f64).max(scale2),
         };
         if self
-            .clusters
+            .levels
             .get(level.index)
             .is_some_and(|c| c.rows == m && c.size >= 2)
         {
@@ -452,7 +453,7 @@ impl RecursiveTaskPriority {
                 }
                 return Some(added);
             }
-            self.clusters[level.index].size = 0;
+            self.levels[level.index].size = 0;
         } else if m > 2 * BLOCK && self.memory(level.index, m).several_nulls {
             // The one-vector path split several null directions off at the last solve,
             // one inverse iteration and one failed certificate each: on a level this
@@ -462,7 +463,7 @@ impl RecursiveTaskPriority {
             if let Some(added) = self.clustered_level(level, t2, nulls, false) {
                 return Some(added);
             }
-            self.clusters[level.index].several_nulls = false;
+            self.levels[level.index].several_nulls = false;
         }
         if let Some(added) = self.single_direction_level(level, t2, nulls) {
             return Some(added);
@@ -584,7 +585,7 @@ impl RecursiveTaskPriority {
             index,
         } = level;
         let b = if warm {
-            self.clusters[index].size
+            self.levels[index].size
         } else {
             BLOCK.min(m)
         };
@@ -627,7 +628,7 @@ impl RecursiveTaskPriority {
             && self.damped_increment(k, nf, split, lambda2).is_some())
         {
             self.restore_level(m, nf);
-            self.clusters[index].size = 0;
+            self.levels[index].size = 0;
             return None;
         }
         self.append_basis(k, nf, split, rank, false);
@@ -657,9 +658,9 @@ impl RecursiveTaskPriority {
     }
 
     /// The memory of level `index`, emptied when the level had another size.
-    fn memory(&mut self, index: usize, m: usize) -> &mut Cluster {
-        while self.clusters.len() <= index {
-            self.clusters.push(Cluster {
+    fn memory(&mut self, index: usize, m: usize) -> &mut LevelMemory {
+        while self.levels.len() <= index {
+            self.levels.push(LevelMemory {
                 rows: 0,
                 damped: false,
                 several_nulls: false,
@@ -667,7 +668,7 @@ impl RecursiveTaskPriority {
                 vectors: DMatrix::zeros(0, 0),
             });
         }
-        let memory = &mut self.clusters[index];
+        let memory = &mut self.levels[index];
         if memory.rows != m {
             memory.rows = m;
             memory.damped = false;
@@ -680,7 +681,7 @@ impl RecursiveTaskPriority {
     /// Copies the first `size` columns of `block` into the cluster of level `index`.
     fn keep_cluster(&mut self, index: usize, m: usize, size: usize) {
         self.memory(index, m);
-        let cluster = &mut self.clusters[index];
+        let cluster = &mut self.levels[index];
         if cluster.vectors.nrows() < m || cluster.vectors.ncols() < BLOCK {
             cluster.vectors = DMatrix::zeros(m.max(cluster.vectors.nrows()), BLOCK);
         }
@@ -749,7 +750,7 @@ impl RecursiveTaskPriority {
             Some(index) => self
                 .block
                 .view_mut((0, 0), (m, b))
-                .copy_from(&self.clusters[index].vectors.view((0, 0), (m, b))),
+                .copy_from(&self.levels[index].vectors.view((0, 0), (m, b))),
             None => {
                 for j in 0..b {
                     for i in 0..m {
