@@ -1,5 +1,5 @@
 //! Rerun recordings of runs (feature `record`): `recording.rrd` in the run folder, one entry
-//! per control step on the `sim_time` timeline, written with the `rerun` SDK and read back
+//! per control step on the `sim_time` timeline, written with Rerun's SDK (`re_sdk`) and read back
 //! with Rerun's own decoder ([`read_recording`]).
 //!
 //! Entities (docs/method.md section 11):
@@ -27,11 +27,14 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Vector3};
-use rerun::{
-    Arrows3D, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, FillMode, LineStrips3D,
-    Mesh3D, Points3D, Quaternion, RecordingStream, Scalars, TextDocument, TextLog, TimeColumn,
-    Transform3D,
+use re_sdk::RecordingStream;
+use re_sdk::log::TimeColumn;
+use re_sdk_types::archetypes::{
+    Arrows3D, Boxes3D, Capsules3D, Cylinders3D, Ellipsoids3D, LineStrips3D, Mesh3D, Points3D,
+    Scalars, TextDocument, TextLog, Transform3D,
 };
+use re_sdk_types::components::{Color, FillMode};
+use re_sdk_types::datatypes::Quaternion;
 
 use crate::experiment::{ControlStep, RobotKinematics};
 use crate::learning::Profile;
@@ -141,7 +144,7 @@ impl Recorder {
             std::fs::create_dir_all(dir).map_err(io)?;
         }
         let partial = path.with_extension("rrd.partial");
-        let stream = rerun::RecordingStreamBuilder::new("mantra")
+        let stream = re_sdk::RecordingStreamBuilder::new("mantra")
             .recording_name(s.name.clone())
             .save(&partial)
             .map_err(rerun_error)?;
@@ -577,7 +580,7 @@ fn log_shape(
             shape,
             &Mesh3D::new(vertices.iter().map(|v| f3(&v.coords)))
                 .with_triangle_indices(triangles.iter().copied())
-                .with_albedo_factor(rerun::datatypes::Rgba32::from_unmultiplied_rgba(
+                .with_albedo_factor(re_sdk_types::datatypes::Rgba32::from_unmultiplied_rgba(
                     185, 190, 200, 255,
                 )),
         ),
@@ -588,7 +591,7 @@ fn log_shape(
 /// The layout: the 3-D view of `world` beside the time series of `plots`, the priority log
 /// and the scenario.
 fn send_blueprint(stream: &RecordingStream) -> Result<(), RecordError> {
-    use rerun::blueprint::{
+    use re_sdk::blueprint::{
         Blueprint, BlueprintActivation, Horizontal, Spatial3DView, TextDocumentView, TextLogView,
         TimeSeriesView, Vertical,
     };
@@ -613,7 +616,7 @@ fn send_blueprint(stream: &RecordingStream) -> Result<(), RecordError> {
 
 /// The chunks of the recording (not the blueprint) in the `.rrd` file at `path`, decoded
 /// with Rerun's own decoder.
-pub fn read_recording(path: &Path) -> Result<Vec<rerun::log::Chunk>, RecordError> {
+pub fn read_recording(path: &Path) -> Result<Vec<re_sdk::log::Chunk>, RecordError> {
     let io = |message: String| RecordError::Io {
         path: path.to_path_buf(),
         message,
@@ -624,10 +627,10 @@ pub fn read_recording(path: &Path) -> Result<Vec<rerun::log::Chunk>, RecordError
     let mut chunks = Vec::new();
     for message in decoder {
         let message = message.map_err(|e| io(e.to_string()))?;
-        if let rerun::log::LogMsg::ArrowMsg(store, arrow) = &message
-            && store.kind() == rerun::StoreKind::Recording
+        if let re_sdk::log::LogMsg::ArrowMsg(store, arrow) = &message
+            && store.kind() == re_sdk::StoreKind::Recording
         {
-            chunks.push(rerun::log::Chunk::from_arrow_msg(arrow).map_err(|e| io(e.to_string()))?);
+            chunks.push(re_sdk::log::Chunk::from_arrow_msg(arrow).map_err(|e| io(e.to_string()))?);
         }
     }
     Ok(chunks)

@@ -1,12 +1,5 @@
-//! Helpers shared by the integration tests: running the `mantra` binary, running a shipped
-//! scenario through the library, and comparing sweep summaries. Each test crate that includes this module uses a part of it.
-//!
-//! The test files are named `<area>_<concern>.rs`: the area is `cli` for the tests that run
-//! the `mantra` binary (`cli_<command>[_<concern>]`, e.g. `cli_sweep_slurm_cluster.rs`), the
-//! library module a test exercises (`experiment_`, `kinematics_`, `sim_`, `scene_`, `human_`,
-//! `record_`), or `input` for the readers of untrusted input across modules
-//! (`input_errors.rs`, `input_fuzz.rs`); the concern says in a few words what is checked.
-#![allow(dead_code)]
+//! Helpers shared by the integration tests of `tests/suite`: running the `mantra` binary,
+//! running a shipped scenario through the library, and comparing sweep summaries.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,5 +1,5 @@
 //! The entry points of mantra that read untrusted bytes, shared by the stable property test
-//! (`tests/input_fuzz.rs`) and the cargo-fuzz targets (`fuzz/`): each feeds the bytes to one
+//! (`tests/suite/input_fuzz.rs`) and the cargo-fuzz targets (`fuzz/`): each feeds the bytes to one
 //! reader and panics unless the outcome is a success or an error that names the input's
 //! file (a located error). A panic inside a reader is a failure too.
 

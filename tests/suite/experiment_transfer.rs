@@ -6,7 +6,7 @@ use std::process::Command;
 
 use mantra::experiment::RunReport;
 
-mod common;
+use crate::common;
 
 use common::scenarios;
 

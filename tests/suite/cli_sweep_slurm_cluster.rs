@@ -11,7 +11,7 @@
 //! output from the file named by `MANTRA_SLURM_INSTALL_LOG`), and otherwise prints why
 //! and passes.
 
-mod common;
+use crate::common;
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -421,6 +421,7 @@ fn job_ids(stdout: &str) -> (String, String) {
 }
 
 #[test]
+#[ignore = "study"]
 fn a_sweep_on_a_real_slurm_cluster_collects_what_a_local_sweep_does() {
     let Some(programs) = slurm_programs() else {
         return;

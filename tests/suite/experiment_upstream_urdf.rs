@@ -1,7 +1,7 @@
 //! The SM scenario on the upstream Centauro description (`shared/reference/centauro`, whose
 //! collisions are all `<mesh>` convex hulls), next to the shipped primitive model.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

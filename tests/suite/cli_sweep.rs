@@ -4,7 +4,7 @@
 //! bad options (the real cluster is `cli_sweep_slurm_cluster.rs`); collect over missing
 //! shards.
 
-mod common;
+use crate::common;
 
 use common::{mantra, mantra_with_env};
 use std::path::{Path, PathBuf};

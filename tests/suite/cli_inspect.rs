@@ -1,7 +1,7 @@
 //! Integration tests of `mantra inspect`: the JSON report against the library, the readable
 //! summary, and the error messages of bad inputs.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

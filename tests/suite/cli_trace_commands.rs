@@ -1,7 +1,7 @@
 //! `mantra check`, `mantra compare` and `mantra plot` on run directories written with the
 //! trace API (the golden tests run them on real runs).
 
-mod common;
+use crate::common;
 
 use common::mantra;
 use std::path::Path;

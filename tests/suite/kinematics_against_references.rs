@@ -2,7 +2,7 @@
 //! project URDF against the reference description, planar arms against closed forms, and
 //! bad inputs against their error messages.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

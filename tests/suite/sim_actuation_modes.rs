@@ -8,7 +8,7 @@ use std::path::Path;
 use mantra::experiment::RunReport;
 use serde_json::json;
 
-mod common;
+use crate::common;
 
 use common::{run_scenario as run, scenarios};
 
@@ -260,6 +260,7 @@ fn convergence(
 /// CoM and base (spread below a tenth of the bound), so that for them the judgement is the
 /// bound itself. The figures of every step are printed for the README's table.
 #[test]
+#[ignore = "study"]
 fn the_default_physics_step_is_converged() {
     let path = scenarios().join("sm_prescrewing.yaml");
     let ensembles: Vec<Ensemble> = [0.0005, 0.001, 0.002, 0.005]

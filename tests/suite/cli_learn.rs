@@ -1,7 +1,7 @@
 //! `mantra learn` and `mantra reproduce` end to end on a synthetic participant's
 //! demonstrations.
 
-mod common;
+use crate::common;
 
 use common::mantra;
 use mantra::learning::{Gmm, Profile};

@@ -3,7 +3,7 @@
 //! error names the input's file (`tests/entry_points`). The stable counterpart of the
 //! cargo-fuzz targets in `fuzz/`, seeded from the shipped files.
 
-mod entry_points;
+use crate::entry_points;
 
 use std::path::{Path, PathBuf};
 

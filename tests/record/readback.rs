@@ -13,8 +13,8 @@ use mantra::record::{PLOTTED_COLUMNS, RECORDING_FILE, TIMELINE, read_recording};
 use mantra::scenario::Scenario;
 use mantra::scene::{RobotShapes, ellipsoid_scale};
 use nalgebra::{DVector, Quaternion, SymmetricEigen, UnitQuaternion, Vector3};
-use rerun::log::Chunk;
-use rerun::{Ellipsoids3D, Scalars, TextLog, Transform3D};
+use re_sdk::log::Chunk;
+use re_sdk_types::archetypes::{Ellipsoids3D, Scalars, TextLog, Transform3D};
 
 /// Per entity, its rows: (time in ns, or None when static; the chunk and the row index).
 struct Recorded {
@@ -39,10 +39,10 @@ impl Recorded {
     }
 
     /// The values of one component of `entity` at every time point, in time order.
-    fn series<C: rerun::Component + Clone>(
+    fn series<C: re_sdk::Component + Clone>(
         &self,
         entity: &str,
-        component: rerun::ComponentIdentifier,
+        component: re_sdk::ComponentIdentifier,
     ) -> Vec<(i64, Vec<C>)> {
         let mut out = BTreeMap::new();
         for c in &self.chunks {
@@ -51,7 +51,7 @@ impl Recorded {
             }
             let Some(times) = c
                 .timelines()
-                .get(&rerun::TimelineName::from_static_str(TIMELINE))
+                .get(&re_sdk::TimelineName::from_static_str(TIMELINE))
             else {
                 continue;
             };
@@ -162,8 +162,10 @@ fn a_recorded_sm_run_reads_back_with_the_traces_poses_ellipsoids_and_errors() {
     let mut worst = 0.0f64;
     for link in &links {
         let entity = format!("world/robot/{link}");
-        let positions = recorded.series::<rerun::components::Translation3D>(&entity, translation);
-        let rotations = recorded.series::<rerun::components::RotationQuat>(&entity, rotation);
+        let positions =
+            recorded.series::<re_sdk_types::components::Translation3D>(&entity, translation);
+        let rotations =
+            recorded.series::<re_sdk_types::components::RotationQuat>(&entity, rotation);
         assert_eq!(
             positions.iter().map(|p| p.0).collect::<Vec<_>>(),
             times_ns,
@@ -192,8 +194,10 @@ fn a_recorded_sm_run_reads_back_with_the_traces_poses_ellipsoids_and_errors() {
     let scale = ellipsoid_scale(desired.iter().chain([&first]));
     let half = Ellipsoids3D::descriptor_half_sizes().component;
     for (name, prefix) in [("reproduced", "m"), ("desired", "md")] {
-        let recorded_half = recorded
-            .series::<rerun::components::HalfSize3D>(&format!("world/ellipsoid/{name}"), half);
+        let recorded_half = recorded.series::<re_sdk_types::components::HalfSize3D>(
+            &format!("world/ellipsoid/{name}"),
+            half,
+        );
         assert_eq!(recorded_half.len(), n, "{name}");
         for (r, (t, h)) in recorded_half.iter().enumerate() {
             assert_eq!(*t, times_ns[r]);
@@ -216,7 +220,7 @@ fn a_recorded_sm_run_reads_back_with_the_traces_poses_ellipsoids_and_errors() {
     // The time series are the trace's columns.
     let scalar = Scalars::descriptor_scalars().component;
     for c in PLOTTED_COLUMNS {
-        let v = recorded.series::<rerun::components::Scalar>(&format!("plots/{c}"), scalar);
+        let v = recorded.series::<re_sdk_types::components::Scalar>(&format!("plots/{c}"), scalar);
         assert_eq!(v.len(), n, "{c}");
         for (r, (_, x)) in v.iter().enumerate() {
             assert_eq!(x[0].0.0, trace.numbers(c).unwrap()[r], "{c} row {r}");
@@ -225,7 +229,7 @@ fn a_recorded_sm_run_reads_back_with_the_traces_poses_ellipsoids_and_errors() {
 
     // The priority log: the first priority, then the switch at 1 s.
     let text = TextLog::descriptor_text().component;
-    let log = recorded.series::<rerun::components::Text>("log/priority", text);
+    let log = recorded.series::<re_sdk_types::components::Text>("log/priority", text);
     let lines: Vec<(i64, String)> = log
         .iter()
         .map(|(t, x)| (*t, x[0].as_str().to_string()))

@@ -1,6 +1,6 @@
 //! `mantra bench sim`: the table it prints for the standing robot and its errors.
 
-mod common;
+use crate::common;
 
 /// `mantra bench ARGS`: success, standard output, standard error.
 fn bench(args: &[&str]) -> (bool, String, String) {

@@ -2,7 +2,7 @@
 //! input gives an error naming the file and the line, key, row, frame or joint; no run
 //! folder mixes the outputs of two runs.
 
-mod common;
+use crate::common;
 
 use common::mantra;
 use std::path::{Path, PathBuf};

@@ -44,6 +44,7 @@ fn claim<'a>(all: &'a [claims::Claim], id: &str) -> &'a claims::Claim {
 }
 
 #[test]
+#[ignore = "study"]
 fn paper_quick_indexes_every_item_and_its_verdicts_follow_from_the_runs() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("paper");

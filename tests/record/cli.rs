@@ -13,9 +13,9 @@ fn the_rerun_version_is_the_one_in_the_lock_file() {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock")).unwrap();
     assert!(
         lock.contains(&format!(
-            "name = \"rerun\"\nversion = \"{RERUN_VERSION}\"\n"
+            "name = \"re_sdk\"\nversion = \"{RERUN_VERSION}\"\n"
         )),
-        "Cargo.lock has another rerun than {RERUN_VERSION}"
+        "Cargo.lock has another re_sdk than {RERUN_VERSION}"
     );
 }
 
