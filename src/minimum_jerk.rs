@@ -51,7 +51,10 @@ mod tests {
         for tau in [0.1, 0.37, 0.5, 0.8, 0.99] {
             let (s, ds) = minimum_jerk_phase(tau);
             let poly = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
-            assert!((s - poly).abs() < 1e-15);
+            // The monomial form sums terms of up to 15 in size: a few 1e-15 of rounding,
+            // which depends on how `powi` is compiled (the dev profile's opt-level 1 calls
+            // a runtime routine, opt-level 3 multiplies inline).
+            assert!((s - poly).abs() < 1e-14, "tau {tau}: {s} vs {poly}");
             let fd = (minimum_jerk_phase(tau + 1e-6).0 - minimum_jerk_phase(tau - 1e-6).0) / 2e-6;
             assert!((fd - ds).abs() < 1e-8, "tau {tau}: {fd} vs {ds}");
         }
