@@ -43,7 +43,7 @@ pub struct Args {
 /// fastest of `--repeat` measurements.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.what != "sim" {
-        bail!("unknown benchmark `{}` (available: sim)", args.what);
+        bail!("WHAT: unknown benchmark `{}` (available: sim)", args.what);
     }
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         bail!("--seconds must be > 0, got {}", args.seconds);

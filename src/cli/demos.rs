@@ -136,6 +136,13 @@ fn output_for(
 
 /// Runs `mantra demos`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let samples = match &args.command {
+        Command::Synth(a) => a.samples_per_action,
+        Command::FromMvnx(a) => a.samples_per_action,
+    };
+    if samples == 0 {
+        anyhow::bail!("--samples-per-action must be at least 1, got 0");
+    }
     match args.command {
         Command::Synth(a) => synth(a),
         Command::FromMvnx(a) => from_mvnx(a),
@@ -145,7 +152,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 fn from_mvnx(a: FromMvnxArgs) -> anyhow::Result<ExitCode> {
     if a.labels.len() != 1 && a.labels.len() != a.recordings.len() {
         anyhow::bail!(
-            "{} recordings but {} label files: give one label file per recording, or one for all",
+            "--labels: {} recordings but {} label files: give one label file per recording, or one for all",
             a.recordings.len(),
             a.labels.len()
         );

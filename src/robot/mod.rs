@@ -15,8 +15,9 @@
 //! frozen_joints: [neck_yaw]        # actuated joints held at their initial value
 //! ```
 //!
-//! [`RobotDescription::beside`] reads it once, rejects unknown keys and checks every link
-//! and joint against the URDF; errors name the file, the key and, where known, the line.
+//! [`RobotDescription::beside`] reads it once, rejects unknown keys, checks every link and
+//! joint against the URDF and refuses a joint named twice in the joint groups; errors name
+//! the file, the key and the line.
 //! The joint groups of the ellipsoid ([`JointGroup`]) are the arms, the torso and the legs
 //! with their wheels of the file; `all` is every actuated joint.
 
@@ -230,17 +231,35 @@ impl FromStr for JointGroup {
     }
 }
 
+/// The 1-based lines of the whole-word occurrences of `name` in `text` outside comments,
+/// once per occurrence (a line that names it twice comes twice).
+fn lines_of(text: &str, name: &str) -> Vec<u64> {
+    let word = |c: char| c.is_alphanumeric() || c == '_' || c == '-' || c == '.';
+    let mut lines = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let code = line.split('#').next().unwrap_or("");
+        for (i, _) in code.match_indices(name) {
+            let before = code[..i].chars().next_back();
+            let after = code[i + name.len()..].chars().next();
+            if !before.is_some_and(word) && !after.is_some_and(word) {
+                lines.push(k as u64 + 1);
+            }
+        }
+    }
+    lines
+}
+
 /// The 1-based line of the first whole-word occurrence of `name` in `text`.
 fn line_of(text: &str, name: &str) -> Option<u64> {
-    let word = |c: char| c.is_alphanumeric() || c == '_' || c == '-' || c == '.';
+    lines_of(text, name).first().copied()
+}
+
+/// The 1-based line where the top-level key of `key` (`feet` of `feet[2]`, `hands` of
+/// `hands.right`) is written.
+fn key_line(text: &str, key: &str) -> Option<u64> {
+    let top = key.split(['.', '[']).next().unwrap_or(key);
     text.lines()
-        .position(|line| {
-            line.match_indices(name).any(|(i, _)| {
-                let before = line[..i].chars().next_back();
-                let after = line[i + name.len()..].chars().next();
-                !before.is_some_and(word) && !after.is_some_and(word)
-            })
-        })
+        .position(|line| line.strip_prefix(top).is_some_and(|r| r.starts_with(':')))
         .map(|i| i as u64 + 1)
 }
 
@@ -299,7 +318,9 @@ impl RobotDescription {
     fn check(&self, text: &str, robot: &urdf_rs::Robot) -> Result<(), RobotError> {
         let invalid = |key: String, name: Option<&str>, message: String| RobotError::Invalid {
             file: self.file.clone(),
-            line: name.and_then(|n| line_of(text, n)),
+            line: name
+                .and_then(|n| line_of(text, n))
+                .or_else(|| key_line(text, &key)),
             key,
             message,
         };
@@ -397,6 +418,38 @@ impl RobotDescription {
                     }
                     Some(_) => {}
                 }
+            }
+        }
+        self.check_one_group_each(text, &lists[..5])
+    }
+
+    /// Each joint at most once in the joint groups (`arms`, `torso`, `legs`, `wheels`): a
+    /// joint named twice, in one group or in two, is refused at its second mention.
+    fn check_one_group_each(
+        &self,
+        text: &str,
+        groups: &[(&str, &[String])],
+    ) -> Result<(), RobotError> {
+        // In the order the file writes them, so that the second mention is the later line.
+        let mut groups = groups.to_vec();
+        groups.sort_by_key(|(key, _)| key_line(text, key));
+        let mut seen: Vec<(&str, String)> = Vec::new();
+        for (key, joints) in groups {
+            for (i, joint) in joints.iter().enumerate() {
+                let here = format!("{key}[{i}]");
+                if let Some((_, first)) = seen.iter().find(|(j, _)| j == joint) {
+                    let mentions = lines_of(text, joint);
+                    let count = seen.iter().filter(|(j, _)| j == joint).count();
+                    return Err(RobotError::Invalid {
+                        file: self.file.clone(),
+                        line: mentions.get(count).or(mentions.last()).copied(),
+                        key: here,
+                        message: format!(
+                            "joint `{joint}` is already listed as `{first}`: a joint belongs to one joint group, once"
+                        ),
+                    });
+                }
+                seen.push((joint, here));
             }
         }
         Ok(())

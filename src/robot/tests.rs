@@ -64,15 +64,26 @@ fn errors_name_the_file_the_key_and_the_line() {
     );
     assert_eq!(
         error("postures: postures.yaml\nfeet: []\n"),
-        "DIR/robot.yaml: key `feet`: name at least one foot link"
+        "DIR/robot.yaml:2: key `feet`: name at least one foot link"
     );
     assert_eq!(
         error("postures: poses.yaml\nfeet: [foot]\n"),
-        "DIR/robot.yaml: key `postures`: the postures file DIR/poses.yaml does not exist"
+        "DIR/robot.yaml:1: key `postures`: the postures file DIR/poses.yaml does not exist"
     );
     assert_eq!(
         error("postures: postures.yaml\nfeet: [foot]\nwheel_radius: -0.1\n"),
-        "DIR/robot.yaml: key `wheel_radius`: must be a finite number > 0, got -0.1"
+        "DIR/robot.yaml:3: key `wheel_radius`: must be a finite number > 0, got -0.1"
+    );
+    // A joint in two groups, or twice in one, at its second mention.
+    assert_eq!(
+        error(
+            "postures: postures.yaml\nfeet: [foot]\n# legs: the leg\nlegs: [leg]\ntorso:\n  - leg\n"
+        ),
+        "DIR/robot.yaml:6: key `torso[0]`: joint `leg` is already listed as `legs[0]`: a joint belongs to one joint group, once"
+    );
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\nlegs: [leg, leg]\n"),
+        "DIR/robot.yaml:3: key `legs[1]`: joint `leg` is already listed as `legs[0]`: a joint belongs to one joint group, once"
     );
     let unknown = error("postures: postures.yaml\nfeet: [foot]\nhead: [neck]\n");
     assert!(

@@ -264,6 +264,20 @@ fn consistency_errors_name_their_key() {
     assert!(msg.contains(":4: key `robot.urdf`: file"), "{msg}");
     let bad_mass = format!("{c5}world: {{load: {{mass: -5}}}}\n");
     assert!(f.error(&bad_mass).contains("key `world.load.mass`"));
+    for gravity in ["[0, 0, -1000]", "[0, 0, 9.81]"] {
+        let msg = f.error(&format!("{GOOD}world: {{gravity: {gravity}}}\n"));
+        assert!(
+            msg.contains("key `world.gravity`")
+                && msg.contains("is not a gravity the robot can stand in: give at most 100 m/s^2"),
+            "{msg}"
+        );
+    }
+    let zero_g = format!("{GOOD}world: {{gravity: [0, 0, 0]}}\n");
+    std::fs::write(f.path(), &zero_g).unwrap();
+    assert!(
+        Scenario::load(&f.path()).is_ok(),
+        "zero gravity is a valid experiment"
+    );
     let no_task = "name: x\n";
     assert!(f.error(no_task).contains("task"));
     let bad_task = "name: x\ntask: sh\nrobot: {urdf: tiny.urdf}\n";

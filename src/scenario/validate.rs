@@ -95,6 +95,10 @@ pub(super) fn robot(
 
 /// Checks every value of a resolved scenario on its URDF `robot`; the first problem found
 /// is returned.
+/// The largest gravity magnitude a scenario may give, m/s^2 (about 10 g; Jupiter's surface
+/// gravity is 24.8).
+const MAX_GRAVITY: f64 = 100.0;
+
 pub(super) fn validate(
     s: &Scenario,
     robot: &urdf_rs::Robot,
@@ -110,6 +114,16 @@ pub(super) fn validate(
 
     // World.
     c.finite("world.gravity", &s.world.gravity)?;
+    let g = s.world.gravity;
+    let magnitude = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    if magnitude > MAX_GRAVITY || g[2] > 0.0 {
+        return Err(c.err(
+            "world.gravity",
+            format!(
+                "{g:?} m/s^2 is not a gravity the robot can stand in: give at most {MAX_GRAVITY} m/s^2 (Earth's is [0, 0, -9.81]), pointing down or sideways (z <= 0)"
+            ),
+        ));
+    }
     c.non_negative("world.ground_friction", s.world.ground_friction)?;
     if let Some(load) = &s.world.load {
         c.positive("world.load.mass", load.mass)?;

@@ -41,7 +41,10 @@ fn bench_sim_prints_one_consistent_row_per_actuation_mode() {
 #[test]
 fn bench_rejects_unknown_targets_and_bad_counts() {
     for (args, want) in [
-        (&["gpu"][..], "unknown benchmark `gpu` (available: sim)"),
+        (
+            &["gpu"][..],
+            "WHAT: unknown benchmark `gpu` (available: sim)",
+        ),
         (&["sim", "--repeat", "0"][..], "--repeat must be at least 1"),
         (
             &["sim", "--seconds=-1"][..],

@@ -64,7 +64,11 @@ fn a_missing_file_is_reported_once() {
         ),
         (
             &["--samples-per-action", "0"][..],
-            "error: samples per action must be at least 1, got 0\n".to_string(),
+            "error: --samples-per-action must be at least 1, got 0\n".to_string(),
+        ),
+        (
+            &["--labels", s(&labels)][..],
+            "error: --labels: 1 recordings but 2 label files: give one label file per recording, or one for all\n".to_string(),
         ),
     ] {
         let mut args = vec![
