@@ -32,6 +32,13 @@ pub struct Args {
 
 /// Runs `mantra check`: exit code 0 when every column is within tolerance, 1 otherwise.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    for (flag, value) in [("--rtol", args.rtol), ("--atol", args.atol)] {
+        if let Some(x) = value
+            && !(x.is_finite() && x >= 0.0)
+        {
+            anyhow::bail!("{flag} must be finite and non-negative, got {x}");
+        }
+    }
     let run_trace = args.run.join(TRACE_FILE);
     let golden_trace = args.against.join(TRACE_FILE);
     if args.update {

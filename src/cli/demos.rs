@@ -9,7 +9,7 @@ use crate::human::demonstrations::EllipsoidKind;
 use crate::human::labels::read_labels;
 use crate::human::motion::ArmSelection;
 use crate::human::mvnx::demonstrations_from_mvnx;
-use crate::human::synthetic::{EllipsoidChoice, Participant, demonstrate_with};
+use crate::human::synthetic::{EllipsoidChoice, Participant, STATURE_RANGE, demonstrate_with};
 use crate::human::task::DemonstratedTask;
 
 /// Arguments of `mantra demos`.
@@ -187,6 +187,16 @@ fn from_mvnx(a: FromMvnxArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
+    if a.trials == 0 {
+        anyhow::bail!("--trials must be at least 1, got 0");
+    }
+    let (low, high) = STATURE_RANGE;
+    if !(a.stature > low && a.stature < high) {
+        anyhow::bail!(
+            "--stature {} m is outside the synthetic participant's {low}..{high} m",
+            a.stature
+        );
+    }
     let output = output_for(a.task, a.kind, a.arm);
     let participant = Participant {
         task: a.task,

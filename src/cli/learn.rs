@@ -30,6 +30,9 @@ pub struct Args {
 
 /// Runs `mantra learn`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.states == 0 {
+        anyhow::bail!("--states must be at least 1, got 0");
+    }
     let demos = Demonstrations::read(&args.demos)?;
     let data = demos
         .training_data(args.actions.as_deref())

@@ -22,6 +22,12 @@ pub struct Args {
 
 /// Runs `mantra reproduce`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.samples < 2 {
+        anyhow::bail!(
+            "--samples: a profile needs at least 2 samples, got {}",
+            args.samples
+        );
+    }
     let gmm = Gmm::<U3>::load(&args.model)?;
     let profile = Profile::from_gmm(&gmm, args.samples)?;
     profile.save(&args.output)?;

@@ -368,11 +368,15 @@ fn elbow_position(
     centre + radius * (swivel.cos() * r + swivel.sin() * r2)
 }
 
+/// The statures the synthetic participant's body proportions cover, m (open interval).
+pub const STATURE_RANGE: (f64, f64) = (1.2, 2.3);
+
 /// The trials of a participant, drawn in order from one ChaCha8 stream seeded with `seed`.
 pub fn trials(participant: &Participant) -> Result<Vec<Trial>, SyntheticError> {
-    if !(participant.stature > 1.2 && participant.stature < 2.3) {
+    let (low, high) = STATURE_RANGE;
+    if !(participant.stature > low && participant.stature < high) {
         return Err(SyntheticError::Invalid(format!(
-            "stature {} m is outside 1.2..2.3 m",
+            "stature {} m is outside {low}..{high} m",
             participant.stature
         )));
     }

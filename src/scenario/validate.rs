@@ -5,6 +5,7 @@ use std::path::Path;
 use super::KeyOrigins;
 use super::error::ScenarioError;
 use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
+use crate::human::synthetic::STATURE_RANGE;
 use crate::robot::{JointGroup, RobotDescription, Side};
 
 /// The largest motor gain a scenario may give (`physics.motor_gains`): the physics engine
@@ -158,11 +159,12 @@ pub(super) fn validate(
             if syn.trials == 0 {
                 return Err(c.err("demonstrations.synthetic.trials", "must be at least 1"));
             }
-            if !(syn.stature.is_finite() && (1.0..=2.5).contains(&syn.stature)) {
+            let (low, high) = STATURE_RANGE;
+            if !(syn.stature > low && syn.stature < high) {
                 return Err(c.err(
                     "demonstrations.synthetic.stature",
                     format!(
-                        "must be a human stature in [1.0, 2.5] m, got {}",
+                        "must be a stature the synthetic participant covers, inside {low}..{high} m, got {}",
                         syn.stature
                     ),
                 ));

@@ -369,3 +369,38 @@ fn sweep_wait_gives_up_after_its_timeout_and_says_how_to_go_on() {
     assert_eq!(code, 2);
     assert!(err.contains("--wait"), "{err}");
 }
+
+/// A refused command-line value is named by its flag, before any file is read.
+#[test]
+fn refused_values_name_their_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    let o = s(&out);
+    for (args, expected) in [
+        (
+            vec!["demos", "synth", "--task", "SM", "--trials", "0", "-o", o],
+            "error: --trials must be at least 1, got 0\n",
+        ),
+        (
+            vec!["demos", "synth", "--task", "SM", "--stature", "5", "-o", o],
+            "error: --stature 5 m is outside the synthetic participant's 1.2..2.3 m\n",
+        ),
+        (
+            vec!["learn", "missing.csv", "--states", "0", "-o", o],
+            "error: --states must be at least 1, got 0\n",
+        ),
+        (
+            vec!["reproduce", "missing.yaml", "--samples", "1", "-o", o],
+            "error: --samples: a profile needs at least 2 samples, got 1\n",
+        ),
+        (
+            vec!["check", "a", "--against", "b", "--atol", "NaN"],
+            "error: --atol must be finite and non-negative, got NaN\n",
+        ),
+    ] {
+        let (code, _, err) = mantra(&args);
+        assert_eq!(code, 1, "{args:?}");
+        assert_eq!(err, expected, "{args:?}");
+    }
+    assert!(!out.exists());
+}
