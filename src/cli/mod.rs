@@ -101,3 +101,12 @@ fn error_line(err: &anyhow::Error) -> String {
     }
     line
 }
+
+/// A count flag's value that must be at least 1 (clap names the flag in its error).
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".to_string()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}

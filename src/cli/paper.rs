@@ -15,8 +15,8 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "results/paper")]
     pub out: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(short = 'j', long)]
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(short = 'j', long, value_parser = super::at_least_one)]
     pub jobs: Option<usize>,
     /// The repository whose `scenarios/` are run.
     #[arg(long, default_value = ".")]

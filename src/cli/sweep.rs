@@ -23,8 +23,8 @@ pub struct Args {
     pub command: Option<SweepCommand>,
     /// The sweep file (YAML).
     pub sweep: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(short = 'j', long)]
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(short = 'j', long, value_parser = super::at_least_one)]
     pub jobs: Option<usize>,
     /// Output folder (default: `results/sweeps/<sweep file name>`).
     #[arg(long)]

@@ -180,7 +180,7 @@ fn bad_sweep_inputs_give_their_errors() {
     let sweep = write_sweep(dir.path(), "grid:\n  control.switch_time: [0.5]\n");
     let (code, _, err) = mantra(&["sweep", s(&sweep), "--out", s(&out), "--shard", "3/2"]);
     assert_eq!(code, 1);
-    assert!(err.contains("shard `3/2`: expected I/N"), "{err}");
+    assert!(err.contains("--shard `3/2`: expected I/N"), "{err}");
     assert!(!out.exists(), "nothing may run on bad input");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("summary.shard-1-of-3.csv"), "index\n").unwrap();
@@ -396,7 +396,7 @@ fn bad_slurm_and_shard_inputs_are_named() {
         assert_eq!(code, 1);
         assert!(
             err.contains(&format!(
-                "shard `{shard}`: expected I/N with 0 <= I < N (for example 0/4)"
+                "--shard `{shard}`: expected I/N with 0 <= I < N (for example 0/4)"
             )),
             "{err}"
         );

@@ -403,4 +403,13 @@ fn refused_values_name_their_flag() {
         assert_eq!(err, expected, "{args:?}");
     }
     assert!(!out.exists());
+    // Counts that clap parses: its own error, with the flag.
+    for command in ["sweep", "paper"] {
+        let (code, _, err) = mantra(&[command, "-j", "0"]);
+        assert_eq!(code, 2, "{command}");
+        assert!(
+            err.starts_with("error: invalid value '0' for '--jobs <JOBS>': must be at least 1"),
+            "{command}: {err}"
+        );
+    }
 }

@@ -129,7 +129,7 @@ pub enum SweepError {
         limit: usize,
     },
     /// A `--shard I/N` that is malformed or out of range.
-    #[error("shard `{0}`: expected I/N with 0 <= I < N (for example 0/4)")]
+    #[error("--shard `{0}`: expected I/N with 0 <= I < N (for example 0/4)")]
     Shard(String),
     /// Collect found missing or inconsistent shard summaries.
     #[error("{}: {message}", dir.display())]

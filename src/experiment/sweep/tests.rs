@@ -133,7 +133,7 @@ fn bad_sweeps_are_rejected_before_anything_runs() {
     assert!(e.contains("colour"), "{e}");
     assert_eq!(
         Shard::parse("2/2").unwrap_err().to_string(),
-        "shard `2/2`: expected I/N with 0 <= I < N (for example 0/4)"
+        "--shard `2/2`: expected I/N with 0 <= I < N (for example 0/4)"
     );
     assert!(Shard::parse("a/2").is_err() && Shard::parse("1").is_err());
     assert!(Shard::parse("0/0").is_err());
