@@ -24,6 +24,7 @@ mod cli_paper;
 mod cli_sweep;
 mod cli_sweep_slurm_cluster;
 mod cli_trace_commands;
+mod docs_references;
 mod experiment_control_loop;
 mod experiment_golden_traces;
 mod experiment_relative_grasp;
