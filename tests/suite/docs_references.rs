@@ -175,3 +175,65 @@ fn the_checks_tell_a_real_reference_from_a_drifted_one() {
     assert_eq!(tree_path("spd/functions.rs"), Some("spd/functions.rs"));
     assert_eq!(backticked("a `x` b `y::z` c"), vec![(1, "x"), (1, "y::z")]);
 }
+
+/// The files the module map of docs/method.md section 10 lists: the first backticked name of
+/// a row's first cell is a path below `src/`, the others are files of its folder.
+fn module_map_files(method: &str) -> Vec<String> {
+    let start = method.find("## 10. Module map").unwrap();
+    let end = method.find("## 11. ").unwrap();
+    let section = &method[start..end];
+    let table = &section[section.find("| file | what it holds").unwrap()..];
+    let mut files = Vec::new();
+    for row in table.lines().filter(|l| l.starts_with("| `")) {
+        let cell = row.split('|').nth(1).unwrap_or("");
+        let mut folder = String::new();
+        for (_, name) in backticked(cell) {
+            match name.rfind('/') {
+                Some(i) => {
+                    folder = name[..=i].to_string();
+                    files.push(name.to_string());
+                }
+                None => files.push(format!("{folder}{name}")),
+            }
+        }
+    }
+    files
+}
+
+/// Whether a Rust file declares anything (a `mod.rs` that only declares and re-exports its
+/// files needs no row of its own).
+fn declares_items(text: &str) -> bool {
+    text.lines().any(|line| {
+        let code = line.strip_prefix("pub ").unwrap_or(line);
+        [
+            "fn ", "struct ", "enum ", "const ", "static ", "type ", "trait ", "impl",
+        ]
+        .iter()
+        .any(|d| code.starts_with(d))
+    })
+}
+
+#[test]
+fn the_module_map_lists_every_file_of_src_and_no_other() {
+    let method = std::fs::read_to_string(root().join("docs/method.md")).unwrap();
+    let listed = module_map_files(&method);
+    let src = root().join("src");
+    let mut unlisted = Vec::new();
+    for file in rust_files(&src) {
+        let relative = file
+            .strip_prefix(&src)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let plain_mod = relative.ends_with("mod.rs")
+            && !declares_items(&std::fs::read_to_string(&file).unwrap());
+        if !(relative.ends_with("tests.rs") || plain_mod || listed.contains(&relative)) {
+            unlisted.push(relative);
+        }
+    }
+    let absent: Vec<&String> = listed.iter().filter(|f| !src.join(f).is_file()).collect();
+    assert!(
+        unlisted.is_empty() && absent.is_empty(),
+        "files of src/ missing from method.md section 10: {unlisted:?}; listed there but absent: {absent:?}"
+    );
+}
