@@ -1,5 +1,5 @@
-# The roles of Centauro's links and joints (the robot description format: README.md,
-# "File formats"; docs/method.md section 1.4). Names are those of centauro.urdf beside it.
+# The roles of Centauro's links and joints (the robot description format:
+# docs/formats.md; docs/method.md section 1.5). Names are those of centauro.urdf beside it.
 
 # Named postures, `home` first (the default).
 postures: postures.yaml

@@ -1,6 +1,7 @@
 //! The documentation cannot drift from the tree: every backticked file path of README.md and
-//! docs/method.md that names a file of the repository exists, and every backticked
-//! `module::item` names an item declared in that module of `src/`.
+//! the pages of docs/ that names a file of the repository exists, every backticked
+//! `module::item` names an item declared in that module of `src/`, and the module map lists
+//! every file of `src/`.
 
 use std::path::{Path, PathBuf};
 
@@ -136,8 +137,17 @@ fn module_item(span: &str) -> Option<Result<(), String>> {
 fn every_named_file_and_item_exists() {
     let mut missing = Vec::new();
     let mut checked = 0;
-    for doc in ["README.md", "docs/method.md"] {
-        let text = std::fs::read_to_string(root().join(doc)).unwrap();
+    let mut docs = vec![root().join("README.md")];
+    for entry in std::fs::read_dir(root().join("docs")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "md") {
+            docs.push(path);
+        }
+    }
+    docs.sort();
+    for path in &docs {
+        let doc = path.strip_prefix(root()).unwrap().display();
+        let text = std::fs::read_to_string(path).unwrap();
         for (line, span) in backticked(&text) {
             if let Some(path) = tree_path(span) {
                 checked += 1;

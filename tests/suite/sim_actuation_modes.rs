@@ -258,7 +258,7 @@ fn convergence(
 /// ensemble: 1 mm for the hand error, feet drift, CoM error and base position, 2 % for
 /// manip_dist. The default step's ensemble must itself be rounding-insensitive in hand, feet,
 /// CoM and base (spread below a tenth of the bound), so that for them the judgement is the
-/// bound itself. The figures of every step are printed for the README's table.
+/// bound itself. The figures of every step are printed for the table of docs/measurements.md.
 #[test]
 #[ignore = "study"]
 fn the_default_physics_step_is_converged() {
