@@ -16,7 +16,10 @@
 
 use std::borrow::Borrow;
 
-use nalgebra::{Dim, Matrix, Matrix3, Matrix3x6, Matrix6x3, RawStorage, SymmetricEigen, Vector3};
+use nalgebra::{
+    Dim, Matrix, Matrix2, Matrix3, Matrix3x6, Matrix6x3, RawStorage, SymmetricEigen, Vector2,
+    Vector3,
+};
 
 /// Smallest accepted ratio `l_min / l_max` of a velocity ellipsoid's eigenvalues for its
 /// inverse, the force ellipsoid: below it (`cond(J) > 1e6`) the arm is treated as singular.
@@ -127,10 +130,49 @@ pub fn force_manipulability(velocity: &Matrix3<f64>) -> Result<Matrix3<f64>, Ell
     Ok(eig.eigenvectors * Matrix3::from_diagonal(&inv) * eig.eigenvectors.transpose())
 }
 
+/// The three coordinate planes, with their axis indices.
+pub const PROJECTIONS: [(&str, usize, usize); 3] = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
+
+/// The boundary of the shadow of the ellipsoid `{x : x^T m^-1 x <= 1}` on the plane of axes
+/// (i, j): `points + 1` points `V diag(sqrt(l)) [cos t, sin t]` (closed, the first point
+/// repeated) of the eigenpairs `(l, V)` of the 2 x 2 block `m[(i, j), (i, j)]`, for the
+/// figures 4-6 and the posture snapshots.
+pub fn projected_ellipse(m: &Matrix3<f64>, i: usize, j: usize, points: usize) -> Vec<(f64, f64)> {
+    let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+    let eig = SymmetricEigen::new(sub);
+    let axes =
+        eig.eigenvectors * Matrix2::from_diagonal(&eig.eigenvalues.map(|l| l.max(0.0).sqrt()));
+    (0..=points)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / points as f64;
+            let p = axes * Vector2::new(a.cos(), a.sin());
+            (p.x, p.y)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::{DMatrix, Matrix6xX, SMatrix};
+
+    #[test]
+    fn projected_ellipse_has_the_sub_matrix_as_shape() {
+        let m = Matrix3::new(4.0, 1.0, 0.5, 1.0, 2.0, 0.3, 0.5, 0.3, 1.0);
+        for &(_, i, j) in &PROJECTIONS {
+            let pts = projected_ellipse(&m, i, j, 360);
+            let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+            let inv = sub.try_inverse().unwrap();
+            // Every boundary point p satisfies p^T S^-1 p = 1.
+            for (x, y) in &pts {
+                let p = Vector2::new(*x, *y);
+                assert!(((p.transpose() * inv * p)[0] - 1.0).abs() < 1e-12);
+            }
+            // Its extent along the first axis is sqrt(S_11), the shadow of the ellipsoid.
+            let x_max = pts.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+            assert!((x_max - m[(i, i)].sqrt()).abs() < 1e-3, "{x_max}");
+        }
+    }
 
     /// A deterministic "random" 6 x n Jacobian (a fixed linear congruential stream).
     fn jacobian(n: usize, seed: u64) -> Matrix6xX<f64> {

@@ -10,6 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::analysis::Analysis;
+use crate::ellipsoid::{PROJECTIONS, projected_ellipse};
 use crate::plot::{Figure, PlotError};
 
 /// The analysis figure of one demonstration set.
@@ -22,25 +23,6 @@ pub struct AnalysisFigure<'a> {
 
 const WIDTH: u32 = 1400;
 const ROW: u32 = 190;
-
-/// Semi-axes and angle of the 2-D projection (rows/columns `i`, `j`) of an ellipsoid:
-/// the points `c + V diag(sqrt(l)) [cos t, sin t]` of the 2 x 2 block's eigen pairs.
-fn projection(m: &nalgebra::Matrix3<f64>, i: usize, j: usize) -> Vec<(f64, f64)> {
-    let block = nalgebra::Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
-    let e = block.symmetric_eigen();
-    let (a, b) = (
-        e.eigenvalues[0].max(0.0).sqrt(),
-        e.eigenvalues[1].max(0.0).sqrt(),
-    );
-    let (v0, v1) = (e.eigenvectors.column(0), e.eigenvectors.column(1));
-    (0..=48)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / 48.0;
-            let (c, s) = (a * t.cos(), b * t.sin());
-            (c * v0[0] + s * v1[0], c * v0[1] + s * v1[1])
-        })
-        .collect()
-}
 
 impl Figure for AnalysisFigure<'_> {
     fn size(&self) -> (u32, u32) {
@@ -80,8 +62,7 @@ impl Figure for AnalysisFigure<'_> {
         let std_scale = if max_std > 0.0 { 3.0 / max_std } else { 0.0 };
         let plot_w = (WIDTH - 90) as f64;
         let half_h = 0.5 * (ROW - 40) as f64 * x_max / plot_w;
-        let projections = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
-        for (r, (name, i, j)) in projections.iter().enumerate() {
+        for (r, (name, i, j)) in PROJECTIONS.iter().enumerate() {
             let mut chart = ChartBuilder::on(&rows[r])
                 .margin(5)
                 .x_label_area_size(20)
@@ -115,7 +96,7 @@ impl Figure for AnalysisFigure<'_> {
                 }
             }
             for (k, s) in a.stats.iter().enumerate().step_by(self.stride.max(1)) {
-                let pts: Vec<(f64, f64)> = projection(&s.mean, *i, *j)
+                let pts: Vec<(f64, f64)> = projected_ellipse(&s.mean, *i, *j, 48)
                     .into_iter()
                     .map(|(x, y)| (k as f64 + scale * x, scale * y))
                     .collect();

@@ -12,9 +12,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{Posture, RobotShapes, SceneError, posed_shapes};
+use crate::ellipsoid::projected_ellipse;
 use crate::kinematics::{Data, Model};
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
-use crate::trace::transfer_figure::projected_ellipse;
 
 /// An orthographic view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

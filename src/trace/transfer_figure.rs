@@ -8,32 +8,14 @@
 //! is the ellipse of the 2 x 2 sub-matrix `[[M_ii, M_ij], [M_ij, M_jj]]`: its boundary is
 //! `V diag(sqrt(l)) (cos a, sin a)` with `V diag(l) V^T` that sub-matrix.
 
-use nalgebra::{Matrix2, Matrix3, SymmetricEigen, Vector2};
+use nalgebra::{Matrix2, Matrix3, SymmetricEigen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::compare::format_significant;
 use super::table::{Priority, Trace};
+use crate::ellipsoid::{PROJECTIONS, projected_ellipse};
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
-
-/// The three coordinate planes, with their axis indices.
-pub const PROJECTIONS: [(&str, usize, usize); 3] = [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)];
-
-/// The boundary of the projection of the ellipsoid `m` on the plane of axes (i, j), as
-/// `points` points in ellipsoid units (see the module documentation).
-pub fn projected_ellipse(m: &Matrix3<f64>, i: usize, j: usize, points: usize) -> Vec<(f64, f64)> {
-    let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
-    let eig = SymmetricEigen::new(sub);
-    let axes =
-        eig.eigenvectors * Matrix2::from_diagonal(&eig.eigenvalues.map(|l| l.max(0.0).sqrt()));
-    (0..=points)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / points as f64;
-            let p = axes * Vector2::new(a.cos(), a.sin());
-            (p.x, p.y)
-        })
-        .collect()
-}
 
 /// The time of the first row whose priority differs from the first row's, if any.
 pub fn switch_time_of(trace: &Trace) -> Option<f64> {
@@ -258,24 +240,6 @@ impl Figure for TransferFigure<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn projected_ellipse_has_the_sub_matrix_as_shape() {
-        let m = Matrix3::new(4.0, 1.0, 0.5, 1.0, 2.0, 0.3, 0.5, 0.3, 1.0);
-        for &(_, i, j) in &PROJECTIONS {
-            let pts = projected_ellipse(&m, i, j, 360);
-            let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
-            let inv = sub.try_inverse().unwrap();
-            // Every boundary point p satisfies p^T S^-1 p = 1.
-            for (x, y) in &pts {
-                let p = Vector2::new(*x, *y);
-                assert!(((p.transpose() * inv * p)[0] - 1.0).abs() < 1e-12);
-            }
-            // Its extent along the first axis is sqrt(S_11), the shadow of the ellipsoid.
-            let x_max = pts.iter().map(|p| p.0).fold(f64::MIN, f64::max);
-            assert!((x_max - m[(i, i)].sqrt()).abs() < 1e-3, "{x_max}");
-        }
-    }
 
     #[test]
     fn ellipse_rows_are_regular_and_switch_is_found() {
