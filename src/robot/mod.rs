@@ -420,7 +420,8 @@ impl RobotDescription {
                 }
             }
         }
-        self.check_one_group_each(text, &lists[..5])
+        // Every list but the last, `frozen_joints`, is a joint group.
+        self.check_one_group_each(text, &lists[..lists.len() - 1])
     }
 
     /// Each joint at most once in the joint groups (`arms`, `torso`, `legs`, `wheels`): a
@@ -438,11 +439,11 @@ impl RobotDescription {
             for (i, joint) in joints.iter().enumerate() {
                 let here = format!("{key}[{i}]");
                 if let Some((_, first)) = seen.iter().find(|(j, _)| j == joint) {
+                    // This is the second mention: the first repeat returns.
                     let mentions = lines_of(text, joint);
-                    let count = seen.iter().filter(|(j, _)| j == joint).count();
                     return Err(RobotError::Invalid {
                         file: self.file.clone(),
-                        line: mentions.get(count).or(mentions.last()).copied(),
+                        line: mentions.get(1).or(mentions.last()).copied(),
                         key: here,
                         message: format!(
                             "joint `{joint}` is already listed as `{first}`: a joint belongs to one joint group, once"
