@@ -34,7 +34,7 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     for (flag, value) in [("--rtol", args.rtol), ("--atol", args.atol)] {
         if let Some(x) = value
-            && !(x.is_finite() && x >= 0.0)
+            && !Tolerance::is_valid(x)
         {
             anyhow::bail!("{flag} must be finite and non-negative, got {x}");
         }

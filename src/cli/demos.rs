@@ -9,7 +9,9 @@ use crate::human::demonstrations::EllipsoidKind;
 use crate::human::labels::read_labels;
 use crate::human::motion::ArmSelection;
 use crate::human::mvnx::demonstrations_from_mvnx;
-use crate::human::synthetic::{EllipsoidChoice, Participant, STATURE_RANGE, demonstrate_with};
+use crate::human::synthetic::{
+    EllipsoidChoice, Participant, STATURE_RANGE, demonstrate_with, stature_is_covered,
+};
 use crate::human::task::DemonstratedTask;
 
 /// Arguments of `mantra demos`.
@@ -191,7 +193,7 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--trials must be at least 1, got 0");
     }
     let (low, high) = STATURE_RANGE;
-    if !(a.stature > low && a.stature < high) {
+    if !stature_is_covered(a.stature) {
         anyhow::bail!(
             "--stature {} m is outside the synthetic participant's {low}..{high} m",
             a.stature

@@ -371,10 +371,15 @@ fn elbow_position(
 /// The statures the synthetic participant's body proportions cover, m (open interval).
 pub const STATURE_RANGE: (f64, f64) = (1.2, 2.3);
 
+/// Whether the participant's body proportions cover `stature` (m): inside [`STATURE_RANGE`].
+pub fn stature_is_covered(stature: f64) -> bool {
+    stature > STATURE_RANGE.0 && stature < STATURE_RANGE.1
+}
+
 /// The trials of a participant, drawn in order from one ChaCha8 stream seeded with `seed`.
 pub fn trials(participant: &Participant) -> Result<Vec<Trial>, SyntheticError> {
     let (low, high) = STATURE_RANGE;
-    if !(participant.stature > low && participant.stature < high) {
+    if !stature_is_covered(participant.stature) {
         return Err(SyntheticError::Invalid(format!(
             "stature {} m is outside {low}..{high} m",
             participant.stature

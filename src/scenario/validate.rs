@@ -5,7 +5,7 @@ use std::path::Path;
 use super::KeyOrigins;
 use super::error::ScenarioError;
 use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
-use crate::human::synthetic::STATURE_RANGE;
+use crate::human::synthetic::{STATURE_RANGE, stature_is_covered};
 use crate::robot::{JointGroup, RobotDescription, Side};
 
 /// The largest motor gain a scenario may give (`physics.motor_gains`): the physics engine
@@ -160,7 +160,7 @@ pub(super) fn validate(
                 return Err(c.err("demonstrations.synthetic.trials", "must be at least 1"));
             }
             let (low, high) = STATURE_RANGE;
-            if !(syn.stature > low && syn.stature < high) {
+            if !stature_is_covered(syn.stature) {
                 return Err(c.err(
                     "demonstrations.synthetic.stature",
                     format!(

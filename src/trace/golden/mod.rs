@@ -41,10 +41,15 @@ impl Tolerance {
         (value - golden).abs() <= self.atol + self.rtol * golden.abs()
     }
 
+    /// Whether `x` can be a tolerance: finite and non-negative.
+    pub fn is_valid(x: f64) -> bool {
+        x.is_finite() && x >= 0.0
+    }
+
     /// Checks that both tolerances are finite and non-negative.
     pub fn validate(&self) -> Result<(), CheckError> {
         for (name, x) in [("rtol", self.rtol), ("atol", self.atol)] {
-            if !(x.is_finite() && x >= 0.0) {
+            if !Tolerance::is_valid(x) {
                 return Err(CheckError::Tolerance(format!(
                     "{name} = {x} must be finite and non-negative"
                 )));
