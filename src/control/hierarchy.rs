@@ -119,6 +119,9 @@ pub struct Controller {
     pub damping_threshold: f64,
     recursive: RecursiveTaskPriority,
     saturation: Saturation,
+    /// The solver and saturation of the top level solved alone (for
+    /// [`Command::top_residual_alone`]); kept apart so that the command's solve is unchanged.
+    alone: (RecursiveTaskPriority, Saturation),
     boxed: Task,
     active: Vec<(usize, f64)>,
     command: Command,
@@ -137,6 +140,25 @@ pub struct Command {
     pub priority: Priority,
     /// Joints held at a velocity bound (indices into the joint vector).
     pub held: Vec<usize>,
+    /// The top level's residual `|xdot_b - J_b nu|` (Euclidean norm over its rows, m/s and
+    /// rad/s as the rows define them) under this command.
+    pub top_residual: f64,
+    /// The same residual for the top level solved alone within the same joint bounds: what
+    /// remains of it when no lower level asks for anything (solved only when the command
+    /// held joints beyond those held from the start; otherwise the top level's solution is
+    /// the one it has alone, and this equals `top_residual`). `top_residual -
+    /// top_residual_alone` is the part of the top level's error that the lower levels cause
+    /// through the joints they drive to a bound.
+    pub top_residual_alone: f64,
+}
+
+/// `|xdot - A nu|` without allocating.
+fn residual_norm(task: &Task, nu: &DVector<f64>) -> f64 {
+    (0..task.velocity.len())
+        .map(|i| task.velocity[i] - task.jacobian.row(i).tr_dot(nu))
+        .map(|r| r * r)
+        .sum::<f64>()
+        .sqrt()
 }
 
 impl Controller {
@@ -148,12 +170,15 @@ impl Controller {
             damping_threshold,
             recursive: RecursiveTaskPriority::new(),
             saturation: Saturation::default(),
+            alone: (RecursiveTaskPriority::new(), Saturation::default()),
             boxed: Task::new(DMatrix::zeros(0, 0), DVector::zeros(0)),
             active: Vec::new(),
             command: Command {
                 nu: DVector::zeros(0),
                 priority: hierarchy.priority(0.0),
                 held: Vec::new(),
+                top_residual: 0.0,
+                top_residual_alone: 0.0,
             },
         }
     }
@@ -276,6 +301,20 @@ impl Controller {
         command.priority = priority;
         command.held.clear();
         command.held.extend_from_slice(self.saturation.held());
+        command.top_residual = residual_norm(balance, &command.nu);
+        // With no joint held beyond those held from the start, the top level was solved
+        // once, before the lower levels, which moved only in its null space: its solution
+        // is the one it has alone.
+        let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
+        command.top_residual_alone = if command.held.len() > held_from_start {
+            let (solver, saturation) = &mut self.alone;
+            saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
+                nu.copy_from(solver.solve(&[balance], held, nu_held, threshold));
+            });
+            residual_norm(balance, saturation.velocity())
+        } else {
+            command.top_residual
+        };
         &self.command
     }
 }
@@ -293,6 +332,43 @@ mod tests {
         assert_eq!(p.priority(0.0), Priority::Position);
         let m = Hierarchy::new(HierarchyKind::ManipulabilityFirst, 1.0);
         assert_eq!(m.priority(5.0), Priority::Manipulability);
+    }
+
+    #[test]
+    fn the_top_residual_separates_what_the_lower_levels_cause() {
+        // Balance nu0 + nu1 = 1; the lower task wants nu0 = -10. Alone, (0.5, 0.5) meets
+        // the balance within the bounds. With the lower task the saturation first holds j0
+        // at -1 (the bound the lower task pushes it to), and j1 can then give only 1.5 of
+        // the 2 the balance needs: residual 1 - (-1 + 1.5) = 0.5, all of it from below.
+        let balance = Task::new(
+            DMatrix::from_row_slice(1, 2, &[1.0, 1.0]),
+            DVector::from_vec(vec![1.0]),
+        );
+        let position = Task::new(
+            DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            DVector::from_vec(vec![-10.0]),
+        );
+        let manip = Task::new(DMatrix::zeros(0, 2), DVector::zeros(0));
+        let bounds = [
+            VelocityBounds {
+                lower: -1.0,
+                upper: 1.0,
+            },
+            VelocityBounds {
+                lower: -1.5,
+                upper: 1.5,
+            },
+        ];
+        let mut c = Controller::new(Hierarchy::PositionFirst, Composition::Recursive, 1e-6);
+        let pushed = c.command(0.0, &balance, &position, &manip, &bounds).clone();
+        assert_eq!(pushed.held, vec![0, 1]);
+        assert!((pushed.top_residual - 0.5).abs() < 1e-9);
+        assert!(pushed.top_residual_alone.abs() < 1e-9);
+        // Without the push both residuals are the balance's own (0 here).
+        let idle = Task::new(DMatrix::zeros(0, 2), DVector::zeros(0));
+        let calm = c.command(0.0, &balance, &idle, &manip, &bounds).clone();
+        assert!(calm.top_residual.abs() < 1e-9);
+        assert_eq!(calm.top_residual, calm.top_residual_alone);
     }
 
     #[test]

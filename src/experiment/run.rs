@@ -18,6 +18,7 @@ use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
+use crate::trace::top_level::TopLevelAccumulator;
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -292,9 +293,11 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
 
     let started = Instant::now();
     let mut k = 0;
+    let mut top_level = TopLevelAccumulator::default();
     let simulated = prepared.simulate_steps(|state, step| {
         let record = &step.record;
         trace.push_step(record)?;
+        top_level.push(step.command.top_residual, step.command.top_residual_alone);
         last.t = record.t;
         last.configuration.base_position = state.base_pose.translation.vector;
         last.configuration.base_orientation = state.base_pose.rotation;
@@ -364,7 +367,8 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         path: out.join("summary.json"),
         source,
     })?
-    .with_time_split(simulated.physics_time);
+    .with_time_split(simulated.physics_time)
+    .with_top_level(top_level.finish());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {
         summary,

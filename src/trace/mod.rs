@@ -10,6 +10,7 @@ pub mod error;
 pub mod golden;
 pub mod summary;
 pub mod table;
+pub mod top_level;
 pub mod transfer_figure;
 
 pub use error::TraceError;
@@ -18,3 +19,4 @@ pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,
     StepRecord, TIME_COLUMN, Trace,
 };
+pub use top_level::{TopLevelAccumulator, TopLevelResidual};

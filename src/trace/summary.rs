@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{TraceError, read_text, write_text};
 use super::table::{ERROR_COLUMNS, Trace};
+use super::top_level::TopLevelResidual;
 
 /// Statistics of one error column over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -164,6 +165,9 @@ pub struct Summary {
     /// Statistics of the feet drift.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub feet_drift: Option<ErrorStats>,
+    /// The top level's residual, alone and with the lower levels, when the run measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_level: Option<TopLevelResidual>,
 }
 
 impl Summary {
@@ -208,7 +212,14 @@ impl Summary {
             pos_err,
             com_err,
             feet_drift,
+            top_level: None,
         })
+    }
+
+    /// The summary with the top level's residual statistics.
+    pub fn with_top_level(mut self, top_level: Option<TopLevelResidual>) -> Summary {
+        self.top_level = top_level;
+        self
     }
 
     /// The summary with the wall time split into physics (`physics_time_s`, clamped to the

@@ -102,6 +102,12 @@ fn straight_legged_reach_keeps_the_feet() {
     );
     assert!(feet < 0.01, "feet drift {feet} m");
     assert!(last(&r, "pos_err") < 0.02);
+    // What the balance task misses here is its own (damping of the straight legs' weak
+    // directions), not the lower levels': they cause 0.4 % of its residual (2026-12-22).
+    let top = r.summary.top_level.expect("the run measures its top level");
+    eprintln!("top level: {top:?}");
+    assert!(top.from_lower_share < 0.05, "{top:?}");
+    assert!(top.alone_mean > 0.5 * top.mean, "{top:?}");
 }
 
 /// The same reach in motors mode completes: a joint motor's overshoot of a limit is a

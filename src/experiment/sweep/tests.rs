@@ -297,6 +297,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         pos_err: Some(stats(2e-7)),
         com_err: None,
         feet_drift: Some(stats(0.0)),
+        top_level: None,
     };
     let outcomes = vec![
         RunOutcome {
