@@ -45,3 +45,15 @@ wheels: [j_wheel_1, j_wheel_2, j_wheel_3, j_wheel_4]
 # Held at their initial value in the simulator: the neck, the spinning velodyne and the
 # wrist force/torque joints (range [0, 0]).
 frozen_joints: [neck_yaw, neck_pitch, neck_velodyne, j_ft_1, j_ft_2]
+
+# Operational ranges (rad), narrower than the URDF's, kept by the controller; a start
+# posture outside them is moved into them before the run, with the other leg joints and the
+# base height re-solved so that every wheel keeps its height and orientation. Each knee
+# keeps its bending side, at least 1.0 rad from straight: below that the smallest singular
+# value of a leg's balance rows falls under the damping threshold 0.045 (0.0049 at the
+# 0.05 rad of `straight_legs`, 0.045 at 1.0 rad; docs/method.md sections 6.13 and 8.11).
+operational_ranges:
+  knee_pitch_1: [-2.4056, -1.0]
+  knee_pitch_2: [1.0, 2.4034]
+  knee_pitch_3: [1.0, 2.4064]
+  knee_pitch_4: [-2.4176, -1.0]

@@ -66,6 +66,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             share(control)
         );
     }
+    if !s.start_posture_changes.is_empty() {
+        let moved: Vec<String> = s
+            .start_posture_changes
+            .iter()
+            .map(|c| format!("{} {:.3} -> {:.3}", c.joint, c.from, c.to))
+            .collect();
+        println!(
+            "  start posture `{}` moved into the robot's operational ranges: {}",
+            scenario.robot.posture,
+            moved.join(", ")
+        );
+    }
     for (name, stats) in s.errors() {
         if let Some(e) = stats {
             println!(

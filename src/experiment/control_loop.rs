@@ -23,7 +23,7 @@ use crate::trace::table::StepRecord;
 pub const LOAD_COLUMNS: [&str; 3] = ["load_x", "load_y", "load_z"];
 
 /// Margin kept from every joint limit by the command, rad or m.
-const LIMIT_MARGIN: f64 = 0.02;
+pub(super) const LIMIT_MARGIN: f64 = 0.02;
 
 /// Why a run stopped inside its control loop (recorded in the summary with the step).
 #[derive(Debug, thiserror::Error)]
@@ -163,8 +163,17 @@ impl ControlLoop {
         frozen: Vec<bool>,
         joints_in_trace: bool,
     ) -> Result<ControlLoop, ExperimentError> {
-        let lower: Vec<f64> = model.joints().iter().map(|j| j.lower).collect();
-        let upper: Vec<f64> = model.joints().iter().map(|j| j.upper).collect();
+        let description = description_of(s)?;
+        // The controller keeps every joint within its operational range, if it has one.
+        let (lower, upper): (Vec<f64>, Vec<f64>) = model
+            .joints()
+            .iter()
+            .map(|j| {
+                description
+                    .operational_range(&j.name)
+                    .map_or((j.lower, j.upper), |r| (r.lower, r.upper))
+            })
+            .unzip();
         let vmax: Vec<f64> = model
             .joints()
             .iter()
@@ -172,7 +181,6 @@ impl ControlLoop {
             .collect();
         let n = lower.len();
         let relative = s.control.grasp == GraspMode::Relative;
-        let description = description_of(s)?;
         let mut robot = RobotKinematics::new(
             model,
             s.task,

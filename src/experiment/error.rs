@@ -39,6 +39,14 @@ pub enum ExperimentError {
     /// The robot description could not be read or does not fit its URDF.
     #[error(transparent)]
     Robot(#[from] RobotError),
+    /// The start posture cannot be moved into the robot's operational ranges.
+    #[error("robot.posture `{posture}`: {source}")]
+    StartPosture {
+        /// The posture's name.
+        posture: String,
+        /// What failed.
+        source: super::StartPostureError,
+    },
     /// The demonstrations file could not be read or used.
     #[error("demonstrations: {0}")]
     Demonstrations(#[from] DemonstrationsError),

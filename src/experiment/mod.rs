@@ -9,6 +9,7 @@ mod outputs;
 mod robot;
 mod run;
 pub mod slurm;
+mod start_posture;
 pub mod sweep;
 
 pub use control_loop::{ControlLoop, ControlStep, LOAD_COLUMNS, RunFailure};
@@ -20,3 +21,4 @@ pub use run::{
     Prepared, RECORD_INSTALL_COMMAND, Recording, RunOptions, RunReport, Simulated, prepare, record,
     run,
 };
+pub use start_posture::{StartPostureError, into_operational_ranges};

@@ -5,13 +5,13 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::control_loop::{ControlLoop, ControlStep, RunFailure};
+use super::control_loop::{ControlLoop, ControlStep, LIMIT_MARGIN, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
 use super::robot::description_of;
 use crate::control::HierarchyKind;
 use crate::io::write_atomic;
-use crate::kinematics::{BaseKind, Model, Postures};
+use crate::kinematics::{BaseKind, JointChange, Model, Postures};
 use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
@@ -107,6 +107,9 @@ pub struct Prepared {
     pub steps: usize,
     /// The control period, s.
     pub period: f64,
+    /// The joints of the named start posture moved into the robot's operational ranges
+    /// (and the leg joints re-solved with them) before the run; empty when none was outside.
+    pub start_changes: Vec<JointChange>,
 }
 
 /// How the control loop of [`Prepared::simulate`] ended.
@@ -129,7 +132,13 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
     let model = Model::from_urdf_file(&s.robot.urdf, BaseKind::Floating)?;
     let robot = description_of(s)?;
     let postures = Postures::read(&robot.postures)?;
-    let q0 = postures.configuration(&model, &s.robot.posture)?;
+    let named = postures.configuration(&model, &s.robot.posture)?;
+    let (q0, start_changes) =
+        super::start_posture::into_operational_ranges(&model, &robot, &named, LIMIT_MARGIN)
+            .map_err(|source| ExperimentError::StartPosture {
+                posture: s.robot.posture.clone(),
+                source,
+            })?;
     let base = postures.has_base(&s.robot.posture).then(|| {
         let p = q0.base_position;
         let r = q0.base_orientation.quaternion();
@@ -160,6 +169,7 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
         control,
         steps,
         period,
+        start_changes,
     })
 }
 
@@ -368,7 +378,8 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         source,
     })?
     .with_time_split(simulated.physics_time)
-    .with_top_level(top_level.finish());
+    .with_top_level(top_level.finish())
+    .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {
         summary,

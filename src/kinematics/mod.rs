@@ -39,4 +39,4 @@ pub use manipulability::{
     dual_manipulability_jacobian, force_manipulability_jacobian, manipulability_jacobian,
 };
 pub use model::{BaseKind, Joint, JointKind, Link, LinkId, Model};
-pub use postures::{POSTURES_FILE, Postures, read_configuration};
+pub use postures::{JointChange, POSTURES_FILE, Postures, read_configuration};

@@ -240,3 +240,14 @@ impl Postures {
         to_configuration(model, entries, &self.file, &format!("posture `{name}`"))
     }
 }
+
+/// One joint of a posture moved to another position (a start posture adjusted before a run).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct JointChange {
+    /// The joint.
+    pub joint: String,
+    /// Its position in the named posture, rad or m.
+    pub from: f64,
+    /// Its position at the start of the run.
+    pub to: f64,
+}

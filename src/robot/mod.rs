@@ -13,6 +13,7 @@
 //! legs: [hip_pitch_1, knee_pitch_1]
 //! wheels: [j_wheel_1]              # the joints that spin the feet (locked in the simulator)
 //! frozen_joints: [neck_yaw]        # actuated joints held at their initial value
+//! operational_ranges: {knee_pitch_1: [-2.4, -1.0]}   # kept by the controller
 //! ```
 //!
 //! [`RobotDescription::beside`] reads it once, rejects unknown keys, checks every link and
@@ -21,6 +22,7 @@
 //! The joint groups of the ellipsoid ([`JointGroup`]) are the arms, the torso and the legs
 //! with their wheels of the file; `all` is every actuated joint.
 
+use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -28,6 +30,10 @@ use std::str::FromStr;
 use serde::Deserialize;
 
 use crate::kinematics::{KinematicsError, Model};
+
+mod operational;
+
+pub use operational::OperationalRange;
 
 /// The file name of a robot description, in the folder of the robot's URDF.
 pub const DESCRIPTION_FILE: &str = "robot.yaml";
@@ -122,6 +128,8 @@ struct DescriptionFile {
     wheels: Vec<String>,
     #[serde(default)]
     frozen_joints: Vec<String>,
+    #[serde(default)]
+    operational_ranges: BTreeMap<String, [f64; 2]>,
 }
 
 /// A robot's roles of links and joints, read from its `robot.yaml` and checked against its
@@ -151,6 +159,9 @@ pub struct RobotDescription {
     pub wheels: Vec<String>,
     /// Actuated joints the simulator holds at their initial value.
     pub frozen_joints: Vec<String>,
+    /// Joint ranges narrower than the URDF's that the controller keeps (joint-name order);
+    /// a start posture outside them is moved into them before a run.
+    pub operational_ranges: Vec<OperationalRange>,
 }
 
 /// A side of the robot.
@@ -249,11 +260,6 @@ fn lines_of(text: &str, name: &str) -> Vec<u64> {
     lines
 }
 
-/// The 1-based line of the first whole-word occurrence of `name` in `text`.
-fn line_of(text: &str, name: &str) -> Option<u64> {
-    lines_of(text, name).first().copied()
-}
-
 /// The 1-based line where the top-level key of `key` (`feet` of `feet[2]`, `hands` of
 /// `hands.right`) is written.
 fn key_line(text: &str, key: &str) -> Option<u64> {
@@ -310,6 +316,7 @@ impl RobotDescription {
             legs: raw.legs,
             wheels: raw.wheels,
             frozen_joints: raw.frozen_joints,
+            operational_ranges: OperationalRange::from_map(raw.operational_ranges),
         };
         description.check(&text, &robot)?;
         Ok(description)
@@ -319,7 +326,11 @@ impl RobotDescription {
         let invalid = |key: String, name: Option<&str>, message: String| RobotError::Invalid {
             file: self.file.clone(),
             line: name
-                .and_then(|n| line_of(text, n))
+                .and_then(|n| {
+                    // A name may come in several lists: the line is the one under the key.
+                    let from = key_line(text, &key).unwrap_or(0);
+                    lines_of(text, n).into_iter().find(|&l| l >= from)
+                })
                 .or_else(|| key_line(text, &key)),
             key,
             message,
@@ -371,17 +382,27 @@ impl RobotDescription {
                 ));
             }
         }
-        let lists: [(&str, &[String]); 6] = [
+        let ranged: Vec<String> = self
+            .operational_ranges
+            .iter()
+            .map(|r| r.joint.clone())
+            .collect();
+        let lists: [(&str, &[String]); 7] = [
             ("arms.right", &self.arms.right),
             ("arms.left", &self.arms.left),
             ("torso", &self.torso),
             ("legs", &self.legs),
             ("wheels", &self.wheels),
             ("frozen_joints", &self.frozen_joints),
+            ("operational_ranges", &ranged),
         ];
         for (key, joints) in lists {
             for (i, joint) in joints.iter().enumerate() {
-                let key = format!("{key}[{i}]");
+                let key = if key == "operational_ranges" {
+                    format!("{key}.{joint}")
+                } else {
+                    format!("{key}[{i}]")
+                };
                 match robot.joints.iter().find(|j| &j.name == joint) {
                     None => {
                         return Err(invalid(
@@ -416,12 +437,27 @@ impl RobotDescription {
                             ),
                         ));
                     }
+                    Some(j) if key.starts_with("operational_ranges") => {
+                        let range = &self.operational_ranges[i];
+                        let (lower, upper) = match j.joint_type {
+                            urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+                            _ => (j.limit.lower, j.limit.upper),
+                        };
+                        if let Some(message) = range.misfit(lower, upper) {
+                            return Err(invalid(key, Some(joint), message));
+                        }
+                    }
                     Some(_) => {}
                 }
             }
         }
-        // Every list but the last, `frozen_joints`, is a joint group.
-        self.check_one_group_each(text, &lists[..lists.len() - 1])
+        // The lists before `frozen_joints` are the joint groups.
+        self.check_one_group_each(text, &lists[..lists.len() - 2])
+    }
+
+    /// The operational range of `joint`, if `robot.yaml` gives one.
+    pub fn operational_range(&self, joint: &str) -> Option<&OperationalRange> {
+        self.operational_ranges.iter().find(|r| r.joint == joint)
     }
 
     /// Each joint at most once in the joint groups (`arms`, `torso`, `legs`, `wheels`): a

@@ -96,3 +96,28 @@ fn errors_name_the_file_the_key_and_the_line() {
         "{missing}"
     );
 }
+
+#[test]
+fn operational_ranges_read_and_must_fit_the_urdf() {
+    let (_dir, urdf) = folder(
+        "postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\noperational_ranges:\n  leg: [0.2, 1.0]\n",
+    );
+    let robot = RobotDescription::beside(&urdf).unwrap();
+    let range = robot.operational_range("leg").unwrap();
+    assert_eq!((range.lower, range.upper), (0.2, 1.0));
+    assert_eq!(robot.operational_range("wrist"), None);
+    assert_eq!(
+        error(
+            "postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\noperational_ranges:\n  leg: [0.2, 1.5]\n"
+        ),
+        "DIR/robot.yaml:5: key `operational_ranges.leg`: the range [0.2, 1.5] leaves the URDF's range [-1, 1]: an operational range is narrower"
+    );
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\noperational_ranges:\n  leg: [0.5, 0.2]\n"),
+        "DIR/robot.yaml:4: key `operational_ranges.leg`: the range [0.5, 0.2] is empty: its lower end must be below its upper end"
+    );
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\noperational_ranges: {knee: [0.1, 0.2]}\n"),
+        "DIR/robot.yaml:3: key `operational_ranges.knee`: the URDF DIR/tiny.urdf has no joint `knee`"
+    );
+}

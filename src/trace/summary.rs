@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::error::{TraceError, read_text, write_text};
 use super::table::{ERROR_COLUMNS, Trace};
 use super::top_level::TopLevelResidual;
+use crate::kinematics::JointChange;
 
 /// Statistics of one error column over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -168,6 +169,10 @@ pub struct Summary {
     /// The top level's residual, alone and with the lower levels, when the run measured it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_level: Option<TopLevelResidual>,
+    /// The joints of the named start posture that the run moved into the robot's
+    /// operational ranges, with the leg joints re-solved with them (absent when none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub start_posture_changes: Vec<JointChange>,
 }
 
 impl Summary {
@@ -213,7 +218,14 @@ impl Summary {
             com_err,
             feet_drift,
             top_level: None,
+            start_posture_changes: Vec::new(),
         })
+    }
+
+    /// The summary with the start posture's changes.
+    pub fn with_start_changes(mut self, changes: Vec<JointChange>) -> Summary {
+        self.start_posture_changes = changes;
+        self
     }
 
     /// The summary with the top level's residual statistics.

@@ -77,6 +77,16 @@ pub fn run_scenario(
     path: &Path,
     keys: &[(&str, serde_json::Value)],
 ) -> (mantra::experiment::RunReport, tempfile::TempDir) {
+    run_scenario_traced(path, keys, false)
+}
+
+/// [`run_scenario`], with the joint positions in the trace (`q_<joint>` columns) when
+/// `joints`.
+pub fn run_scenario_traced(
+    path: &Path,
+    keys: &[(&str, serde_json::Value)],
+    joints: bool,
+) -> (mantra::experiment::RunReport, tempfile::TempDir) {
     use mantra::{experiment, scenario};
     let mut value = scenario::load_value(path).unwrap();
     for (k, v) in keys {
@@ -86,7 +96,7 @@ pub fn run_scenario(
     let dir = tempfile::tempdir().unwrap();
     let options = experiment::RunOptions {
         out: dir.path().join("run"),
-        joints: false,
+        joints,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
         record: false,

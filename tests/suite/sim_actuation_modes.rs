@@ -85,8 +85,9 @@ fn straight_legged_reach(actuation: &str) -> (RunReport, tempfile::TempDir) {
     )
 }
 
-/// From the straight-legged stance, the right hand to (1.0, -0.05, 1.15) under position
-/// first with a constant desired ellipsoid: a lowest-priority task must not move the feet.
+/// From the straight-legged stance (moved into the knee ranges of robot.yaml first, knees at
+/// 1.02 rad), the right hand to (1.0, -0.05, 1.15) under position first with a constant
+/// desired ellipsoid: a lowest-priority task must not move the feet (4.0 mm, 2026-12-22).
 /// Before the base received the reaction of the joint motion, the feet drifted 21-38 mm on
 /// this reach in kinematic mode.
 #[test]
@@ -102,8 +103,9 @@ fn straight_legged_reach_keeps_the_feet() {
     );
     assert!(feet < 0.01, "feet drift {feet} m");
     assert!(last(&r, "pos_err") < 0.02);
-    // What the balance task misses here is its own (damping of the straight legs' weak
-    // directions), not the lower levels': they cause 0.4 % of its residual (2026-12-22).
+    // What the balance task misses here is its own (damping of the legs' weak directions),
+    // not the lower levels': they cause 1.1 % of its residual (2026-12-22; 0.4 % before the
+    // knee ranges of robot.yaml moved the start posture out of straight).
     let top = r.summary.top_level.expect("the run measures its top level");
     eprintln!("top level: {top:?}");
     assert!(top.from_lower_share < 0.05, "{top:?}");
@@ -116,7 +118,8 @@ fn straight_legged_reach_keeps_the_feet() {
 /// controller exchange an oscillation, largest in leg 4's hip and ankle yaw (nearly parallel
 /// axes on a straight leg), and the outcome is chaotic: over targets 1e-7 m apart and null
 /// levels 1e-12 to 1e-9 the feet drift 2.5-7.6 cm and the hand ends 1-17 cm from the target
-/// (measured 2026-12-18), so no bound on them would be a property of the code. Completion
+/// (measured 2026-12-18; with the knee ranges, 22 mm and 31 mm, 2026-12-22, method.md
+/// 8.12), so no bound on them would be a property of the code. Completion
 /// itself holds for the default motor gains only: with the exact critical damping (632.46
 /// instead of 632) a shoulder ends 14 mrad past its limit at t = 1.64 s (`docs/method.md`
 /// 8.5), so a change of the physics or the controller that breaks this test may be the same
