@@ -115,8 +115,8 @@ pub struct Controller {
     pub hierarchy: Hierarchy,
     /// How the priorities are composed.
     pub composition: Composition,
-    /// Damped least-squares threshold on the smallest singular value.
-    pub damping_threshold: f64,
+    /// Damped least-squares threshold on the smallest singular value, per task.
+    pub thresholds: DampingThresholds,
     recursive: RecursiveTaskPriority,
     saturation: Saturation,
     /// The solver and saturation of the top level solved alone (for
@@ -125,6 +125,30 @@ pub struct Controller {
     boxed: Task,
     active: Vec<(usize, f64)>,
     command: Command,
+}
+
+/// The damping threshold of each task's level (method.md section 6.2): its damped inverse
+/// damps below this smallest singular value. A larger threshold makes a level less
+/// aggressive near a singularity, and slower to track (section 8.12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampingThresholds {
+    /// The top level (balance, and what joins it).
+    pub balance: f64,
+    /// The hand task.
+    pub position: f64,
+    /// The manipulability task.
+    pub manipulability: f64,
+}
+
+impl DampingThresholds {
+    /// One threshold for every level.
+    pub fn uniform(threshold: f64) -> DampingThresholds {
+        DampingThresholds {
+            balance: threshold,
+            position: threshold,
+            manipulability: threshold,
+        }
+    }
 }
 
 /// A box coordinate counts as outside its bounds when it overshoots by more than this
@@ -163,11 +187,15 @@ fn residual_norm(task: &Task, nu: &DVector<f64>) -> f64 {
 
 impl Controller {
     /// A controller with empty workspaces.
-    pub fn new(hierarchy: Hierarchy, composition: Composition, damping_threshold: f64) -> Self {
+    pub fn new(
+        hierarchy: Hierarchy,
+        composition: Composition,
+        thresholds: DampingThresholds,
+    ) -> Self {
         Controller {
             hierarchy,
             composition,
-            damping_threshold,
+            thresholds,
             recursive: RecursiveTaskPriority::new(),
             saturation: Saturation::default(),
             alone: (RecursiveTaskPriority::new(), Saturation::default()),
@@ -216,7 +244,12 @@ impl Controller {
         let priority = self.hierarchy.priority(t);
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
-        let threshold = self.damping_threshold;
+        let t = self.thresholds;
+        let (first_threshold, second_threshold) = match priority {
+            Priority::Manipulability => (t.manipulability, t.position),
+            Priority::Position => (t.position, t.manipulability),
+        };
+        let levels = [t.balance, first_threshold, second_threshold];
         let composition = self.composition;
         let recursive = &mut self.recursive;
         let mut solve_levels =
@@ -231,7 +264,7 @@ impl Controller {
                             &[balance, first, second],
                             held,
                             nu_held,
-                            threshold,
+                            &levels,
                         ));
                     }
                     Composition::Literal => {
@@ -246,7 +279,7 @@ impl Controller {
                             )
                         };
                         let (b, f, s) = (shift(balance), shift(first), shift(second));
-                        nu.copy_from(&(literal_composition(&b, &f, &s, &p0, threshold) + nu_held));
+                        nu.copy_from(&(literal_composition(&b, &f, &s, &p0, levels) + nu_held));
                     }
                 }
             };
@@ -309,7 +342,7 @@ impl Controller {
         command.top_residual_alone = if command.held.len() > held_from_start {
             let (solver, saturation) = &mut self.alone;
             saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
-                nu.copy_from(solver.solve(&[balance], held, nu_held, threshold));
+                nu.copy_from(solver.solve(&[balance], held, nu_held, &levels[..1]));
             });
             residual_norm(balance, saturation.velocity())
         } else {
@@ -359,7 +392,11 @@ mod tests {
                 upper: 1.5,
             },
         ];
-        let mut c = Controller::new(Hierarchy::PositionFirst, Composition::Recursive, 1e-6);
+        let mut c = Controller::new(
+            Hierarchy::PositionFirst,
+            Composition::Recursive,
+            DampingThresholds::uniform(1e-6),
+        );
         let pushed = c.command(0.0, &balance, &position, &manip, &bounds).clone();
         assert_eq!(pushed.held, vec![0, 1]);
         assert!((pushed.top_residual - 0.5).abs() < 1e-9);
@@ -369,6 +406,51 @@ mod tests {
         let calm = c.command(0.0, &balance, &idle, &manip, &bounds).clone();
         assert!(calm.top_residual.abs() < 1e-9);
         assert_eq!(calm.top_residual, calm.top_residual_alone);
+    }
+
+    #[test]
+    fn each_level_is_damped_below_its_own_threshold() {
+        // The manipulability task, second under position first, is one row of singular
+        // value 0.1 on a coordinate no other task uses: undamped below threshold 0.05 it is
+        // met exactly (nu = 1 / 0.1), damped below 0.2 it gets
+        // s / (s^2 + lambda^2) = 0.1 / (0.01 + 0.03) = 2.5 per unit of desired velocity.
+        let balance = Task::new(
+            DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
+            DVector::from_vec(vec![0.0]),
+        );
+        let position = Task::new(
+            DMatrix::from_row_slice(1, 3, &[0.0, 1.0, 0.0]),
+            DVector::from_vec(vec![0.5]),
+        );
+        let manip = Task::new(
+            DMatrix::from_row_slice(1, 3, &[0.0, 0.0, 0.1]),
+            DVector::from_vec(vec![1.0]),
+        );
+        let wide = [VelocityBounds {
+            lower: -100.0,
+            upper: 100.0,
+        }; 3];
+        for (threshold, expected) in [(0.05, 10.0), (0.2, 2.5)] {
+            let thresholds = DampingThresholds {
+                manipulability: threshold,
+                ..DampingThresholds::uniform(0.05)
+            };
+            let mut c =
+                Controller::new(Hierarchy::PositionFirst, Composition::Recursive, thresholds);
+            let nu = c
+                .command(0.0, &balance, &position, &manip, &wide)
+                .nu
+                .clone();
+            assert!((nu[2] - expected).abs() < 1e-9, "{threshold}: {nu}");
+            assert!((nu[1] - 0.5).abs() < 1e-12);
+            let mut literal =
+                Controller::new(Hierarchy::PositionFirst, Composition::Literal, thresholds);
+            let nu = literal
+                .command(0.0, &balance, &position, &manip, &wide)
+                .nu
+                .clone();
+            assert!((nu[2] - expected).abs() < 1e-9, "literal {threshold}: {nu}");
+        }
     }
 
     #[test]
@@ -394,7 +476,7 @@ mod tests {
         let mut c = Controller::new(
             Hierarchy::Switching { t: 1.0 },
             Composition::Recursive,
-            1e-6,
+            DampingThresholds::uniform(1e-6),
         );
         let before = c.command(0.5, &balance, &position, &manip, &wide).clone();
         assert_eq!(before.priority, Priority::Manipulability);
@@ -439,7 +521,11 @@ mod tests {
             lower: -10.0,
             upper: 10.0,
         }; 2];
-        let mut c = Controller::new(Hierarchy::PositionFirst, Composition::Recursive, 1e-6);
+        let mut c = Controller::new(
+            Hierarchy::PositionFirst,
+            Composition::Recursive,
+            DampingThresholds::uniform(1e-6),
+        );
         let free = c.command(0.0, &balance, &position, &manip, &wide).clone();
         assert!((free.nu[0] - 2.0).abs() < 1e-9 && (free.nu[1] - 1.0).abs() < 1e-9);
         let boxed = c

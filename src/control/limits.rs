@@ -222,7 +222,7 @@ mod tests {
         let mut solver = RecursiveTaskPriority::new();
         let mut saturation = Saturation::default();
         saturation.solve(3, 1, &bounds, |held, nu_held, nu| {
-            nu.copy_from(solver.solve(&[&base, &task], held, nu_held, 1e-6));
+            nu.copy_from(solver.solve(&[&base, &task], held, nu_held, &[1e-6, 1e-6]));
         });
         let (nu, held) = (saturation.velocity().clone(), saturation.held().to_vec());
         assert_eq!(held, vec![0]);

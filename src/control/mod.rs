@@ -16,7 +16,9 @@ pub use grasp::{
     CarriedLoad, RelativeGrasp, TaskBox, carried_angular_momentum, common_pose_box,
     relative_pose_task,
 };
-pub use hierarchy::{Command, Composition, Controller, Hierarchy, HierarchyKind, Priority};
+pub use hierarchy::{
+    Command, Composition, Controller, DampingThresholds, Hierarchy, HierarchyKind, Priority,
+};
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};

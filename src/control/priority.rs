@@ -973,14 +973,16 @@ impl RecursiveTaskPriority {
     }
 
     /// Solves `tasks` (highest priority first) with the coordinates where `held` is true
-    /// held at `held_velocity` (zero elsewhere) and returns the generalized velocity.
+    /// held at `held_velocity` (zero elsewhere) and returns the generalized velocity; task
+    /// `k` is damped below its own threshold `thresholds[k]` (one per task).
     pub fn solve(
         &mut self,
         tasks: &[&Task],
         held: &[bool],
         held_velocity: &DVector<f64>,
-        threshold: f64,
+        thresholds: &[f64],
     ) -> &DVector<f64> {
+        debug_assert_eq!(tasks.len(), thresholds.len());
         let dim = held.len();
         let rows = tasks.iter().map(|t| t.velocity.len()).max().unwrap_or(0);
         self.reserve(dim, rows);
@@ -989,8 +991,8 @@ impl RecursiveTaskPriority {
         let nf = self.free.len();
         self.nu_free.fill(0.0);
         let mut rank = 0;
-        let t2 = threshold * threshold;
-        for (index, task) in tasks.iter().enumerate() {
+        for (index, (task, threshold)) in tasks.iter().zip(thresholds).enumerate() {
+            let t2 = threshold * threshold;
             let m = task.velocity.len();
             if m == 0 || nf == 0 {
                 continue;
@@ -1131,7 +1133,12 @@ pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64
     let held: Vec<bool> = p0.diagonal().iter().map(|&d| d == 0.0).collect();
     let refs: Vec<&Task> = tasks.iter().collect();
     RecursiveTaskPriority::new()
-        .solve(&refs, &held, &DVector::zeros(held.len()), threshold)
+        .solve(
+            &refs,
+            &held,
+            &DVector::zeros(held.len()),
+            &vec![threshold; refs.len()],
+        )
         .clone()
 }
 
@@ -1139,22 +1146,23 @@ pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64
 /// `qdot_N = A_1^+ xdot_1 + (I - A_1^+ A_1) A_2^+ xdot_2` (eq. 11 or 12, computed without
 /// the balance task), then `nu = J_b^+ xdot_b + (I - J_b^+ J_b) qdot_N` (eq. 10); the
 /// projectors `I - A^+ A` are the exact ones ([`row_space_projector`]).
-/// Coordinates outside the selection `p0` are zeroed in the result (`nu <- P0 nu`).
+/// Coordinates outside the selection `p0` are zeroed in the result (`nu <- P0 nu`). Each
+/// inverse is damped below its task's threshold, `thresholds = [balance, first, second]`.
 pub fn literal_composition(
     balance: &Task,
     first: &Task,
     second: &Task,
     p0: &DMatrix<f64>,
-    threshold: f64,
+    thresholds: [f64; 3],
 ) -> DVector<f64> {
     let dim = p0.nrows();
     let identity = DMatrix::<f64>::identity(dim, dim);
     let a1 = &first.jacobian * p0;
     let a2 = &second.jacobian * p0;
     let ab = &balance.jacobian * p0;
-    let a1_inv = damped_pinv(&a1, threshold);
-    let a2_inv = damped_pinv(&a2, threshold);
-    let ab_inv = damped_pinv(&ab, threshold);
+    let ab_inv = damped_pinv(&ab, thresholds[0]);
+    let a1_inv = damped_pinv(&a1, thresholds[1]);
+    let a2_inv = damped_pinv(&a2, thresholds[2]);
     let qdot_n = &a1_inv * &first.velocity
         + (&identity - row_space_projector(&a1)) * (&a2_inv * &second.velocity);
     let nu = &ab_inv * &balance.velocity + (&identity - row_space_projector(&ab)) * qdot_n;
@@ -1253,7 +1261,7 @@ mod tests {
         assert_eq!(nu[4], 0.0);
         assert!(tasks[0].residual(&nu).norm() < 1e-9);
         assert!(tasks[1].residual(&nu).norm() < 1e-9);
-        let lit = literal_composition(&tasks[0], &tasks[1], &tasks[1], &p0, 1e-6);
+        let lit = literal_composition(&tasks[0], &tasks[1], &tasks[1], &p0, [1e-6; 3]);
         assert_eq!(lit[4], 0.0);
     }
 
@@ -1267,7 +1275,7 @@ mod tests {
         let t1 = Task::new(row([0.0, 1.0, 0.0, 0.0]), DVector::from_vec(vec![1.0]));
         let t2 = Task::new(row([0.0, 0.0, 1.0, 0.0]), DVector::from_vec(vec![-2.0]));
         let rec = recursive_task_priority(&[b.clone(), t1.clone(), t2.clone()], &p0, 1e-6);
-        let lit = literal_composition(&b, &t1, &t2, &p0, 1e-6);
+        let lit = literal_composition(&b, &t1, &t2, &p0, [1e-6; 3]);
         assert!((&rec - &lit).norm() < 1e-9);
         assert!((rec - DVector::from_vec(vec![0.5, 1.0, -2.0, 0.0])).norm() < 1e-9);
 
@@ -1277,7 +1285,7 @@ mod tests {
         let b = Task::new(row([1.0, 0.0, 0.0, 0.0]), DVector::from_vec(vec![0.0]));
         let t1 = Task::new(row([1.0, 1.0, 0.0, 0.0]), DVector::from_vec(vec![1.0]));
         let rec = recursive_task_priority(&[b.clone(), t1.clone(), t2.clone()], &p0, 1e-6);
-        let lit = literal_composition(&b, &t1, &t2, &p0, 1e-6);
+        let lit = literal_composition(&b, &t1, &t2, &p0, [1e-6; 3]);
         assert!(b.residual(&rec).norm() < 1e-9 && b.residual(&lit).norm() < 1e-9);
         assert!(
             (&rec - DVector::from_vec(vec![0.0, 1.0, -2.0, 0.0])).norm() < 1e-9,
@@ -1320,7 +1328,7 @@ mod tests {
             let low = random_task(&mut rng, 4, n);
             let mut solver = RecursiveTaskPriority::new();
             let nu = solver
-                .solve(&[&high, &low], &[false; 12], &DVector::zeros(n), t)
+                .solve(&[&high, &low], &[false; 12], &DVector::zeros(n), &[t, t])
                 .clone();
             assert_eq!(
                 solver.eigendecompositions, 0,
@@ -1415,7 +1423,7 @@ mod tests {
                     held[round + 5] = true;
                 }
                 let nu = solver
-                    .solve(&[&high, &low], &held, &DVector::zeros(n), t)
+                    .solve(&[&high, &low], &held, &DVector::zeros(n), &[t, t])
                     .clone();
                 let expected = two_levels_by_svd(&high, &low, &held, t);
                 // Gram-based bases are accurate to eps cond(A A^T), 6e-7 for the second

@@ -248,7 +248,7 @@ impl ControlLoop {
             controller: Controller::new(
                 Hierarchy::new(s.hierarchy(), s.control.switch_time),
                 s.control.composition,
-                s.control.damping_threshold,
+                s.control.damping_thresholds(),
             ),
             balance_task: empty_task(),
             position_task: empty_task(),

@@ -27,7 +27,7 @@ pub use error::ScenarioError;
 pub use schema::{
     ControlConfig, DemonstrationsConfig, Desired, Gains, GraspMode, LearningConfig,
     MAX_CONTROL_STEPS, MotorGainsConfig, OutputConfig, PhysicsConfig, RobotConfig, Scenario,
-    SyntheticConfig, Target, TransferTask, WorldConfig,
+    SyntheticConfig, Target, TaskDamping, TransferTask, WorldConfig,
 };
 
 use keys::KeyLines;

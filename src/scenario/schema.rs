@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
-use crate::control::{Composition, HierarchyKind};
+use crate::control::{Composition, DampingThresholds, HierarchyKind};
 use crate::robot::{RobotDescription, Side};
 use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
 
@@ -305,6 +305,22 @@ impl Default for Gains {
     }
 }
 
+/// `control.task_damping:` damping thresholds of single tasks, each replacing
+/// `control.damping_threshold` for its level (absent: that value).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskDamping {
+    /// The top level (the balance task and what joins it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub balance: Option<f64>,
+    /// The hand task.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// The manipulability task.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub manipulability: Option<f64>,
+}
+
 /// `control:` the controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -321,6 +337,8 @@ pub struct ControlConfig {
     pub gains: Gains,
     /// Damped least squares: damping switches on below this smallest singular value.
     pub damping_threshold: f64,
+    /// Per task, a threshold that replaces `damping_threshold` for that task's level.
+    pub task_damping: TaskDamping,
     /// Priority composition.
     pub composition: Composition,
     /// End-effector links (default per task: the right hand of the robot's description for
@@ -362,6 +380,7 @@ impl Default for ControlConfig {
             period: 0.01,
             gains: Gains::default(),
             damping_threshold: 0.045,
+            task_damping: TaskDamping::default(),
             composition: Composition::Recursive,
             end_effectors: None,
             target: None,
@@ -374,6 +393,19 @@ impl Default for ControlConfig {
             grasp: GraspMode::Fixed,
             grasp_bound: 0.05,
             grasp_rotation_bound: 0.3,
+        }
+    }
+}
+
+impl ControlConfig {
+    /// The damping threshold of each task's level: `task_damping`'s, else
+    /// `damping_threshold`.
+    pub fn damping_thresholds(&self) -> DampingThresholds {
+        let or = |t: Option<f64>| t.unwrap_or(self.damping_threshold);
+        DampingThresholds {
+            balance: or(self.task_damping.balance),
+            position: or(self.task_damping.position),
+            manipulability: or(self.task_damping.manipulability),
         }
     }
 }

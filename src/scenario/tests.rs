@@ -535,3 +535,35 @@ fn motor_gains_default_to_the_simulator_and_to_critical_damping() {
     let msg = f.error(&format!("{GOOD}physics:\n  motor_gains: {{stiffnes: 1}}\n"));
     assert!(msg.contains("stiffnes"), "{msg}");
 }
+
+#[test]
+fn task_damping_replaces_the_threshold_of_its_task_only() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    assert_eq!(
+        s.control.damping_thresholds(),
+        crate::control::DampingThresholds::uniform(0.045)
+    );
+    let text = format!("{GOOD}  task_damping:\n    manipulability: 0.1\n");
+    let s = f.load(&text).unwrap();
+    let t = s.control.damping_thresholds();
+    assert_eq!(
+        (t.balance, t.position, t.manipulability),
+        (0.045, 0.045, 0.1)
+    );
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(again.control.damping_thresholds(), t);
+    let bad = format!("{GOOD}  task_damping:\n    balance: 0\n");
+    assert!(
+        f.error(&bad)
+            .ends_with("key `control.task_damping.balance`: must be a positive number, got 0"),
+        "{}",
+        f.error(&bad)
+    );
+    let unknown = format!("{GOOD}  task_damping:\n    feet: 0.1\n");
+    assert!(
+        f.error(&unknown).contains("unknown field `feet`"),
+        "{}",
+        f.error(&unknown)
+    );
+}

@@ -267,6 +267,18 @@ pub(super) fn validate(
         }
     }
     c.positive("control.damping_threshold", ctl.damping_threshold)?;
+    for (key, value) in [
+        ("control.task_damping.balance", ctl.task_damping.balance),
+        ("control.task_damping.position", ctl.task_damping.position),
+        (
+            "control.task_damping.manipulability",
+            ctl.task_damping.manipulability,
+        ),
+    ] {
+        if let Some(t) = value {
+            c.positive(key, t)?;
+        }
+    }
     if let Some(t) = ctl.reach_time {
         c.positive("control.reach_time", t)?;
     }

@@ -135,6 +135,47 @@ fn straight_legged_reach_completes_in_motors_mode() {
     );
 }
 
+/// The straight-legged reach in motors mode with the manipulability task damped below 0.1
+/// (`control.task_damping.manipulability`), for five targets 1e-7 m apart: each keeps the
+/// feet within 1 cm and ends the hand within 2 cm, and they agree within 5 mm in both, so
+/// the outcome is no longer chaotic (measured 2026-12-22: feet 3.3-5.3 mm, hand 5.6-9.3 mm;
+/// with the default damping the same reach drifts 22 mm and is chaotic, method.md 8.12).
+#[test]
+fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
+    let mut feet = Vec::new();
+    let mut hand = Vec::new();
+    for k in -2..=2 {
+        let (r, _dir) = run(
+            &scenarios().join("sm_position_first.yaml"),
+            &[
+                ("physics.actuation", json!("motors")),
+                ("robot.posture", json!("straight_legs")),
+                (
+                    "control.target",
+                    json!([1.0 + k as f64 * 1e-7, -0.05, 1.15]),
+                ),
+                ("control.task_damping.manipulability", json!(0.1)),
+                (
+                    "desired",
+                    json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
+                ),
+            ],
+        );
+        feet.push(max(&r, "feet_drift"));
+        hand.push(last(&r, "pos_err"));
+    }
+    eprintln!("feet {feet:?} m, hand {hand:?} m");
+    let spread = |v: &[f64]| {
+        v.iter().copied().fold(f64::MIN, f64::max) - v.iter().copied().fold(f64::MAX, f64::min)
+    };
+    assert!(feet.iter().all(|&f| f < 0.01), "feet {feet:?}");
+    assert!(hand.iter().all(|&h| h < 0.02), "hand {hand:?}");
+    assert!(
+        spread(&feet) < 0.005 && spread(&hand) < 0.005,
+        "feet {feet:?}, hand {hand:?}"
+    );
+}
+
 /// Members of each ensemble in the convergence study.
 const MEMBERS: usize = 5;
 
