@@ -50,8 +50,8 @@ frozen_joints: [neck_yaw, neck_pitch, neck_velodyne, j_ft_1, j_ft_2]
 # posture outside them is moved into them before the run, with the other leg joints and the
 # base height re-solved so that every wheel keeps its height and orientation. Each knee
 # keeps its bending side, at least 1.0 rad from straight: below that the smallest singular
-# value of a leg's balance rows falls under the damping threshold 0.045 (0.0049 at the
-# 0.05 rad of `straight_legs`, 0.045 at 1.0 rad; docs/method.md sections 6.13 and 8.11).
+# value of a leg's balance rows (level wheels) falls under the damping threshold 0.045
+# (0.0048 at 0.1 rad, 0.045 at 1.0 rad; docs/method.md sections 6.13 and 8.11).
 operational_ranges:
   knee_pitch_1: [-2.4056, -1.0]
   knee_pitch_2: [1.0, 2.4034]
