@@ -2,10 +2,10 @@
 //! section 6.13): the joints outside their range go inside it, and the other leg joints and
 //! the base height are re-solved so that every foot keeps its height and its orientation.
 
-use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Vector3};
 
 use crate::kinematics::{
-    Configuration, Data, JointChange, Model, forward_kinematics, link_pose, point_jacobian,
+    Configuration, Data, JointChange, LinkId, Model, forward_kinematics, link_pose, point_jacobian,
 };
 use crate::robot::RobotDescription;
 
@@ -78,32 +78,18 @@ pub fn into_operational_ranges(
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q).map_err(|e| fail(e.to_string()))?;
     let goals: Vec<_> = feet.iter().map(|&f| *link_pose(&data, f)).collect();
-    let rows = 4 * feet.len();
-    let mut jacobian = Matrix6xX::zeros(model.nv());
-    let mut a = DMatrix::zeros(rows, columns.len());
-    let mut r = DVector::zeros(rows);
+    let mut solver = FootHold::new(model, columns.len(), feet.len());
     for _ in 0..ITERATIONS {
         forward_kinematics(model, &mut data, &out).map_err(|e| fail(e.to_string()))?;
-        for (k, (&foot, goal)) in feet.iter().zip(&goals).enumerate() {
-            let pose = link_pose(&data, foot);
-            point_jacobian(model, &data, foot, &Vector3::zeros(), &mut jacobian);
-            r[4 * k] = goal.translation.z - pose.translation.z;
-            let turn = (goal.rotation * pose.rotation.inverse()).scaled_axis();
-            r.rows_mut(4 * k + 1, 3).copy_from(&turn);
-            for (c, &col) in columns.iter().enumerate() {
-                a[(4 * k, c)] = jacobian[(2, col)];
-                for axis in 0..3 {
-                    a[(4 * k + 1 + axis, c)] = jacobian[(3 + axis, col)];
-                }
-            }
-        }
-        if r.norm() < TOLERANCE {
+        solver.linearize(model, &data, &feet, &goals, &columns);
+        if solver.r.norm() < TOLERANCE {
             return changes(model, robot, q, out, &fail);
         }
-        let step = a
+        let step = solver
+            .a
             .clone()
             .svd(true, true)
-            .solve(&r, 1e-9)
+            .solve(&solver.r, 1e-9)
             .map_err(|e| fail(e.to_string()))?;
         for (c, unknown) in unknowns.iter().enumerate() {
             match unknown {
@@ -114,8 +100,50 @@ pub fn into_operational_ranges(
     }
     Err(fail(format!(
         "the feet stay {:.3e} (m, rad) from their height and orientation after {ITERATIONS} iterations",
-        r.norm()
+        solver.r.norm()
     )))
+}
+
+/// The feet's residual `r` (per foot: the height error, then the rotation vector of the
+/// orientation error) and its Jacobian `a` over the unknowns' velocity columns.
+struct FootHold {
+    jacobian: Matrix6xX<f64>,
+    a: DMatrix<f64>,
+    r: DVector<f64>,
+}
+
+impl FootHold {
+    fn new(model: &Model, unknowns: usize, feet: usize) -> FootHold {
+        FootHold {
+            jacobian: Matrix6xX::zeros(model.nv()),
+            a: DMatrix::zeros(4 * feet, unknowns),
+            r: DVector::zeros(4 * feet),
+        }
+    }
+
+    /// Fills `r` and `a` at the posture of `data`.
+    fn linearize(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        feet: &[LinkId],
+        goals: &[Isometry3<f64>],
+        columns: &[usize],
+    ) {
+        for (k, (&foot, goal)) in feet.iter().zip(goals).enumerate() {
+            let pose = link_pose(data, foot);
+            point_jacobian(model, data, foot, &Vector3::zeros(), &mut self.jacobian);
+            self.r[4 * k] = goal.translation.z - pose.translation.z;
+            let turn = (goal.rotation * pose.rotation.inverse()).scaled_axis();
+            self.r.rows_mut(4 * k + 1, 3).copy_from(&turn);
+            for (c, &col) in columns.iter().enumerate() {
+                self.a[(4 * k, c)] = self.jacobian[(2, col)];
+                for axis in 0..3 {
+                    self.a[(4 * k + 1 + axis, c)] = self.jacobian[(3 + axis, col)];
+                }
+            }
+        }
+    }
 }
 
 /// The joints that `adjusted` changed from `q`, after checking that it keeps every joint

@@ -81,3 +81,33 @@ fn knees_keep_their_side_on_a_reach_that_pulls_them_straight() {
         );
     }
 }
+
+/// With only the knees in the `legs` group nothing can take the knees' bend back: the base
+/// height alone cannot keep the wheels' orientation, and the error says which posture
+/// joints were outside, names robot.yaml and what remained.
+#[test]
+fn a_start_posture_that_cannot_be_moved_is_refused_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = common::scenarios().join("../robots/centauro");
+    for file in ["centauro.urdf", "postures.yaml"] {
+        std::fs::copy(robots.join(file), dir.path().join(file)).unwrap();
+    }
+    let yaml = "postures: postures.yaml\nfeet: [wheel_1, wheel_2, wheel_3, wheel_4]\n\
+                legs: [knee_pitch_1, knee_pitch_2, knee_pitch_3, knee_pitch_4]\n\
+                operational_ranges:\n  knee_pitch_1: [-2.4, -1.0]\n";
+    std::fs::write(dir.path().join("robot.yaml"), yaml).unwrap();
+    let urdf = dir.path().join("centauro.urdf");
+    let model = Model::from_urdf_file(&urdf, BaseKind::Floating).unwrap();
+    let robot = RobotDescription::beside(&urdf).unwrap();
+    let postures = Postures::read(&robot.postures).unwrap();
+    let named = postures.configuration(&model, "straight_legs").unwrap();
+    let message = into_operational_ranges(&model, &robot, &named, 0.02)
+        .unwrap_err()
+        .to_string();
+    let expected = format!(
+        "the start posture puts `knee_pitch_1` at -0.05 outside the operational ranges of {}, and it cannot be moved into them with every foot at its height and orientation: the feet stay",
+        dir.path().join("robot.yaml").display()
+    );
+    assert!(message.starts_with(&expected), "{message}");
+    assert!(message.ends_with("after 50 iterations"), "{message}");
+}
