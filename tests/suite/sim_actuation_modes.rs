@@ -373,3 +373,45 @@ fn the_default_physics_step_is_converged() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// Six right-hand targets (two to the side, where the default damping loses the balance, one
+/// far forward, one low, one high, one to the left), from `home`, under position first
+/// with the manipulability task damped below 0.1 (`control.task_damping.manipulability`), in
+/// both modes: the bounds of issue 26 for every cell (feet and CoM under 5 mm / 10 mm, hand
+/// under 1 cm / 2 cm, kinematic / motors). Measured 2026-12-22: feet and CoM under 2.3 mm,
+/// hand under 2.5 mm; with the default damping two of these cells drift 82 and 115 mm in
+/// kinematic mode (method.md 8.12).
+#[test]
+fn an_edge_slice_of_the_reach_map_keeps_its_balance_with_a_damped_manipulability_task() {
+    let targets = [
+        [0.3, -0.8, 1.1],
+        [0.5, -0.7, 1.15],
+        [0.95, -0.2, 1.15],
+        [0.7, -0.5, 0.8],
+        [0.6, 0.2, 1.3],
+        [0.2, -0.6, 1.5],
+    ];
+    for (mode, balance, hand) in [("kinematic", 0.005, 0.01), ("motors", 0.01, 0.02)] {
+        for target in targets {
+            let (r, _dir) = run(
+                &scenarios().join("sm_position_first.yaml"),
+                &[
+                    ("physics.actuation", json!(mode)),
+                    ("control.target", json!(target)),
+                    ("control.task_damping.manipulability", json!(0.1)),
+                ],
+            );
+            let (feet, com, end) = (
+                max(&r, "feet_drift"),
+                max(&r, "com_err"),
+                last(&r, "pos_err"),
+            );
+            eprintln!("{mode} {target:?}: feet {feet:.4}, CoM {com:.4}, hand {end:.4} m");
+            assert!(
+                feet < balance && com < balance,
+                "{mode} {target:?}: feet {feet}, CoM {com}"
+            );
+            assert!(end < hand, "{mode} {target:?}: hand {end}");
+        }
+    }
+}
