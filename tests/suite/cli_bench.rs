@@ -30,11 +30,11 @@ fn bench_sim_prints_one_consistent_row_per_actuation_mode() {
         assert_eq!(fields[..2], [36.0, dofs], "{line}");
         let (step_ms, rtf) = (fields[2], fields[3]);
         assert!(step_ms > 0.0 && rtf > 0.0, "{line}");
-        // The real-time factor is the 2 ms physics step over its wall time (3 decimals printed).
-        assert!(
-            (rtf * step_ms - 2.0).abs() < 0.01 * 2.0 + 0.005 * step_ms,
-            "{line}"
-        );
+        // The real-time factor is the 2 ms physics step over its wall time. Both are printed
+        // rounded (step to 3 decimals, factor to 2), so their product is 2 within the bound the
+        // two rounding errors put on it.
+        let rounding = 0.0005 * rtf + 0.005 * step_ms + 0.0005 * 0.005;
+        assert!((rtf * step_ms - 2.0).abs() <= rounding * 1.001, "{line}");
     }
 }
 
