@@ -17,6 +17,7 @@
 
 #![warn(missing_docs)]
 
+pub mod attainable;
 pub mod cli;
 pub mod control;
 pub mod ellipsoid;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod analyze;
+mod attainable;
 mod bench;
 mod check;
 mod compare;
@@ -14,6 +15,7 @@ mod inspect;
 mod learn;
 mod paper;
 mod plot;
+mod reach_map;
 mod reproduce;
 mod run;
 mod sweep;
@@ -49,6 +51,12 @@ enum Command {
     Reproduce(reproduce::Args),
     /// Human manipulability statistics per action, and the paper's figures.
     Analyze(analyze::Args),
+    /// The attainable manipulability of a finished run: the best distance any posture of
+    /// the ellipsoid's joints gives at sampled times, against the run's (attainable.csv).
+    Attainable(attainable::Args),
+    /// The reach map of a sweep over right-hand targets: reachability, balance figures per
+    /// cell, the summary per posture, mode and hierarchy, and the map figure.
+    ReachMap(reach_map::Args),
     /// Measure the cost of the physics step and of the control step.
     Bench(bench::Args),
     /// Regenerate every result of the paper that mantra covers into one folder with an index.
@@ -72,6 +80,8 @@ pub fn main() -> ExitCode {
         Command::Learn(args) => learn::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Analyze(args) => analyze::run(args),
+        Command::Attainable(args) => attainable::run(args),
+        Command::ReachMap(args) => reach_map::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Paper(args) => paper::run(args),
         Command::View(args) => view::run(args),

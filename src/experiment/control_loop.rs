@@ -266,6 +266,31 @@ impl ControlLoop {
         &self.robot
     }
 
+    /// Per joint (kinematics order), the positions the controller keeps it within: its
+    /// operational range, or its URDF limits, narrowed by `LIMIT_MARGIN` on both sides.
+    pub fn joint_ranges(&self) -> Vec<(f64, f64)> {
+        self.lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(l, u)| (l + LIMIT_MARGIN, u - LIMIT_MARGIN))
+            .collect()
+    }
+
+    /// The hand orientations the hand task holds (a load gripped with a fixed grasp).
+    pub fn held_orientations(&self) -> Option<&[UnitQuaternion<f64>]> {
+        self.hold_orientations.as_deref()
+    }
+
+    /// The relative grasp that takes the hand task's place, when the scenario has one.
+    pub fn relative_grasp(&self) -> Option<&RelativeGrasp> {
+        self.grasp.as_ref()
+    }
+
+    /// Per joint, whether it is frozen (held still by the simulator and the controller).
+    pub fn frozen_joints(&self) -> &[bool] {
+        &self.frozen
+    }
+
     /// The names of the extra trace columns of the rows this loop gives: the load's centre
     /// ([`LOAD_COLUMNS`]) when the first state had a load, then `q_<joint>` per joint when
     /// the joint positions are traced.

@@ -15,7 +15,7 @@ pub mod sweep;
 pub use control_loop::{ControlLoop, ControlStep, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};
 pub use error::ExperimentError;
-pub use outputs::{RECORDING_FILE, RERUN_VERSION, RUN_OUTPUTS};
+pub use outputs::{ATTAINABLE_FILE, RECORDING_FILE, RERUN_VERSION, RUN_OUTPUTS};
 pub use robot::{Evaluation, RobotKinematics};
 pub use run::{
     Prepared, RECORD_INSTALL_COMMAND, Recording, RunOptions, RunReport, Simulated, prepare, record,

@@ -11,9 +11,13 @@ pub const RECORDING_FILE: &str = "recording.rrd";
 /// The Rerun version recordings are written with; the viewer must be the same version.
 pub const RERUN_VERSION: &str = "0.36.3";
 
+/// The attainable optimum of a run, written into its folder by `mantra attainable`.
+pub const ATTAINABLE_FILE: &str = "attainable.csv";
+
 /// The files a run writes (`model.yaml` only when it learns a model, `recording.rrd` only
-/// when it records), and the figure `mantra plot` draws from them by default.
-pub const RUN_OUTPUTS: [&str; 8] = [
+/// when it records), the figure `mantra plot` draws from them by default and the table
+/// `mantra attainable` measures from them.
+pub const RUN_OUTPUTS: [&str; 9] = [
     "scenario.yaml",
     "model.yaml",
     "profile.csv",
@@ -22,6 +26,7 @@ pub const RUN_OUTPUTS: [&str; 8] = [
     "summary.json",
     "recording.rrd",
     "figure6.svg",
+    ATTAINABLE_FILE,
 ];
 
 /// Removes from `out` every file of [`RUN_OUTPUTS`] an earlier run left there; other files

@@ -17,6 +17,7 @@ use crate::sim::RobotState;
 
 /// The kinematic model, its workspace, the links and columns a run uses and the
 /// evaluation it fills at every control step (reused: an evaluation allocates nothing).
+#[derive(Debug, Clone)]
 pub struct RobotKinematics {
     model: Model,
     data: Data,
@@ -160,6 +161,22 @@ impl RobotKinematics {
     /// The forward kinematics of the last [`RobotKinematics::evaluate`] (every link pose).
     pub fn data(&self) -> &Data {
         &self.data
+    }
+
+    /// The task whose ellipsoid is evaluated (SM: velocity, C5: dual-arm force).
+    pub fn task(&self) -> TransferTask {
+        self.task
+    }
+
+    /// The Jacobian columns that build the ellipsoid (those of the scenario's
+    /// `ellipsoid_joints`), sorted.
+    pub fn ellipsoid_columns(&self) -> &[usize] {
+        &self.columns
+    }
+
+    /// The end-effector links, in the scenario's order.
+    pub fn hand_links(&self) -> &[LinkId] {
+        &self.hands
     }
 
     /// The last evaluation.

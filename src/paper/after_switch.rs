@@ -255,7 +255,9 @@ pub fn report(rows: &[AfterSwitchRow]) -> String {
             if described.is_empty() {
                 out.push_str(&format!(
                     "No run of the sweep both reaches the target and loses at most {:.0} % of \
-                     the reduction: claim S4 does not hold in mantra for any setting tried.\n",
+                     the reduction: claim S4 does not hold in mantra for any setting tried. \
+                     Whether any controller could meet it: claims S4 and S4r in the index, \
+                     judged against the best posture at the target (`mantra attainable`).\n",
                     TRACKED_AFTER_SWITCH * 100.0
                 ));
             } else {

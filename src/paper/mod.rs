@@ -22,6 +22,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use crate::attainable::{self, AttainableError, AttainableOptions};
 use crate::experiment::sweep::{
     RunOutcome, RunSpec, Sweep, SweepError, SweepSummary, write_manifest,
 };
@@ -35,7 +36,7 @@ use crate::plot::save_figure;
 use crate::scenario::{self, Scenario, TransferTask};
 use crate::trace::compare::{ComparisonTable, ErrorTracesFigure, RunRecord};
 use crate::trace::transfer_figure::TransferFigure;
-use crate::trace::{Summary, Trace};
+use crate::trace::{AttainableSummary, Summary, Trace};
 use after_switch::AfterSwitchRow;
 use claims::{Claim, SmRun};
 
@@ -72,6 +73,9 @@ pub const SM_RUN: &str = "sm_prescrewing";
 pub const C5_RUN: &str = "c5_carrying";
 /// The C5 relative-grasp run of claim C3, when shipped.
 pub const C5_RELATIVE_RUN: &str = "c5_carrying_relative";
+/// The SM switching run with the ellipsoid of the right arm alone (`ellipsoid_joints:
+/// [right_arm]`), the second variant of claim S4.
+pub const SM_RIGHT_ARM_RUN: &str = "sm_prescrewing_right_arm";
 /// The C5 fixed-grasp run without the manipulability task (`K_M = 0`), the reference of
 /// claims C1, C2.
 pub const C5_UNTRACKED_RUN: &str = "c5_carrying_untracked";
@@ -235,6 +239,52 @@ fn load_scenario(repo: &Path, file: &str, scale: f64) -> Result<Scenario, PaperE
     scaled(value, &path, scale)
 }
 
+/// The shipped scenario `base` renamed `name` with `key` set to `value`.
+fn variant(
+    repo: &Path,
+    base: &str,
+    name: &str,
+    key: &str,
+    value: serde_json::Value,
+    scale: f64,
+) -> Result<Scenario, PaperError> {
+    let path = repo.join("scenarios").join(format!("{base}.yaml"));
+    let error = |e: scenario::ScenarioError| PaperError::Scenario {
+        path: path.clone(),
+        message: e.to_string(),
+    };
+    let mut scenario = scenario::load_value(&path).map_err(error)?;
+    scenario::set_key(&mut scenario, "name", serde_json::json!(name))
+        .and_then(|_| scenario::set_key(&mut scenario, key, value))
+        .map_err(error)?;
+    scaled(scenario, &path, scale)
+}
+
+/// The attainable optimum of each run in `keys` (those present), written into its folder.
+fn attainable_of(
+    out: &Path,
+    cache: &Path,
+    keys: &[String],
+) -> Result<BTreeMap<String, AttainableSummary>, PaperError> {
+    let options = AttainableOptions {
+        cache_dir: Some(cache.to_path_buf()),
+        ..AttainableOptions::default()
+    };
+    keys.par_iter()
+        .filter(|key| out.join(key).join("trace.csv").is_file())
+        .map(|key| {
+            let dir = out.join(key);
+            let fail = |e: AttainableError| PaperError::Job {
+                name: format!("{key}: attainable"),
+                message: e.to_string(),
+            };
+            let a = attainable::attainable(&dir, &options).map_err(fail)?;
+            a.write(&dir).map_err(fail)?;
+            Ok((key.clone(), a.summary()))
+        })
+        .collect()
+}
+
 fn stem(file: &str) -> &str {
     file.strip_suffix(".yaml").unwrap_or(file)
 }
@@ -365,29 +415,22 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
     }
     let sm = load_scenario(repo, &format!("{SM_RUN}.yaml"), scale)?;
     let c5 = load_scenario(repo, &format!("{C5_RUN}.yaml"), scale)?;
-    {
-        let path = repo.join("scenarios").join(format!("{C5_RUN}.yaml"));
-        let mut value = scenario::load_value(&path).map_err(|e| PaperError::Scenario {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
-        scenario::set_key(&mut value, "name", serde_json::json!(C5_UNTRACKED_RUN))
-            .and_then(|_| {
-                scenario::set_key(
-                    &mut value,
-                    "control.gains.manipulability",
-                    serde_json::json!(0.0),
-                )
-            })
-            .map_err(|e| PaperError::Scenario {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-        add_run(
-            &mut jobs,
-            format!("runs/{C5_UNTRACKED_RUN}"),
-            scaled(value, &path, scale)?,
-        );
+    for (base, name, key, value) in [
+        (
+            C5_RUN,
+            C5_UNTRACKED_RUN,
+            "control.gains.manipulability",
+            serde_json::json!(0.0),
+        ),
+        (
+            SM_RUN,
+            SM_RIGHT_ARM_RUN,
+            "control.ellipsoid_joints",
+            serde_json::json!(["right_arm"]),
+        ),
+    ] {
+        let s = variant(repo, base, name, key, value, scale)?;
+        add_run(&mut jobs, format!("runs/{name}"), s);
     }
     for s in [&sm, &c5] {
         let (participant, samples) = participant(s)?;
@@ -578,21 +621,52 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
         })
     };
     let last = sm_report.trace.len().saturating_sub(1);
+    let right_arm_key = format!("runs/{SM_RIGHT_ARM_RUN}");
+    let c5_key = format!("runs/{C5_RUN}");
+    let relative_key = format!("runs/{C5_RELATIVE_RUN}");
+    let optima = pool.install(|| {
+        attainable_of(
+            out,
+            &cache,
+            &[
+                sm_key.clone(),
+                right_arm_key.clone(),
+                c5_key.clone(),
+                relative_key.clone(),
+            ],
+        )
+    })?;
     all.extend(
         claims::sm_claims(&SmRun {
             trace: &sm_report.trace,
             switch_time: sm.control.switch_time,
             torso_column: &format!("q_{TORSO_JOINT}"),
             forearm_yaw: (yaw(0)?, yaw(last)?),
+            attainable: optima.get(&sm_key),
         })
         .map_err(claim_error)?,
     );
-    let relative_key = format!("runs/{C5_RELATIVE_RUN}");
+    all.push(
+        claims::s4_claim(
+            "S4r",
+            "SM, the ellipsoid of the right arm alone (ellipsoid_joints [right_arm]): after \
+             the switch the robot reaches the target while still tracking the desired \
+             manipulability accurately",
+            &report(&right_arm_key).trace,
+            sm.control.switch_time,
+            optima.get(&right_arm_key),
+        )
+        .map_err(claim_error)?,
+    );
     all.extend(
         claims::c5_claims(
-            &report(&format!("runs/{C5_RUN}")).trace,
+            &report(&c5_key).trace,
             &report(&format!("runs/{C5_UNTRACKED_RUN}")).trace,
             reports.get(&relative_key).map(|r| &r.trace),
+            claims::C5Attainable {
+                fixed: optima.get(&c5_key),
+                relative: optima.get(&relative_key),
+            },
         )
         .map_err(claim_error)?,
     );

@@ -27,6 +27,16 @@ pub enum Actuation {
     Motors,
 }
 
+impl Actuation {
+    /// The mode's name in scenario files (`kinematic`, `motors`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Actuation::Kinematic => "kinematic",
+            Actuation::Motors => "motors",
+        }
+    }
+}
+
 /// Gains of the joint motors used by [`Actuation::Motors`] (a scenario's `physics.motor_gains`).
 ///
 /// Rapier's acceleration-based motor model is used: the motor is an implicit (soft-constraint)

@@ -10,11 +10,13 @@
 //! - [`functions`]: `sqrtm`, `inv_sqrtm`, `logm`, `expm`, `powm`, `det`, `cond`.
 //! - [`maps`]: `Exp_S`, `Log_S`, the distance, geodesics, [`SpdPoint`] (cached base point).
 //! - [`transport`]: parallel transport on matrices and as the Mandel map `T(S1, S2)`.
+//! - [`log_derivative`]: the Frechet derivative of `logm` (Daleckii-Krein).
 //! - [`mandel`]: Mandel vectorization, order `[m11, m22, m33, s m12, s m23, s m13]`.
 //! - [`mean`]: weighted Frechet mean and the covariance tensor.
 
 pub mod error;
 pub mod functions;
+pub mod log_derivative;
 pub mod mandel;
 pub mod maps;
 pub mod mean;
@@ -25,6 +27,7 @@ pub use functions::{
     Eigen, SYMMETRY_TOLERANCE, SqrtPair, check_spd, check_symmetric, cond, det, expm, inv_sqrtm,
     logm, powm, spd_eigen, sqrt_and_inv_sqrt, sqrtm, symmetric_eigen,
 };
+pub use log_derivative::LogDerivative;
 pub use mandel::{mandel, mandel_dim, mandel_element, mandel_len, mandel3, unmandel, unmandel3};
 pub use maps::{SpdPoint, distance, exp_map, geodesic, log_map};
 pub use mean::{covariance_tensor, frechet_mean, weighted_frechet_mean};

@@ -117,8 +117,10 @@ const TABLE_FIGURES: [&str; 3] = ["final", "mean", "max"];
 
 impl ComparisonTable {
     /// Builds the table: run, status, hierarchy, switch time, final / mean / max of each
-    /// error column, real-time factor.
+    /// error column, real-time factor, and each run's mean regret against the attainable
+    /// optimum when any run has one (`mantra attainable`; empty for the others).
     pub fn new(runs: &[RunRecord]) -> ComparisonTable {
+        let regret = runs.iter().any(|r| r.summary.attainable.is_some());
         let mut header: Vec<String> = ["run", "status", "hierarchy", "switch_time"]
             .map(String::from)
             .to_vec();
@@ -128,6 +130,9 @@ impl ComparisonTable {
             }
         }
         header.push("realtime_factor".to_string());
+        if regret {
+            header.push("mean_regret".to_string());
+        }
         let rows = runs
             .iter()
             .map(|run| {
@@ -150,6 +155,10 @@ impl ComparisonTable {
                     }
                 }
                 row.push(s.realtime_factor.to_string());
+                if regret {
+                    let mean = s.attainable.as_ref().and_then(|a| a.mean_regret);
+                    row.push(mean.map_or_else(String::new, |m| m.to_string()));
+                }
                 row
             })
             .collect();

@@ -8,13 +8,14 @@
 pub mod compare;
 pub mod error;
 pub mod golden;
+pub mod reach_map;
 pub mod summary;
 pub mod table;
 pub mod top_level;
 pub mod transfer_figure;
 
 pub use error::TraceError;
-pub use summary::{EarlyStop, ErrorStats, RunInfo, RunStatus, Summary};
+pub use summary::{AttainableSummary, EarlyStop, ErrorStats, RunInfo, RunStatus, Summary};
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,
     StepRecord, TIME_COLUMN, Trace,

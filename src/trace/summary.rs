@@ -173,9 +173,57 @@ pub struct Summary {
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub start_posture_changes: Vec<JointChange>,
+    /// The attainable optimum of the run's ellipsoid, when `mantra attainable` measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attainable: Option<AttainableSummary>,
+}
+
+/// What `mantra attainable` found (method.md section 13): over the joints that build the
+/// ellipsoid, the smallest distance to the desired ellipsoid at sampled times of the run,
+/// against the run's own distance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttainableSummary {
+    /// The joints varied (the ellipsoid's joints, frozen ones left out).
+    pub free_joints: Vec<String>,
+    /// The number of sampled times.
+    pub times: usize,
+    /// The number of optimizer starts per time (the run's posture among them).
+    pub starts: usize,
+    /// At the switch (when the run has one inside it): the best distance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_at_switch: Option<f64>,
+    /// At the switch: the run's distance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_at_switch: Option<f64>,
+    /// At the switch: the fixed-column lower bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound_at_switch: Option<f64>,
+    /// At the last traced state: the best distance (absent when no posture met the hands'
+    /// references there).
+    pub best_at_end: Option<f64>,
+    /// At the end: the run's distance.
+    pub run_at_end: f64,
+    /// At the end: the fixed-column lower bound.
+    pub bound_at_end: f64,
+    /// Mean of the best distance over the feasible sampled times (absent when none is).
+    pub mean_best: Option<f64>,
+    /// Mean of the run's distance over the same times.
+    pub mean_run: Option<f64>,
+    /// Mean regret, run's distance minus the best, over the same times.
+    pub mean_regret: Option<f64>,
+    /// Sampled times at which no posture met the hands' references (no best distance).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub infeasible_at: Vec<f64>,
 }
 
 impl Summary {
+    /// The summary with the attainable optimum added (or replaced).
+    pub fn with_attainable(mut self, attainable: AttainableSummary) -> Summary {
+        self.attainable = Some(attainable);
+        self
+    }
+
     /// The summary of a run from its trace (complete, or up to the failure), the wall time
     /// and the simulated time (realtime factor = simulated / wall). The physics/control
     /// split is left unknown; [`Summary::with_time_split`] adds it.
@@ -219,6 +267,7 @@ impl Summary {
             feet_drift,
             top_level: None,
             start_posture_changes: Vec::new(),
+            attainable: None,
         })
     }
 

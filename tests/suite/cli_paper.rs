@@ -157,6 +157,7 @@ fn paper_quick_indexes_every_item_and_its_verdicts_follow_from_the_runs() {
             switch_time,
             torso_column: "q_torso_yaw",
             forearm_yaw: (0.0, -0.1),
+            attainable: None,
         })
         .unwrap()
     };
@@ -187,13 +188,13 @@ fn paper_quick_indexes_every_item_and_its_verdicts_follow_from_the_runs() {
     // C5: the remedy claim compares the relative grasp with the fixed one.
     let fixed = Trace::read_csv(&out.join("runs/c5_carrying/trace.csv")).unwrap();
     let untracked = Trace::read_csv(&out.join("runs/c5_carrying_untracked/trace.csv")).unwrap();
-    let same = claims::c5_claims(&fixed, &untracked, Some(&fixed)).unwrap();
+    let same = claims::c5_claims(&fixed, &untracked, Some(&fixed), Default::default()).unwrap();
     assert!(!claim(&same, "C3").holds);
     let halved = with_column(&fixed, "manip_dist", |_, v| 0.5 * v);
-    let better = claims::c5_claims(&fixed, &untracked, Some(&halved)).unwrap();
+    let better = claims::c5_claims(&fixed, &untracked, Some(&halved), Default::default()).unwrap();
     assert!(claim(&better, "C3").holds, "{:?}", claim(&better, "C3"));
     // Untracked against itself: the posture does not adapt.
-    let none = claims::c5_claims(&untracked, &untracked, None).unwrap();
+    let none = claims::c5_claims(&untracked, &untracked, None, Default::default()).unwrap();
     assert!(!claim(&none, "C1").holds);
     assert!(none.iter().all(|c| c.id != "C3"));
 }

@@ -17,10 +17,12 @@ mod common;
 #[path = "../entry_points/mod.rs"]
 mod entry_points;
 
+mod cli_attainable;
 mod cli_bench;
 mod cli_inspect;
 mod cli_learn;
 mod cli_paper;
+mod cli_reach_map;
 mod cli_sweep;
 mod cli_sweep_slurm_cluster;
 mod cli_trace_commands;
