@@ -4,6 +4,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::grasp::TaskBox;
 use super::limits::{Saturation, VelocityBounds};
+use super::oscillation::{OscillationGuard, OscillationSettings};
 use super::priority::{RecursiveTaskPriority, Task, literal_composition};
 
 /// The secondary task that has priority at a control step (method.md section 6); traces
@@ -124,6 +125,10 @@ pub struct Controller {
     alone: (RecursiveTaskPriority, Saturation),
     boxed: Task,
     active: Vec<(usize, f64)>,
+    /// Raises the lower levels' damping while the command oscillates.
+    guard: OscillationGuard,
+    /// The time of the last command, for the guard's release.
+    last_time: Option<f64>,
     command: Command,
 }
 
@@ -174,6 +179,9 @@ pub struct Command {
     /// top_residual_alone` is the part of the top level's error that the lower levels cause
     /// through the joints they drive to a bound.
     pub top_residual_alone: f64,
+    /// The weight of the oscillation guard's raised damping on the manipulability task
+    /// under this command (0: its own threshold; [`OscillationGuard`]).
+    pub raised_damping: f64,
 }
 
 /// `|xdot - A nu|` without allocating.
@@ -201,14 +209,24 @@ impl Controller {
             alone: (RecursiveTaskPriority::new(), Saturation::default()),
             boxed: Task::new(DMatrix::zeros(0, 0), DVector::zeros(0)),
             active: Vec::new(),
+            guard: OscillationGuard::new(OscillationSettings::default()),
+            last_time: None,
             command: Command {
                 nu: DVector::zeros(0),
                 priority: hierarchy.priority(0.0),
                 held: Vec::new(),
                 top_residual: 0.0,
                 top_residual_alone: 0.0,
+                raised_damping: 0.0,
             },
         }
+    }
+
+    /// The controller with the oscillation guard's settings (default:
+    /// [`OscillationSettings::default`]).
+    pub fn with_oscillation_guard(mut self, settings: OscillationSettings) -> Self {
+        self.guard = OscillationGuard::new(settings);
+        self
     }
 
     /// The generalized velocity at time `t` for the balance, position and manipulability
@@ -244,10 +262,12 @@ impl Controller {
         let priority = self.hierarchy.priority(t);
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
+        let time = t;
         let t = self.thresholds;
+        let manipulability_threshold = self.guard.threshold(t.manipulability);
         let (first_threshold, second_threshold) = match priority {
-            Priority::Manipulability => (t.manipulability, t.position),
-            Priority::Position => (t.position, t.manipulability),
+            Priority::Manipulability => (manipulability_threshold, t.position),
+            Priority::Position => (t.position, manipulability_threshold),
         };
         let levels = [t.balance, first_threshold, second_threshold];
         let composition = self.composition;
@@ -331,6 +351,10 @@ impl Controller {
             command.nu = DVector::zeros(dim);
         }
         command.nu.copy_from(self.saturation.velocity());
+        command.raised_damping = self.guard.weight();
+        let dt = self.last_time.map_or(0.0, |last| time - last);
+        self.guard.observe(&command.nu.as_slice()[offset..], dt);
+        self.last_time = Some(time);
         command.priority = priority;
         command.held.clear();
         command.held.extend_from_slice(self.saturation.held());

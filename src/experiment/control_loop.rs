@@ -249,7 +249,8 @@ impl ControlLoop {
                 Hierarchy::new(s.hierarchy(), s.control.switch_time),
                 s.control.composition,
                 s.control.damping_thresholds(),
-            ),
+            )
+            .with_oscillation_guard(s.control.oscillation_guard.settings()),
             balance_task: empty_task(),
             position_task: empty_task(),
             manipulability_task: empty_task(),

@@ -16,6 +16,7 @@ use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
+use crate::trace::RaisedDamping;
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
 use crate::trace::top_level::TopLevelAccumulator;
@@ -304,10 +305,21 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let started = Instant::now();
     let mut k = 0;
     let mut top_level = TopLevelAccumulator::default();
+    let mut raised: Option<RaisedDamping> = None;
     let simulated = prepared.simulate_steps(|state, step| {
         let record = &step.record;
         trace.push_step(record)?;
         top_level.push(step.command.top_residual, step.command.top_residual_alone);
+        let weight = step.command.raised_damping;
+        if weight > 0.0 {
+            let r = raised.get_or_insert(RaisedDamping {
+                steps: 0,
+                full_steps: 0,
+                first_t: record.t,
+            });
+            r.steps += 1;
+            r.full_steps += usize::from(weight >= 1.0);
+        }
         last.t = record.t;
         last.configuration.base_position = state.base_pose.translation.vector;
         last.configuration.base_orientation = state.base_pose.rotation;
@@ -379,6 +391,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     })?
     .with_time_split(simulated.physics_time)
     .with_top_level(top_level.finish())
+    .with_raised_damping(raised)
     .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {

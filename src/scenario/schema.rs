@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
-use crate::control::{Composition, DampingThresholds, HierarchyKind};
+use crate::control::{Composition, DampingThresholds, HierarchyKind, OscillationSettings};
 use crate::robot::{RobotDescription, Side};
 use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
 
@@ -321,6 +321,49 @@ pub struct TaskDamping {
     pub manipulability: Option<f64>,
 }
 
+/// `control.oscillation_guard:` the damping the manipulability task gets while the joint
+/// command oscillates from step to step (`control::OscillationSettings`, method.md 6.14).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OscillationGuardConfig {
+    /// On (default) or off.
+    pub enabled: bool,
+    /// Smallest change of the joint command between two steps that counts, rad/s.
+    pub reversal: f64,
+    /// Consecutive reversals that make an oscillation.
+    pub count: usize,
+    /// The manipulability task's damping threshold while the guard acts fully.
+    pub damping: f64,
+    /// Time over which the threshold returns to its own after the last oscillating step, s.
+    pub release: f64,
+}
+
+impl Default for OscillationGuardConfig {
+    fn default() -> Self {
+        let d = OscillationSettings::default();
+        OscillationGuardConfig {
+            enabled: d.enabled,
+            reversal: d.reversal,
+            count: d.count,
+            damping: d.damping,
+            release: d.release,
+        }
+    }
+}
+
+impl OscillationGuardConfig {
+    /// The controller's settings.
+    pub fn settings(&self) -> OscillationSettings {
+        OscillationSettings {
+            enabled: self.enabled,
+            reversal: self.reversal,
+            count: self.count,
+            damping: self.damping,
+            release: self.release,
+        }
+    }
+}
+
 /// `control:` the controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -339,6 +382,8 @@ pub struct ControlConfig {
     pub damping_threshold: f64,
     /// Per task, a threshold that replaces `damping_threshold` for that task's level.
     pub task_damping: TaskDamping,
+    /// More damping for the manipulability task while the command oscillates.
+    pub oscillation_guard: OscillationGuardConfig,
     /// Priority composition.
     pub composition: Composition,
     /// End-effector links (default per task: the right hand of the robot's description for
@@ -381,6 +426,7 @@ impl Default for ControlConfig {
             gains: Gains::default(),
             damping_threshold: 0.045,
             task_damping: TaskDamping::default(),
+            oscillation_guard: OscillationGuardConfig::default(),
             composition: Composition::Recursive,
             end_effectors: None,
             target: None,

@@ -567,3 +567,36 @@ fn task_damping_replaces_the_threshold_of_its_task_only() {
         f.error(&unknown)
     );
 }
+
+#[test]
+fn the_oscillation_guard_reads_its_settings_and_refuses_bad_ones() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    assert_eq!(
+        s.control.oscillation_guard.settings(),
+        crate::control::OscillationSettings::default()
+    );
+    let text = format!("{GOOD}  oscillation_guard:\n    enabled: false\n    release: 0.5\n");
+    let s = f.load(&text).unwrap();
+    let g = s.control.oscillation_guard.settings();
+    assert_eq!((g.enabled, g.release, g.count), (false, 0.5, 1));
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(again.control.oscillation_guard.settings(), g);
+    for (yaml, want) in [
+        (
+            "    count: 0\n",
+            "key `control.oscillation_guard.count`: must be at least 1",
+        ),
+        (
+            "    release: -1\n",
+            "key `control.oscillation_guard.release`: must be a finite number >= 0, got -1",
+        ),
+        (
+            "    damping: 0\n",
+            "key `control.oscillation_guard.damping`: must be a positive number, got 0",
+        ),
+    ] {
+        let bad = format!("{GOOD}  oscillation_guard:\n{yaml}");
+        assert!(f.error(&bad).ends_with(want), "{}", f.error(&bad));
+    }
+}

@@ -279,6 +279,21 @@ pub(super) fn validate(
             c.positive(key, t)?;
         }
     }
+    let guard = &ctl.oscillation_guard;
+    c.positive("control.oscillation_guard.reversal", guard.reversal)?;
+    c.positive("control.oscillation_guard.damping", guard.damping)?;
+    if guard.count == 0 {
+        return Err(c.err(
+            "control.oscillation_guard.count",
+            "must be at least 1".to_string(),
+        ));
+    }
+    if !(guard.release >= 0.0 && guard.release.is_finite()) {
+        return Err(c.err(
+            "control.oscillation_guard.release",
+            format!("must be a finite number >= 0, got {}", guard.release),
+        ));
+    }
     if let Some(t) = ctl.reach_time {
         c.positive("control.reach_time", t)?;
     }

@@ -15,7 +15,9 @@ pub mod top_level;
 pub mod transfer_figure;
 
 pub use error::TraceError;
-pub use summary::{AttainableSummary, EarlyStop, ErrorStats, RunInfo, RunStatus, Summary};
+pub use summary::{
+    AttainableSummary, EarlyStop, ErrorStats, RaisedDamping, RunInfo, RunStatus, Summary,
+};
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,
     StepRecord, TIME_COLUMN, Trace,

@@ -121,6 +121,18 @@ pub struct EarlyStop {
     pub step: Option<usize>,
 }
 
+/// The control steps whose manipulability task had the oscillation guard's raised damping
+/// (`control::OscillationGuard`, method.md 6.14).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RaisedDamping {
+    /// Steps with a weight above 0.
+    pub steps: usize,
+    /// Steps at the full weight (those that followed an oscillating one).
+    pub full_steps: usize,
+    /// Time of the first such step, s.
+    pub first_t: f64,
+}
+
 /// The content of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -169,6 +181,10 @@ pub struct Summary {
     /// The top level's residual, alone and with the lower levels, when the run measured it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_level: Option<TopLevelResidual>,
+    /// When the oscillation guard raised the manipulability task's damping (absent when it
+    /// never did).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub raised_damping: Option<RaisedDamping>,
     /// The joints of the named start posture that the run moved into the robot's
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -266,6 +282,7 @@ impl Summary {
             com_err,
             feet_drift,
             top_level: None,
+            raised_damping: None,
             start_posture_changes: Vec::new(),
             attainable: None,
         })
@@ -274,6 +291,12 @@ impl Summary {
     /// The summary with the start posture's changes.
     pub fn with_start_changes(mut self, changes: Vec<JointChange>) -> Summary {
         self.start_posture_changes = changes;
+        self
+    }
+
+    /// The summary with the oscillation guard's record.
+    pub fn with_raised_damping(mut self, raised: Option<RaisedDamping>) -> Summary {
+        self.raised_damping = raised;
         self
     }
 

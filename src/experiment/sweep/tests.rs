@@ -298,6 +298,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         com_err: None,
         feet_drift: Some(stats(0.0)),
         top_level: None,
+        raised_damping: None,
         start_posture_changes: Vec::new(),
         attainable: None,
     };
