@@ -1,0 +1,64 @@
+//! The oscillation guard (docs/method.md 6.14) on a reach at the edge of the workspace: the
+//! side target (0.3, -0.8, 1.1) from `home`, position first, kinematic mode, where the
+//! manipulability task's command alternates from step to step without the guard.
+
+use mantra::experiment::RunReport;
+use serde_json::json;
+
+use crate::common::{run_scenario as run, scenarios};
+
+fn max(r: &RunReport, column: &str) -> f64 {
+    let values = r.trace.numbers(column).unwrap();
+    values.iter().copied().fold(0.0, f64::max)
+}
+
+fn side_reach(guard: bool) -> RunReport {
+    let (r, _dir) = run(
+        &scenarios().join("sm_position_first.yaml"),
+        &[
+            ("control.target", json!([0.3, -0.8, 1.1])),
+            ("control.oscillation_guard.enabled", json!(guard)),
+        ],
+    );
+    r
+}
+
+#[test]
+fn the_guard_keeps_the_feet_where_the_oscillating_task_moved_them_by_centimetres() {
+    let (with, without) = (side_reach(true), side_reach(false));
+    let (feet_with, feet_without) = (max(&with, "feet_drift"), max(&without, "feet_drift"));
+    eprintln!("feet: guard {feet_with:.4} m, no guard {feet_without:.4} m");
+    // 2026-12-24: 3.4 mm with the guard, 115 mm without.
+    assert!(feet_with < 0.005, "with the guard: feet {feet_with} m");
+    assert!(
+        feet_without > 0.05,
+        "without the guard: feet {feet_without} m"
+    );
+    let raised = with.summary.raised_damping.expect("the guard acted");
+    assert!(raised.steps > 0 && raised.full_steps > 0, "{raised:?}");
+    // The guard acts only once the reach has begun to oscillate (from 1.5 s on).
+    assert!(raised.first_t > 1.0, "{raised:?}");
+    assert!(without.summary.raised_damping.is_none());
+}
+
+#[test]
+fn the_guard_leaves_the_shipped_sm_run_as_it_is() {
+    let runs: Vec<RunReport> = [true, false]
+        .into_iter()
+        .map(|guard| {
+            run(
+                &scenarios().join("sm_prescrewing.yaml"),
+                &[("control.oscillation_guard.enabled", json!(guard))],
+            )
+            .0
+        })
+        .collect();
+    assert!(runs[0].summary.raised_damping.is_none());
+    for column in ["manip_dist", "pos_err", "feet_drift"] {
+        assert_eq!(
+            runs[0].trace.numbers(column).unwrap(),
+            runs[1].trace.numbers(column).unwrap(),
+            "{column}"
+        );
+    }
+}
