@@ -125,7 +125,7 @@ pub struct Controller {
     alone: (RecursiveTaskPriority, Saturation),
     boxed: Task,
     active: Vec<(usize, f64)>,
-    /// Raises the lower levels' damping while the command oscillates.
+    /// Raises the manipulability task's damping while the command oscillates.
     guard: OscillationGuard,
     /// The time of the last command, for the guard's release.
     last_time: Option<f64>,

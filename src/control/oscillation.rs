@@ -1,4 +1,4 @@
-//! The oscillation guard: more damping for the levels below the top while the joint command
+//! The oscillation guard: more damping for the manipulability task while the joint command
 //! alternates from step to step (method.md section 6.14).
 
 use nalgebra::DVector;
@@ -7,13 +7,15 @@ use nalgebra::DVector;
 ///
 /// A period-2 oscillation of the command is the discrete controller's sign that a lower
 /// level's damped inverse overreaches: its step goes past what its linearization predicts
-/// and the next step comes back. Raising that level's damping shortens the step, as
+/// and the next step comes back. Raising the manipulability task's damping (the task whose
+/// goal the posture often cannot give, and the one that oscillates on the reach map) shortens
+/// its step, as
 /// Levenberg-Marquardt shortens a step that failed. The trade-off: a larger `damping` stops
 /// the oscillation sooner and tracks less closely while it acts; a shorter `release` gives
 /// the tracking back sooner and lets an oscillation that is not over start again.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OscillationSettings {
-    /// Off: the thresholds stay as given at every step.
+    /// Off: the manipulability task's threshold stays as given at every step.
     pub enabled: bool,
     /// Smallest change of the joint command between two steps (Euclidean norm, rad/s) that
     /// counts towards an oscillation.
@@ -21,9 +23,9 @@ pub struct OscillationSettings {
     /// Consecutive reversals (a change opposite to the one before, cosine below -1/2, both
     /// above `reversal`) that make an oscillation.
     pub count: usize,
-    /// The damping threshold of the levels below the top while the guard acts fully.
+    /// The manipulability task's damping threshold while the guard acts fully.
     pub damping: f64,
-    /// Time over which the raised thresholds return to their own after the last
+    /// Time over which the raised threshold returns to the task's own after the last
     /// oscillating step (s).
     pub release: f64,
 }
@@ -41,7 +43,7 @@ impl Default for OscillationSettings {
 }
 
 /// Watches the joint command from step to step and says how much of the raised damping
-/// the levels below the top get: weight `w` in `[0, 1]`, threshold `t + w (damping - t)`
+/// the manipulability task gets: weight `w` in `[0, 1]`, threshold `t + w (damping - t)`
 /// where that is larger than `t`. `w` is 1 from a step that completes an oscillation and
 /// falls linearly to 0 over `release` after it.
 #[derive(Debug, Clone)]
@@ -68,7 +70,7 @@ impl OscillationGuard {
         }
     }
 
-    /// The threshold `t` of a level below the top under the current weight.
+    /// The manipulability task's threshold `t` under the current weight.
     pub fn threshold(&self, t: f64) -> f64 {
         t.max(t + self.weight * (self.settings.damping - t))
     }

@@ -75,14 +75,9 @@ fn recomputed(trace: &Trace, best: &Trace, row: usize) -> (f64, Vector3<f64>) {
 fn the_sm_optimum_is_a_real_posture_above_the_bound_and_not_beaten_by_1000_starts() {
     let dir = tempfile::tempdir().unwrap();
     let run = sm_run(dir.path());
-    let (code, out, err) = mantra(&[
-        "attainable",
-        run.to_str().unwrap(),
-        "--times",
-        "4",
-        "--starts",
-        "8",
-    ]);
+    let run_dir = run.to_str().unwrap();
+    let attainable_cli = || mantra(&["attainable", run_dir, "--times", "4", "--starts", "8"]);
+    let (code, out, err) = attainable_cli();
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("4 times x 8 starts"), "{out}");
     let trace = Trace::read_csv(&run.join("trace.csv")).unwrap();
@@ -136,14 +131,7 @@ fn the_sm_optimum_is_a_real_posture_above_the_bound_and_not_beaten_by_1000_start
 
     // Deterministic: the same command gives the same file.
     let first = std::fs::read(run.join("attainable.csv")).unwrap();
-    let (code, _, err) = mantra(&[
-        "attainable",
-        run.to_str().unwrap(),
-        "--times",
-        "4",
-        "--starts",
-        "8",
-    ]);
+    let (code, _, err) = attainable_cli();
     assert_eq!(code, 0, "{err}");
     assert_eq!(first, std::fs::read(run.join("attainable.csv")).unwrap());
 }
