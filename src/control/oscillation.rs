@@ -51,6 +51,8 @@ pub struct OscillationGuard {
     settings: OscillationSettings,
     last: DVector<f64>,
     last_change: DVector<f64>,
+    /// Buffer of the current change (reused, so that a step allocates nothing).
+    change: DVector<f64>,
     reversals: usize,
     weight: f64,
     /// Control steps at which an oscillation was detected.
@@ -64,6 +66,7 @@ impl OscillationGuard {
             settings,
             last: DVector::zeros(0),
             last_change: DVector::zeros(0),
+            change: DVector::zeros(0),
             reversals: 0,
             weight: 0.0,
             detections: 0,
@@ -95,12 +98,15 @@ impl OscillationGuard {
         if self.last.len() != joints.len() {
             self.last = DVector::from_column_slice(joints);
             self.last_change = DVector::zeros(joints.len());
+            self.change = DVector::zeros(joints.len());
             return;
         }
-        let change = DVector::from_column_slice(joints) - &self.last;
-        let (a, b) = (change.norm(), self.last_change.norm());
+        for ((c, &q), &last) in self.change.iter_mut().zip(joints).zip(self.last.iter()) {
+            *c = q - last;
+        }
+        let (a, b) = (self.change.norm(), self.last_change.norm());
         let reversed =
-            a > s.reversal && b > s.reversal && change.dot(&self.last_change) < -0.5 * a * b;
+            a > s.reversal && b > s.reversal && self.change.dot(&self.last_change) < -0.5 * a * b;
         self.reversals = if reversed { self.reversals + 1 } else { 0 };
         if self.reversals >= s.count {
             self.weight = 1.0;
@@ -111,7 +117,7 @@ impl OscillationGuard {
             self.weight = 0.0;
         }
         self.last.copy_from_slice(joints);
-        self.last_change = change;
+        std::mem::swap(&mut self.last_change, &mut self.change);
     }
 }
 
