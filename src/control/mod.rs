@@ -25,5 +25,6 @@ pub use oscillation::{OscillationGuard, OscillationSettings};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};
 pub use tasks::{
-    BalanceReference, OrientationHold, balance_task, manipulability_task, position_task,
+    BalanceReference, OrientationHold, balance_task, error_clamp, manipulability_task,
+    position_task,
 };

@@ -135,18 +135,31 @@ pub fn position_task(
     }
 }
 
-/// The manipulability tracking task, written into `out`: `J_m nu = K_M e_M` with `J_m` the
-/// manipulability Jacobian (6 x (6 + n), Mandel rows) and `e_M = vec(Log_M(M_hat))` the
-/// Mandel vector of the logarithmic map of the desired ellipsoid at the current one.
+/// The manipulability tracking task, written into `out`: `J_m nu = K_M c e_M` with `J_m` the
+/// manipulability Jacobian (6 x (6 + n), Mandel rows), `e_M = vec(Log_M(M_hat))` the
+/// Mandel vector of the logarithmic map of the desired ellipsoid at the current one, and
+/// `c = min(1, d_max / d)` the error clamp of [`error_clamp`] (`d = d(M, M_hat)`).
 pub fn manipulability_task(
     manipulability_jacobian: &Matrix6xX<f64>,
     error: &Vector6<f64>,
+    clamp: f64,
     k_m: f64,
     out: &mut Task,
 ) {
     out.reset(6, manipulability_jacobian.ncols());
     out.jacobian.copy_from(manipulability_jacobian);
-    out.velocity.copy_from(&(error * k_m));
+    out.velocity.copy_from(&(error * (k_m * clamp)));
+}
+
+/// The error clamp `min(1, d_max / d)` of the manipulability task (method.md 6.15): beyond
+/// the affine-invariant distance `d_max` the task asks for the direction of `Log_M(M_hat)`
+/// at the length it has at `d_max`, not for more. 1 for `d <= d_max` (and for `d = 0`).
+pub fn error_clamp(distance: f64, max_distance: f64) -> f64 {
+    if distance > max_distance {
+        max_distance / distance
+    } else {
+        1.0
+    }
 }
 
 #[cfg(test)]
@@ -319,6 +332,7 @@ mod tests {
         manipulability_task(
             &jm,
             &Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0),
+            1.0,
             0.5,
             &mut t,
         );
@@ -327,5 +341,35 @@ mod tests {
             DMatrix::from_fn(6, 3, |i, c| (i * 3 + c) as f64)
         );
         assert_eq!(t.velocity.as_slice(), &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
+    }
+
+    /// The clamped error keeps its direction and has the length the error has at `d_max`:
+    /// for a desired ellipsoid `M_hat = M^(1/2) expm(s X) M^(1/2)` (`|X|_F = 1`) the
+    /// distance is `s` and `Log_M(M_hat)` is linear in `s`, so the clamped task at distance
+    /// `d > d_max` equals the unclamped one at `d_max`.
+    #[test]
+    fn the_error_clamp_shortens_the_error_to_its_length_at_the_largest_distance() {
+        use crate::spd::{SpdPoint, mandel3};
+        use nalgebra::Matrix3;
+        let m = Matrix3::new(0.3, 0.05, 0.0, 0.05, 0.2, 0.02, 0.0, 0.02, 0.1);
+        let x = Matrix3::new(0.5, 0.2, -0.1, 0.2, -0.3, 0.4, -0.1, 0.4, 0.1);
+        let point = SpdPoint::new(&m).unwrap();
+        let desired_at = |d: f64| point.exp_whitened(&(x * (d / x.norm()))).unwrap();
+        let jm = Matrix6xX::from_element(2, 1.0);
+        let task_at = |d: f64, d_max: f64| {
+            let md = desired_at(d);
+            let distance = point.distance(&md).unwrap();
+            assert!((distance - d).abs() < 1e-9, "{distance} {d}");
+            let e = mandel3(&point.log(&md).unwrap());
+            let mut t = Task::new(DMatrix::zeros(0, 0), DVector::zeros(0));
+            manipulability_task(&jm, &e, error_clamp(distance, d_max), 3.0, &mut t);
+            t.velocity
+        };
+        let at_max = task_at(1.8, 100.0);
+        let clamped = task_at(3.6, 1.8);
+        assert!((&clamped - &at_max).norm() < 1e-9 * at_max.norm());
+        assert_eq!(task_at(1.2, 1.8), task_at(1.2, 100.0));
+        assert_eq!(error_clamp(0.0, 1.8), 1.0);
+        assert_eq!(error_clamp(3.6, 1.8), 0.5);
     }
 }

@@ -118,6 +118,8 @@ pub struct ControlLoop {
     dt: f64,
     k_x: f64,
     k_m: f64,
+    /// The manipulability task's error clamp `d_max` (`control.manipulability_error_clamp`).
+    max_distance: f64,
     balance: BalanceReference,
     references: References,
     hold_orientations: Option<Vec<UnitQuaternion<f64>>>,
@@ -230,6 +232,7 @@ impl ControlLoop {
             dt: s.control.period,
             k_x: s.control.gains.position,
             k_m: s.control.gains.manipulability,
+            max_distance: s.control.manipulability_error_clamp,
             balance,
             references,
             hold_orientations,
@@ -319,7 +322,7 @@ impl ControlLoop {
     /// orientation hold when a load is gripped; with a relative grasp instead the
     /// relative-pose task and the common-pose box, and the carried angular momentum held at
     /// zero in the balance task, method.md section 6.11) and the manipulability task (`J_m nu = K_M
-    /// vec(Log_M(M_hat))`), within the joint velocity bounds that keep every joint
+    /// c vec(Log_M(M_hat))`, `c` the error clamp), within the joint velocity bounds that keep every joint
     /// `LIMIT_MARGIN` inside its limits over one period (frozen joints held at 0).
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
         self.robot.evaluate(state)?;
@@ -386,6 +389,7 @@ impl ControlLoop {
         control::manipulability_task(
             &eval.manipulability_jacobian,
             &e_m,
+            control::error_clamp(dist, self.max_distance),
             self.k_m,
             &mut self.manipulability_task,
         );

@@ -384,6 +384,10 @@ pub struct ControlConfig {
     pub task_damping: TaskDamping,
     /// More damping for the manipulability task while the command oscillates.
     pub oscillation_guard: OscillationGuardConfig,
+    /// The affine-invariant distance `d_max` beyond which the manipulability task's error is
+    /// clamped to that length (`K_M min(1, d_max / d) e_M`); a value above every distance
+    /// of the run (e.g. 100) turns the clamp off.
+    pub manipulability_error_clamp: f64,
     /// Priority composition.
     pub composition: Composition,
     /// End-effector links (default per task: the right hand of the robot's description for
@@ -427,6 +431,7 @@ impl Default for ControlConfig {
             damping_threshold: 0.045,
             task_damping: TaskDamping::default(),
             oscillation_guard: OscillationGuardConfig::default(),
+            manipulability_error_clamp: 1.8,
             composition: Composition::Recursive,
             end_effectors: None,
             target: None,

@@ -600,3 +600,27 @@ fn the_oscillation_guard_reads_its_settings_and_refuses_bad_ones() {
         assert!(f.error(&bad).ends_with(want), "{}", f.error(&bad));
     }
 }
+
+#[test]
+fn the_error_clamp_reads_its_distance_and_refuses_a_bad_one() {
+    let f = Fixture::new();
+    assert_eq!(
+        f.load(GOOD).unwrap().control.manipulability_error_clamp,
+        1.8
+    );
+    let s = f
+        .load(&format!("{GOOD}  manipulability_error_clamp: 2.5\n"))
+        .unwrap();
+    assert_eq!(s.control.manipulability_error_clamp, 2.5);
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(again.control.manipulability_error_clamp, 2.5);
+    let key = "key `control.manipulability_error_clamp`";
+    for (value, want) in [
+        ("0", format!("{key}: must be a positive number, got 0")),
+        ("-1", format!("{key}: must be a positive number, got -1")),
+        (".nan", format!("{key}: must be a finite number, got .nan")),
+    ] {
+        let bad = format!("{GOOD}  manipulability_error_clamp: {value}\n");
+        assert!(f.error(&bad).ends_with(&want), "{}", f.error(&bad));
+    }
+}

@@ -294,6 +294,10 @@ pub(super) fn validate(
             format!("must be a finite number >= 0, got {}", guard.release),
         ));
     }
+    c.positive(
+        "control.manipulability_error_clamp",
+        ctl.manipulability_error_clamp,
+    )?;
     if let Some(t) = ctl.reach_time {
         c.positive("control.reach_time", t)?;
     }

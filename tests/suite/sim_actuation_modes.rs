@@ -136,10 +136,12 @@ fn straight_legged_reach_completes_in_motors_mode() {
 }
 
 /// The straight-legged reach in motors mode with the manipulability task damped below 0.1
-/// (`control.task_damping.manipulability`), for five targets 1e-7 m apart: each keeps the
-/// feet within 1 cm and ends the hand within 2 cm, and they agree within 5 mm in both, so
-/// the outcome is no longer chaotic (measured 2026-12-22: feet 3.3-5.3 mm, hand 5.6-9.3 mm;
-/// with the default damping the same reach drifts 22 mm and is chaotic, method.md 8.12).
+/// (`control.task_damping.manipulability`) and without the error clamp, for five targets
+/// 1e-7 m apart: each keeps the feet within 1 cm and ends the hand within 2 cm, and they
+/// agree within 5 mm in both, so the outcome is no longer chaotic (measured 2026-12-24:
+/// feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the default damping the same reach drifts
+/// 16-33 mm and is chaotic, method.md 8.12; with the damping and the clamp of 6.15 together
+/// the hand ends 4.5-19.5 mm short, 15 mm apart, method.md 8.15).
 #[test]
 fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
     let mut feet = Vec::new();
@@ -155,6 +157,7 @@ fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
                     json!([1.0 + k as f64 * 1e-7, -0.05, 1.15]),
                 ),
                 ("control.task_damping.manipulability", json!(0.1)),
+                ("control.manipulability_error_clamp", json!(100.0)),
                 (
                     "desired",
                     json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
