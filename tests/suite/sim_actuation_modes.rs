@@ -135,35 +135,27 @@ fn straight_legged_reach_completes_in_motors_mode() {
     );
 }
 
-/// The straight-legged reach in motors mode with the manipulability task damped below 0.1
-/// (`control.task_damping.manipulability`) and without the error clamp, for five targets
-/// 1e-7 m apart: each keeps the feet within 1 cm and ends the hand within 2 cm, and they
-/// agree within 5 mm in both, so the outcome is no longer chaotic (measured 2026-12-24:
-/// feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the default damping the same reach drifts
-/// 16-33 mm and is chaotic, method.md 8.12; with the damping and the clamp of 6.15 together
-/// the hand ends 4.5-19.5 mm short, 15 mm apart, method.md 8.15).
-#[test]
-fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
+/// The straight-legged reach in motors mode with `overrides`, for five targets 1e-7 m
+/// apart: each keeps the feet within 1 cm and ends the hand within 2 cm, and they agree
+/// within 5 mm in both, so the outcome is not chaotic.
+fn straight_legged_motors_reach_holds(overrides: &[(&str, serde_json::Value)]) {
     let mut feet = Vec::new();
     let mut hand = Vec::new();
     for k in -2..=2 {
-        let (r, _dir) = run(
-            &scenarios().join("sm_position_first.yaml"),
-            &[
-                ("physics.actuation", json!("motors")),
-                ("robot.posture", json!("straight_legs")),
-                (
-                    "control.target",
-                    json!([1.0 + k as f64 * 1e-7, -0.05, 1.15]),
-                ),
-                ("control.task_damping.manipulability", json!(0.1)),
-                ("control.manipulability_error_clamp", json!(100.0)),
-                (
-                    "desired",
-                    json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
-                ),
-            ],
-        );
+        let mut set = vec![
+            ("physics.actuation", json!("motors")),
+            ("robot.posture", json!("straight_legs")),
+            (
+                "control.target",
+                json!([1.0 + k as f64 * 1e-7, -0.05, 1.15]),
+            ),
+            (
+                "desired",
+                json!({"constant": [[0.3, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.2]]}),
+            ),
+        ];
+        set.extend(overrides.iter().cloned());
+        let (r, _dir) = run(&scenarios().join("sm_position_first.yaml"), &set);
         feet.push(max(&r, "feet_drift"));
         hand.push(last(&r, "pos_err"));
     }
@@ -177,6 +169,27 @@ fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
         spread(&feet) < 0.005 && spread(&hand) < 0.005,
         "feet {feet:?}, hand {hand:?}"
     );
+}
+
+/// The straight-legged reach in motors mode with the centre-of-mass gain halved
+/// (`control.gains.com: 5`), defaults otherwise (measured 2026-12-25: feet 1.2-1.5 mm, hand
+/// 6.6-7.3 mm; with the default K_com = 10 the feet drift 16-33 mm and the outcome is
+/// chaotic, method.md 8.16).
+#[test]
+fn a_halved_com_gain_keeps_the_motors_reach_in_balance() {
+    straight_legged_motors_reach_holds(&[("control.gains.com", json!(5.0))]);
+}
+
+/// The same reach with the manipulability task damped below 0.1
+/// (`control.task_damping.manipulability`) and without the error clamp (measured
+/// 2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the damping and the clamp of 6.15
+/// together the hand ends 4.5-19.5 mm short, 15 mm apart, method.md 8.15).
+#[test]
+fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
+    straight_legged_motors_reach_holds(&[
+        ("control.task_damping.manipulability", json!(0.1)),
+        ("control.manipulability_error_clamp", json!(100.0)),
+    ]);
 }
 
 /// Members of each ensemble in the convergence study.
