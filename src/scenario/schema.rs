@@ -288,9 +288,10 @@ pub struct Gains {
     pub position: f64,
     /// Manipulability gain K_M.
     pub manipulability: f64,
-    /// Centre-of-mass gain K_com.
+    /// Centre-of-mass gain K_com (5: at 7 and above the straight-legged stance rocks in
+    /// motors mode, docs/method.md 8.16).
     pub com: f64,
-    /// Foot position gain K_f.
+    /// Foot position gain K_f (5, with K_com).
     pub feet: f64,
 }
 
@@ -299,8 +300,8 @@ impl Default for Gains {
         Gains {
             position: 2.0,
             manipulability: 3.0,
-            com: 10.0,
-            feet: 10.0,
+            com: 5.0,
+            feet: 5.0,
         }
     }
 }

@@ -112,29 +112,6 @@ fn straight_legged_reach_keeps_the_feet() {
     assert!(top.alone_mean > 0.5 * top.mean, "{top:?}");
 }
 
-/// The same reach in motors mode completes: a joint motor's overshoot of a limit is a
-/// saturation, not a run failure (it once aborted with `joint j_arm1_4 beyond its limit`).
-/// Completion is all this asserts. Near the edge of the reach (t > 1.5 s) the motors and the
-/// controller exchange an oscillation, largest in leg 4's hip and ankle yaw (nearly parallel
-/// axes on a straight leg), and the outcome is chaotic: over targets 1e-7 m apart and null
-/// levels 1e-12 to 1e-9 the feet drift 2.5-7.6 cm and the hand ends 1-17 cm from the target
-/// (measured 2026-12-18; with the knee ranges, 22 mm and 31 mm, 2026-12-22, method.md
-/// 8.12), so no bound on them would be a property of the code. Completion
-/// itself holds for the default motor gains only: with the exact critical damping (632.46
-/// instead of 632) a shoulder ends 14 mrad past its limit at t = 1.64 s (`docs/method.md`
-/// 8.5), so a change of the physics or the controller that breaks this test may be the same
-/// chaos rather than a regression.
-#[test]
-fn straight_legged_reach_completes_in_motors_mode() {
-    let (r, _dir) = straight_legged_reach("motors");
-    eprintln!(
-        "reach, motors: feet {:.2} mm, CoM {:.2} mm, pos_err {:.2} mm",
-        max(&r, "feet_drift") * 1e3,
-        max(&r, "com_err") * 1e3,
-        last(&r, "pos_err") * 1e3
-    );
-}
-
 /// The straight-legged reach in motors mode with `overrides`, for five targets 1e-7 m
 /// apart: each keeps the feet within 1 cm and ends the hand within 2 cm, and they agree
 /// within 5 mm in both, so the outcome is not chaotic.
@@ -171,22 +148,27 @@ fn straight_legged_motors_reach_holds(overrides: &[(&str, serde_json::Value)]) {
     );
 }
 
-/// The straight-legged reach in motors mode with the centre-of-mass gain halved
-/// (`control.gains.com: 5`), defaults otherwise (measured 2026-12-25: feet 1.2-1.5 mm, hand
-/// 6.6-7.3 mm; with the default K_com = 10 the feet drift 16-33 mm and the outcome is
-/// chaotic, method.md 8.16).
+/// The straight-legged reach in motors mode with the default gains (`K_com = K_f = 5`;
+/// measured 2026-12-25: feet 2.5-2.8 mm, CoM 3.4-3.7 mm, hand 4.1-4.9 mm). With the balance
+/// gains at 10, the defaults before, the feet drifted 16-33 mm, the hand ended 25-70 mm
+/// short and the outcome was chaotic (method.md 8.16). A joint motor's overshoot of a limit
+/// is a saturation, not a run failure (this reach once aborted with `joint j_arm1_4 beyond
+/// its limit`).
 #[test]
-fn a_halved_com_gain_keeps_the_motors_reach_in_balance() {
-    straight_legged_motors_reach_holds(&[("control.gains.com", json!(5.0))]);
+fn the_straight_legged_reach_holds_in_motors_mode() {
+    straight_legged_motors_reach_holds(&[]);
 }
 
-/// The same reach with the manipulability task damped below 0.1
-/// (`control.task_damping.manipulability`) and without the error clamp (measured
-/// 2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the damping and the clamp of 6.15
-/// together the hand ends 4.5-19.5 mm short, 15 mm apart, method.md 8.15).
+/// The same reach with the balance gains at 10 (the defaults before 2026-12-25), the
+/// manipulability task damped below 0.1 (`control.task_damping.manipulability`) and without
+/// the error clamp (measured 2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the damping
+/// and the clamp of 6.15 together the hand ends 4.5-19.5 mm short, 15 mm apart, method.md
+/// 8.15).
 #[test]
 fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
     straight_legged_motors_reach_holds(&[
+        ("control.gains.com", json!(10.0)),
+        ("control.gains.feet", json!(10.0)),
         ("control.task_damping.manipulability", json!(0.1)),
         ("control.manipulability_error_clamp", json!(100.0)),
     ]);
