@@ -372,15 +372,15 @@ fn the_default_physics_step_is_converged() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Six right-hand targets (two to the side, where the default damping loses the balance, one
-/// far forward, one low, one high, one to the left), from `home`, under position first
-/// with the manipulability task damped below 0.1 (`control.task_damping.manipulability`), in
-/// both modes: the bounds of issue 26 for every cell (feet and CoM under 5 mm / 10 mm, hand
-/// under 1 cm / 2 cm, kinematic / motors). Measured 2026-12-22: feet and CoM under 2.3 mm,
-/// hand under 2.5 mm; with the default damping two of these cells drift 82 and 115 mm in
-/// kinematic mode (method.md 8.12).
+/// Six right-hand targets (two to the side, one far forward, one low, one high, one to the
+/// left), from `home`, under position first with the default controller, in both modes:
+/// the bounds of issue 26 for every cell (feet and CoM under 5 mm / 10 mm, hand under 1 cm /
+/// 2 cm, kinematic / motors). Measured 2026-12-25: feet under 0.8 mm, CoM under 1.2 mm, hand
+/// under 1.9 mm. Before the error clamp and the balance gains of 5 (method.md 6.15, 8.16) it
+/// held only with the manipulability task damped below 0.1; two of these cells then drifted
+/// 82 and 115 mm in kinematic mode (method.md 8.12).
 #[test]
-fn an_edge_slice_of_the_reach_map_keeps_its_balance_with_a_damped_manipulability_task() {
+fn an_edge_slice_of_the_reach_map_keeps_its_balance() {
     let targets = [
         [0.3, -0.8, 1.1],
         [0.5, -0.7, 1.15],
@@ -396,7 +396,6 @@ fn an_edge_slice_of_the_reach_map_keeps_its_balance_with_a_damped_manipulability
                 &[
                     ("physics.actuation", json!(mode)),
                     ("control.target", json!(target)),
-                    ("control.task_damping.manipulability", json!(0.1)),
                 ],
             );
             let (feet, com, end) = (
