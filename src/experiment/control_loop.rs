@@ -321,9 +321,10 @@ impl ControlLoop {
     /// balance task, the hand task (`xdot = xdot_ref + K_x (x_ref - x)`, with the
     /// orientation hold when a load is gripped; with a relative grasp instead the
     /// relative-pose task and the common-pose box, and the carried angular momentum held at
-    /// zero in the balance task, method.md section 6.11) and the manipulability task (`J_m nu = K_M
-    /// c vec(Log_M(M_hat))`, `c` the error clamp), within the joint velocity bounds that keep every joint
-    /// `LIMIT_MARGIN` inside its limits over one period (frozen joints held at 0).
+    /// zero in the balance task, method.md section 6.11) and the manipulability task
+    /// (`J_m nu = K_M c vec(Log_M(M_hat))`, `c` the error clamp), within the joint velocity
+    /// bounds that keep every joint `LIMIT_MARGIN` inside its limits over one period (frozen
+    /// joints held at 0).
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
         self.robot.evaluate(state)?;
         let eval = self.robot.evaluation();
