@@ -12,8 +12,11 @@ use nalgebra::DVector;
 /// its step, as
 /// Levenberg-Marquardt shortens a step that failed. The trade-off: a larger `damping` stops
 /// the oscillation sooner and tracks less closely while it acts; a shorter `release` gives
-/// the tracking back sooner and lets an oscillation that is not over start again.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// the tracking back sooner and lets an oscillation that is not over start again. A
+/// scenario's `control.oscillation_guard` map has these fields; a missing one keeps its
+/// default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct OscillationSettings {
     /// Off: the manipulability task's threshold stays as given at every step.
     pub enabled: bool,

@@ -253,7 +253,7 @@ impl ControlLoop {
                 s.control.composition,
                 s.control.damping_thresholds(),
             )
-            .with_oscillation_guard(s.control.oscillation_guard.settings()),
+            .with_oscillation_guard(s.control.oscillation_guard),
             balance_task: empty_task(),
             position_task: empty_task(),
             manipulability_task: empty_task(),

@@ -26,8 +26,8 @@ use crate::robot::RobotDescription;
 pub use error::ScenarioError;
 pub use schema::{
     ControlConfig, DemonstrationsConfig, Desired, Gains, GraspMode, LearningConfig,
-    MAX_CONTROL_STEPS, MotorGainsConfig, OscillationGuardConfig, OutputConfig, PhysicsConfig,
-    RobotConfig, Scenario, SyntheticConfig, Target, TaskDamping, TransferTask, WorldConfig,
+    MAX_CONTROL_STEPS, MotorGainsConfig, OutputConfig, PhysicsConfig, RobotConfig, Scenario,
+    SyntheticConfig, Target, TaskDamping, TransferTask, WorldConfig,
 };
 
 use keys::KeyLines;

@@ -322,49 +322,6 @@ pub struct TaskDamping {
     pub manipulability: Option<f64>,
 }
 
-/// `control.oscillation_guard:` the damping the manipulability task gets while the joint
-/// command oscillates from step to step (`control::OscillationSettings`, method.md 6.14).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OscillationGuardConfig {
-    /// On (default) or off.
-    pub enabled: bool,
-    /// Smallest change of the joint command between two steps that counts, rad/s.
-    pub reversal: f64,
-    /// Consecutive reversals that make an oscillation.
-    pub count: usize,
-    /// The manipulability task's damping threshold while the guard acts fully.
-    pub damping: f64,
-    /// Time over which the threshold returns to its own after the last oscillating step, s.
-    pub release: f64,
-}
-
-impl Default for OscillationGuardConfig {
-    fn default() -> Self {
-        let d = OscillationSettings::default();
-        OscillationGuardConfig {
-            enabled: d.enabled,
-            reversal: d.reversal,
-            count: d.count,
-            damping: d.damping,
-            release: d.release,
-        }
-    }
-}
-
-impl OscillationGuardConfig {
-    /// The controller's settings.
-    pub fn settings(&self) -> OscillationSettings {
-        OscillationSettings {
-            enabled: self.enabled,
-            reversal: self.reversal,
-            count: self.count,
-            damping: self.damping,
-            release: self.release,
-        }
-    }
-}
-
 /// `control:` the controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -383,8 +340,9 @@ pub struct ControlConfig {
     pub damping_threshold: f64,
     /// Per task, a threshold that replaces `damping_threshold` for that task's level.
     pub task_damping: TaskDamping,
-    /// More damping for the manipulability task while the command oscillates.
-    pub oscillation_guard: OscillationGuardConfig,
+    /// More damping for the manipulability task while the command oscillates
+    /// (`control.oscillation_guard:`, method.md 6.14).
+    pub oscillation_guard: OscillationSettings,
     /// The affine-invariant distance `d_max` beyond which the manipulability task's error is
     /// clamped to that length (`K_M min(1, d_max / d) e_M`); a value above every distance
     /// of the run (e.g. 100) turns the clamp off.
@@ -431,7 +389,7 @@ impl Default for ControlConfig {
             gains: Gains::default(),
             damping_threshold: 0.045,
             task_damping: TaskDamping::default(),
-            oscillation_guard: OscillationGuardConfig::default(),
+            oscillation_guard: OscillationSettings::default(),
             manipulability_error_clamp: 1.8,
             composition: Composition::Recursive,
             end_effectors: None,

@@ -573,15 +573,15 @@ fn the_oscillation_guard_reads_its_settings_and_refuses_bad_ones() {
     let f = Fixture::new();
     let s = f.load(GOOD).unwrap();
     assert_eq!(
-        s.control.oscillation_guard.settings(),
+        s.control.oscillation_guard,
         crate::control::OscillationSettings::default()
     );
     let text = format!("{GOOD}  oscillation_guard:\n    enabled: false\n    release: 0.5\n");
     let s = f.load(&text).unwrap();
-    let g = s.control.oscillation_guard.settings();
+    let g = s.control.oscillation_guard;
     assert_eq!((g.enabled, g.release, g.count), (false, 0.5, 1));
     let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
-    assert_eq!(again.control.oscillation_guard.settings(), g);
+    assert_eq!(again.control.oscillation_guard, g);
     for (yaml, want) in [
         (
             "    count: 0\n",
