@@ -12,6 +12,7 @@ mod oscillation;
 mod pinv;
 mod priority;
 mod tasks;
+mod time_scaling;
 
 pub use grasp::{
     CarriedLoad, RelativeGrasp, TaskBox, carried_angular_momentum, common_pose_box,
@@ -28,3 +29,4 @@ pub use tasks::{
     BalanceReference, OrientationHold, balance_task, error_clamp, manipulability_task,
     position_task,
 };
+pub use time_scaling::{JointMotion, MIN_RATE, TimeScaling, TimeScalingSettings};

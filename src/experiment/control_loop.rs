@@ -8,8 +8,9 @@ use super::error::ExperimentError;
 use super::robot::{Evaluation, RobotKinematics, description_of};
 use crate::control::HierarchyKind;
 use crate::control::{
-    self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, OrientationHold,
-    RelativeGrasp, Task, TaskBox, VelocityBounds, joint_velocity_bounds,
+    self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, JointMotion,
+    OrientationHold, RelativeGrasp, Task, TaskBox, TimeScaling, VelocityBounds,
+    joint_velocity_bounds,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
@@ -78,6 +79,12 @@ impl References {
         }
     }
 
+    /// Whether some hand's reference moves at `t` (inside its path, towards a goal that is
+    /// not its start).
+    fn moving(&self, t: f64) -> bool {
+        t >= self.begin && t < self.begin + self.length && self.start != self.goal
+    }
+
     /// The reference positions and velocities at `t`, into `positions` and `velocities`.
     fn at(&self, t: f64, positions: &mut [Vector3<f64>], velocities: &mut [Vector3<f64>]) {
         for (h, (a, b)) in self.start.iter().zip(&self.goal).enumerate() {
@@ -105,6 +112,11 @@ pub struct ControlStep<'a> {
     pub hand_goals: &'a [Vector3<f64>],
     /// The balance task's foot references (the feet at the first state).
     pub feet_references: &'a [Vector3<f64>],
+    /// The rate of the hand reference's clock at this step (1: the run's own time;
+    /// [`TimeScaling`]).
+    pub reference_rate: f64,
+    /// The hand reference's time at this step, s.
+    pub reference_time: f64,
 }
 
 /// The control loop of one run: balance, position and manipulability tasks, composed in
@@ -122,6 +134,8 @@ pub struct ControlLoop {
     max_distance: f64,
     balance: BalanceReference,
     references: References,
+    /// The hand reference's clock.
+    time_scaling: TimeScaling,
     hold_orientations: Option<Vec<UnitQuaternion<f64>>>,
     grasp: Option<RelativeGrasp>,
     task_box: TaskBox,
@@ -235,6 +249,7 @@ impl ControlLoop {
             max_distance: s.control.manipulability_error_clamp,
             balance,
             references,
+            time_scaling: TimeScaling::new(s.control.time_scaling),
             hold_orientations,
             grasp,
             task_box: TaskBox::empty(),
@@ -324,7 +339,8 @@ impl ControlLoop {
     /// zero in the balance task, method.md section 6.11) and the manipulability task
     /// (`J_m nu = K_M c vec(Log_M(M_hat))`, `c` the error clamp), within the joint velocity
     /// bounds that keep every joint `LIMIT_MARGIN` inside its limits over one period (frozen
-    /// joints held at 0).
+    /// joints held at 0). The hand reference `x_ref(tau)` runs on the clock of
+    /// [`TimeScaling`], its velocity scaled by the clock's rate.
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
         self.robot.evaluate(state)?;
         let eval = self.robot.evaluation();
@@ -339,12 +355,23 @@ impl ControlLoop {
             self.extra.extend(state.q.iter());
         }
 
-        // The command.
+        // The command. The hand reference runs on its own clock, slowed while the last
+        // command neared the joints' velocity limits; its velocity is scaled by the rate.
+        let moving = self.references.moving(self.time_scaling.time(t));
+        let motion = JointMotion {
+            qdot: &self.qdot,
+            vmax: &self.vmax,
+            frozen: &self.frozen,
+        };
+        let (reference_time, reference_rate) = self.time_scaling.step(t, self.dt, motion, moving);
         self.references.at(
-            t,
+            reference_time,
             &mut self.reference_positions,
             &mut self.reference_velocities,
         );
+        for v in &mut self.reference_velocities {
+            *v *= reference_rate;
+        }
         control::balance_task(
             &self.balance,
             &eval.foot_jacobians,
@@ -509,6 +536,8 @@ impl ControlLoop {
             hand_references: &self.reference_positions,
             hand_goals: &self.references.goal,
             feet_references: &self.balance.feet,
+            reference_rate,
+            reference_time,
         })
     }
 }

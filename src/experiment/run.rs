@@ -16,10 +16,10 @@ use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
-use crate::trace::RaisedDamping;
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
 use crate::trace::top_level::TopLevelAccumulator;
+use crate::trace::{RaisedDamping, SlowedReference};
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -306,6 +306,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let mut k = 0;
     let mut top_level = TopLevelAccumulator::default();
     let mut raised: Option<RaisedDamping> = None;
+    let mut slowed: Option<SlowedReference> = None;
     let simulated = prepared.simulate_steps(|state, step| {
         let record = &step.record;
         trace.push_step(record)?;
@@ -319,6 +320,19 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             });
             r.steps += 1;
             r.full_steps += usize::from(weight >= 1.0);
+        }
+        if step.reference_rate < 1.0 {
+            let s = slowed.get_or_insert(SlowedReference {
+                steps: 0,
+                min_rate: 1.0,
+                first_t: record.t,
+                final_lag: 0.0,
+            });
+            s.steps += 1;
+            s.min_rate = s.min_rate.min(step.reference_rate);
+        }
+        if let Some(s) = slowed.as_mut() {
+            s.final_lag = record.t - step.reference_time;
         }
         last.t = record.t;
         last.configuration.base_position = state.base_pose.translation.vector;
@@ -392,6 +406,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     .with_time_split(simulated.physics_time)
     .with_top_level(top_level.finish())
     .with_raised_damping(raised)
+    .with_slowed_reference(slowed)
     .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {

@@ -11,7 +11,9 @@ use std::path::PathBuf;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
-use crate::control::{Composition, DampingThresholds, HierarchyKind, OscillationSettings};
+use crate::control::{
+    Composition, DampingThresholds, HierarchyKind, OscillationSettings, TimeScalingSettings,
+};
 use crate::robot::{RobotDescription, Side};
 use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
 
@@ -343,6 +345,9 @@ pub struct ControlConfig {
     /// More damping for the manipulability task while the command oscillates
     /// (`control.oscillation_guard:`, method.md 6.14).
     pub oscillation_guard: OscillationSettings,
+    /// The hand reference's clock slows down while the command nears the joints' velocity
+    /// limits (`control.time_scaling:`, method.md 6.16).
+    pub time_scaling: TimeScalingSettings,
     /// The affine-invariant distance `d_max` beyond which the manipulability task's error is
     /// clamped to that length (`K_M min(1, d_max / d) e_M`); a value above every distance
     /// of the run (e.g. 100) turns the clamp off.
@@ -390,6 +395,7 @@ impl Default for ControlConfig {
             damping_threshold: 0.045,
             task_damping: TaskDamping::default(),
             oscillation_guard: OscillationSettings::default(),
+            time_scaling: TimeScalingSettings::default(),
             manipulability_error_clamp: 1.8,
             composition: Composition::Recursive,
             end_effectors: None,

@@ -602,6 +602,44 @@ fn the_oscillation_guard_reads_its_settings_and_refuses_bad_ones() {
 }
 
 #[test]
+fn the_time_scaling_reads_its_settings_and_refuses_bad_ones() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    assert_eq!(
+        s.control.time_scaling,
+        crate::control::TimeScalingSettings::default()
+    );
+    let text = format!("{GOOD}  time_scaling:\n    share: 0.5\n");
+    let s = f.load(&text).unwrap();
+    let t = s.control.time_scaling;
+    assert_eq!((t.enabled, t.share, t.recovery), (true, 0.5, 0.2));
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(again.control.time_scaling, t);
+    for (yaml, want) in [
+        (
+            "    share: 1.5\n",
+            "key `control.time_scaling.share`: must be at most 1 (a share of the velocity limits), got 1.5",
+        ),
+        (
+            "    share: 0\n",
+            "key `control.time_scaling.share`: must be a positive number, got 0",
+        ),
+        (
+            "    recovery: .nan\n",
+            "key `control.time_scaling.recovery`: must be a finite number, got .nan",
+        ),
+    ] {
+        let bad = format!("{GOOD}  time_scaling:\n{yaml}");
+        assert!(f.error(&bad).ends_with(want), "{}", f.error(&bad));
+    }
+    assert!(
+        f.error(&format!("{GOOD}  time_scaling:\n    rate: 1\n"))
+            .contains("rate"),
+        "an unknown key is named"
+    );
+}
+
+#[test]
 fn the_error_clamp_reads_its_distance_and_refuses_a_bad_one() {
     let f = Fixture::new();
     assert_eq!(

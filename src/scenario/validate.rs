@@ -294,6 +294,18 @@ pub(super) fn validate(
             format!("must be a finite number >= 0, got {}", guard.release),
         ));
     }
+    let scaling = &ctl.time_scaling;
+    c.positive("control.time_scaling.share", scaling.share)?;
+    if scaling.share > 1.0 {
+        return Err(c.err(
+            "control.time_scaling.share",
+            format!(
+                "must be at most 1 (a share of the velocity limits), got {}",
+                scaling.share
+            ),
+        ));
+    }
+    c.positive("control.time_scaling.recovery", scaling.recovery)?;
     c.positive(
         "control.manipulability_error_clamp",
         ctl.manipulability_error_clamp,

@@ -16,7 +16,8 @@ pub mod transfer_figure;
 
 pub use error::TraceError;
 pub use summary::{
-    AttainableSummary, EarlyStop, ErrorStats, RaisedDamping, RunInfo, RunStatus, Summary,
+    AttainableSummary, EarlyStop, ErrorStats, RaisedDamping, RunInfo, RunStatus, SlowedReference,
+    Summary,
 };
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,

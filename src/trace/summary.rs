@@ -133,6 +133,20 @@ pub struct RaisedDamping {
     pub first_t: f64,
 }
 
+/// The control steps whose hand reference ran slower than the run's time
+/// (`control::TimeScaling`, method.md 6.16).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SlowedReference {
+    /// Steps with a rate below 1.
+    pub steps: usize,
+    /// The smallest rate of the run.
+    pub min_rate: f64,
+    /// Time of the first such step, s.
+    pub first_t: f64,
+    /// How far the reference's clock was behind the run's time at the last step, s.
+    pub final_lag: f64,
+}
+
 /// The content of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -185,6 +199,9 @@ pub struct Summary {
     /// never did).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub raised_damping: Option<RaisedDamping>,
+    /// When the hand reference ran slower than the run's time (absent when it never did).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slowed_reference: Option<SlowedReference>,
     /// The joints of the named start posture that the run moved into the robot's
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -283,6 +300,7 @@ impl Summary {
             feet_drift,
             top_level: None,
             raised_damping: None,
+            slowed_reference: None,
             start_posture_changes: Vec::new(),
             attainable: None,
         })
@@ -297,6 +315,12 @@ impl Summary {
     /// The summary with the oscillation guard's record.
     pub fn with_raised_damping(mut self, raised: Option<RaisedDamping>) -> Summary {
         self.raised_damping = raised;
+        self
+    }
+
+    /// The summary with the reference clock's record.
+    pub fn with_slowed_reference(mut self, slowed: Option<SlowedReference>) -> Summary {
+        self.slowed_reference = slowed;
         self
     }
 

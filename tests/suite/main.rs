@@ -32,6 +32,7 @@ mod experiment_golden_traces;
 mod experiment_operational_ranges;
 mod experiment_oscillation_guard;
 mod experiment_relative_grasp;
+mod experiment_time_scaling;
 mod experiment_transfer;
 mod experiment_upstream_urdf;
 mod human_synthetic_claims;

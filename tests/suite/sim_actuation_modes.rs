@@ -149,9 +149,10 @@ fn straight_legged_motors_reach_holds(overrides: &[(&str, serde_json::Value)]) {
 }
 
 /// The straight-legged reach in motors mode with the default gains (`K_com = K_f = 5`;
-/// measured 2026-12-25: feet 2.5-2.8 mm, CoM 3.4-3.7 mm, hand 4.1-4.9 mm). With the balance
-/// gains at 10, the defaults before, the feet drifted 16-33 mm, the hand ended 25-70 mm
-/// short and the outcome was chaotic (method.md 8.16). A joint motor's overshoot of a limit
+/// measured 2026-12-25: feet 2.5-2.8 mm, CoM 3.4-3.7 mm, hand 4.1-4.9 mm; with the
+/// reference's time scaling of method.md 6.16, feet 2.4-2.8 mm, hand 3.5-4.1 mm). With the
+/// balance gains at 10, the defaults before, the feet drifted 16-33 mm, the hand ended
+/// 25-70 mm short and the outcome was chaotic (method.md 8.16). A joint motor's overshoot of a limit
 /// is a saturation, not a run failure (this reach once aborted with `joint j_arm1_4 beyond
 /// its limit`).
 #[test]
@@ -160,10 +161,12 @@ fn the_straight_legged_reach_holds_in_motors_mode() {
 }
 
 /// The same reach with the balance gains at 10 (the defaults before 2026-12-25), the
-/// manipulability task damped below 0.1 (`control.task_damping.manipulability`) and without
-/// the error clamp (measured 2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm; with the damping
-/// and the clamp of 6.15 together the hand ends 4.5-19.5 mm short, 15 mm apart, method.md
-/// 8.15).
+/// manipulability task damped below 0.1 (`control.task_damping.manipulability`), without
+/// the error clamp and on the run's own time, the controller this variant was measured
+/// with (2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm). With the damping and the clamp of
+/// 6.15 together the hand ends 4.5-19.5 mm short, 15 mm apart (method.md 8.15); with the
+/// reference's time scaling of 6.16 one of the five drifts 16 mm and ends 43 mm short
+/// (2026-12-25): these old gains leave the motors-mode stance without margin (8.16).
 #[test]
 fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
     straight_legged_motors_reach_holds(&[
@@ -171,6 +174,7 @@ fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
         ("control.gains.feet", json!(10.0)),
         ("control.task_damping.manipulability", json!(0.1)),
         ("control.manipulability_error_clamp", json!(100.0)),
+        ("control.time_scaling.enabled", json!(false)),
     ]);
 }
 

@@ -299,6 +299,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         feet_drift: Some(stats(0.0)),
         top_level: None,
         raised_damping: None,
+        slowed_reference: None,
         start_posture_changes: Vec::new(),
         attainable: None,
     };
