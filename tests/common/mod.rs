@@ -65,6 +65,21 @@ pub fn deterministic_rows(summary_csv: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// The largest value of a trace column of run `r` (0 for a column of negative values).
+pub fn column_max(r: &mantra::experiment::RunReport, column: &str) -> f64 {
+    r.trace
+        .numbers(column)
+        .unwrap()
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+}
+
+/// The last value of a trace column of run `r`.
+pub fn column_last(r: &mantra::experiment::RunReport, column: &str) -> f64 {
+    *r.trace.numbers(column).unwrap().last().unwrap()
+}
+
 /// The shipped scenarios folder.
 pub fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")

@@ -6,12 +6,7 @@
 use mantra::experiment::RunReport;
 use serde_json::json;
 
-use crate::common::{run_scenario as run, scenarios};
-
-fn max(r: &RunReport, column: &str) -> f64 {
-    let values = r.trace.numbers(column).unwrap();
-    values.iter().copied().fold(0.0, f64::max)
-}
+use crate::common::{column_max as max, run_scenario as run, scenarios};
 
 /// The side reach with the guard on or off and the error clamp at `clamp` (100: off, the
 /// distance never comes near it).

@@ -5,16 +5,7 @@
 use mantra::experiment::RunReport;
 use serde_json::json;
 
-use crate::common::{run_scenario as run, scenarios};
-
-fn max(r: &RunReport, column: &str) -> f64 {
-    let values = r.trace.numbers(column).unwrap();
-    values.iter().copied().fold(0.0, f64::max)
-}
-
-fn last(r: &RunReport, column: &str) -> f64 {
-    *r.trace.numbers(column).unwrap().last().unwrap()
-}
+use crate::common::{column_last as last, column_max as max, run_scenario as run, scenarios};
 
 fn side_reach_up(scaling: bool) -> RunReport {
     let (r, _dir) = run(

@@ -10,20 +10,7 @@ use serde_json::json;
 
 use crate::common;
 
-use common::{run_scenario as run, scenarios};
-
-fn max(r: &RunReport, column: &str) -> f64 {
-    r.trace
-        .numbers(column)
-        .unwrap()
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-}
-
-fn last(r: &RunReport, column: &str) -> f64 {
-    *r.trace.numbers(column).unwrap().last().unwrap()
-}
+use common::{column_last as last, column_max as max, run_scenario as run, scenarios};
 
 /// Both modes complete; their largest feet drift and CoM error agree within a factor 3 or
 /// within 3 mm, whichever is looser; the hand ends within `pos_tolerance` in both.
