@@ -1,9 +1,12 @@
 //! The hierarchies of the secondary tasks and the switch between them (paper eqs. 11-12).
 
+use std::cell::Cell;
+
 use nalgebra::{DMatrix, DVector};
 
 use super::grasp::TaskBox;
 use super::limits::{Saturation, VelocityBounds};
+use super::manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 use super::oscillation::{OscillationGuard, OscillationSettings};
 use super::priority::{RecursiveTaskPriority, Task, literal_composition};
 
@@ -123,6 +126,11 @@ pub struct Controller {
     /// The solver and saturation of the top level solved alone (for
     /// [`Command::top_residual_alone`]); kept apart so that the command's solve is unchanged.
     alone: (RecursiveTaskPriority, Saturation),
+    /// The saturation of the levels above the lowest, solved alone for the yield.
+    upper: Saturation,
+    /// Scales the manipulability task down where, as the lowest level, it would raise an
+    /// upper level's residual.
+    yielding: ManipulabilityYield,
     boxed: Task,
     active: Vec<(usize, f64)>,
     /// Raises the manipulability task's damping while the command oscillates.
@@ -182,6 +190,9 @@ pub struct Command {
     /// The weight of the oscillation guard's raised damping on the manipulability task
     /// under this command (0: its own threshold; [`OscillationGuard`]).
     pub raised_damping: f64,
+    /// The scale of the manipulability task's desired velocity under this command (1: its
+    /// own; below 1 while it yields, [`ManipulabilityYield`]).
+    pub manipulability_scale: f64,
 }
 
 /// `|xdot - A nu|` without allocating.
@@ -207,6 +218,8 @@ impl Controller {
             recursive: RecursiveTaskPriority::new(),
             saturation: Saturation::default(),
             alone: (RecursiveTaskPriority::new(), Saturation::default()),
+            upper: Saturation::default(),
+            yielding: ManipulabilityYield::new(YieldSettings::default()),
             boxed: Task::new(DMatrix::zeros(0, 0), DVector::zeros(0)),
             active: Vec::new(),
             guard: OscillationGuard::new(OscillationSettings::default()),
@@ -218,8 +231,16 @@ impl Controller {
                 top_residual: 0.0,
                 top_residual_alone: 0.0,
                 raised_damping: 0.0,
+                manipulability_scale: 1.0,
             },
         }
+    }
+
+    /// The controller with the manipulability task's yield settings (default:
+    /// [`YieldSettings::default`]).
+    pub fn with_manipulability_yield(mut self, settings: YieldSettings) -> Self {
+        self.yielding = ManipulabilityYield::new(settings);
+        self
     }
 
     /// The controller with the oscillation guard's settings (default:
@@ -272,42 +293,60 @@ impl Controller {
         let levels = [t.balance, first_threshold, second_threshold];
         let composition = self.composition;
         let recursive = &mut self.recursive;
-        let mut solve_levels =
-            |position: &Task, held: &[bool], nu_held: &DVector<f64>, nu: &mut DVector<f64>| {
-                let (first, second) = match priority {
-                    Priority::Manipulability => (manipulability, position),
-                    Priority::Position => (position, manipulability),
-                };
-                match composition {
-                    Composition::Recursive => {
-                        nu.copy_from(recursive.solve(
-                            &[balance, first, second],
-                            held,
-                            nu_held,
-                            &levels,
-                        ));
-                    }
-                    Composition::Literal => {
-                        let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
-                            dim,
-                            held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
-                        ));
-                        let shift = |task: &Task| {
-                            Task::new(
-                                task.jacobian.clone(),
-                                &task.velocity - &task.jacobian * nu_held,
-                            )
-                        };
-                        let (b, f, s) = (shift(balance), shift(first), shift(second));
-                        nu.copy_from(&(literal_composition(&b, &f, &s, &p0, levels) + nu_held));
-                    }
-                }
+        let empty = Task::new(DMatrix::zeros(0, dim), DVector::zeros(0));
+        // The lowest level's desired velocity is scaled by `scale` (the yield); with
+        // `upper_only` the lowest level is left out (an empty task in its place).
+        let scale = Cell::new(1.0);
+        let mut solve_levels = |position: &Task,
+                                upper_only: bool,
+                                held: &[bool],
+                                nu_held: &DVector<f64>,
+                                nu: &mut DVector<f64>| {
+            let (first, second) = match priority {
+                Priority::Manipulability => (manipulability, position),
+                Priority::Position => (position, manipulability),
             };
+            let scaled;
+            let second = if upper_only {
+                &empty
+            } else if scale.get() < 1.0 {
+                scaled = Task::new(second.jacobian.clone(), &second.velocity * scale.get());
+                &scaled
+            } else {
+                second
+            };
+            match composition {
+                Composition::Recursive => {
+                    nu.copy_from(recursive.solve(
+                        &[balance, first, second],
+                        held,
+                        nu_held,
+                        &levels,
+                    ));
+                }
+                Composition::Literal => {
+                    let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
+                        dim,
+                        held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
+                    ));
+                    let shift = |task: &Task| {
+                        Task::new(
+                            task.jacobian.clone(),
+                            &task.velocity - &task.jacobian * nu_held,
+                        )
+                    };
+                    let (b, f, s) = (shift(balance), shift(first), shift(second));
+                    nu.copy_from(&(literal_composition(&b, &f, &s, &p0, levels) + nu_held));
+                }
+            }
+        };
         let boxed = &mut self.boxed;
         let active = &mut self.active;
-        self.saturation
-            .solve(dim, offset, bounds, |held, nu_held, nu| {
-                solve_levels(position, held, nu_held, nu);
+        // The box is at the position task's level, which the upper levels include whenever
+        // the yield solves them alone (position first).
+        let mut solve_boxed =
+            |upper_only: bool, held: &[bool], nu_held: &DVector<f64>, nu: &mut DVector<f64>| {
+                solve_levels(position, upper_only, held, nu_held, nu);
                 let Some(task_box) = task_box else {
                     return;
                 };
@@ -343,26 +382,80 @@ impl Controller {
                             .copy_from(&task_box.jacobian.row(i));
                         boxed.velocity[rows + r] = bound;
                     }
-                    solve_levels(boxed, held, nu_held, nu);
+                    solve_levels(boxed, upper_only, held, nu_held, nu);
                 }
+            };
+        let dt = self.last_time.map_or(0.0, |last| time - last);
+        let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
+        let yields = self.yielding.settings().enabled && priority == Priority::Position;
+        let ceiling = if yields {
+            self.yielding.ceiling(dt)
+        } else {
+            1.0
+        };
+        scale.set(ceiling);
+        self.saturation
+            .solve(dim, offset, bounds, |held, nu_held, nu| {
+                solve_boxed(false, held, nu_held, nu)
             });
+        // The yield (method.md 6.17): where the saturation held joints and the command
+        // leaves the balance or the hand task further from its target than the levels
+        // above alone do, the manipulability task's demand is scaled down.
+        let mut upper_only = false;
+        if yields && self.saturation.held().len() > held_from_start {
+            self.upper.solve(dim, offset, bounds, |held, nu_held, nu| {
+                solve_boxed(true, held, nu_held, nu)
+            });
+            let tolerance = self.yielding.settings().tolerance;
+            let alone = self.upper.velocity();
+            let (balance_alone, position_alone) = (
+                residual_norm(balance, alone),
+                residual_norm(position, alone),
+            );
+            let keeps_upper = |nu: &DVector<f64>| {
+                residual_norm(balance, nu) <= balance_alone + tolerance
+                    && residual_norm(position, nu) <= position_alone + tolerance
+            };
+            if !keeps_upper(self.saturation.velocity()) {
+                upper_only = true;
+                for fraction in YIELD_FRACTIONS {
+                    scale.set(ceiling * fraction);
+                    self.saturation
+                        .solve(dim, offset, bounds, |held, nu_held, nu| {
+                            solve_boxed(false, held, nu_held, nu)
+                        });
+                    if keeps_upper(self.saturation.velocity()) {
+                        upper_only = false;
+                        break;
+                    }
+                }
+                if upper_only {
+                    scale.set(0.0);
+                }
+            }
+        }
+        self.yielding.set(if yields { scale.get() } else { 1.0 });
+        let solution = if upper_only {
+            &self.upper
+        } else {
+            &self.saturation
+        };
         let command = &mut self.command;
         if command.nu.len() != dim {
             command.nu = DVector::zeros(dim);
         }
-        command.nu.copy_from(self.saturation.velocity());
+        command.nu.copy_from(solution.velocity());
         command.raised_damping = self.guard.weight();
-        let dt = self.last_time.map_or(0.0, |last| time - last);
+        command.manipulability_scale = self.yielding.scale();
         self.guard.observe(&command.nu.as_slice()[offset..], dt);
         self.last_time = Some(time);
         command.priority = priority;
         command.held.clear();
-        command.held.extend_from_slice(self.saturation.held());
+        command.held.extend_from_slice(solution.held());
         command.top_residual = residual_norm(balance, &command.nu);
         // With no joint held beyond those held from the start, the top level was solved
         // once, before the lower levels, which moved only in its null space: its solution
         // is the one it has alone.
-        let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
         command.top_residual_alone = if command.held.len() > held_from_start {
             let (solver, saturation) = &mut self.alone;
             saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
@@ -389,6 +482,72 @@ mod tests {
         assert_eq!(p.priority(0.0), Priority::Position);
         let m = Hierarchy::new(HierarchyKind::ManipulabilityFirst, 1.0);
         assert_eq!(m.priority(5.0), Priority::Manipulability);
+    }
+
+    #[test]
+    fn the_manipulability_task_yields_where_it_would_take_the_balance_joints() {
+        // Balance nu0 + nu1 = 1, hand nu2 = 0.5, the manipulability task (lowest, position
+        // first) nu0 = -10. At scale s its motion in the upper levels' null space asks for
+        // nu0 = -10 s, nu1 = 1 + 10 s. For s > 0.2 j0 overshoots its bound -1 the most, the
+        // saturation holds it there and j1 (bound 1.5) cannot give the 2 the balance then
+        // needs: 0.5 short. For s <= 0.2 j1 overshoots most and is held at 1.5, and the
+        // balance is met with nu0 = -0.5. Without the yield the command is the first; with
+        // it 1/2 and 1/4 fail and 1/8 keeps the balance. The next step (10 ms later,
+        // recovery 0.2 s) starts from the ceiling 0.125 + 0.05.
+        let balance = Task::new(
+            DMatrix::from_row_slice(1, 3, &[1.0, 1.0, 0.0]),
+            DVector::from_vec(vec![1.0]),
+        );
+        let position = Task::new(
+            DMatrix::from_row_slice(1, 3, &[0.0, 0.0, 1.0]),
+            DVector::from_vec(vec![0.5]),
+        );
+        let manip = Task::new(
+            DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
+            DVector::from_vec(vec![-10.0]),
+        );
+        let bound = |b: f64| VelocityBounds {
+            lower: -b,
+            upper: b,
+        };
+        let bounds = [bound(1.0), bound(1.5), bound(1.0)];
+        let controller = |settings| {
+            Controller::new(
+                Hierarchy::PositionFirst,
+                Composition::Recursive,
+                DampingThresholds::uniform(1e-6),
+            )
+            .with_manipulability_yield(settings)
+        };
+        let off = YieldSettings {
+            enabled: false,
+            ..YieldSettings::default()
+        };
+        let mut pushed = controller(off);
+        let c = pushed.command(0.0, &balance, &position, &manip, &bounds);
+        assert!((c.top_residual - 0.5).abs() < 1e-9, "{}", c.top_residual);
+        assert_eq!(c.manipulability_scale, 1.0);
+
+        let mut yielding = controller(YieldSettings::default());
+        let c = yielding
+            .command(0.0, &balance, &position, &manip, &bounds)
+            .clone();
+        assert_eq!(c.manipulability_scale, 0.125);
+        assert!(c.top_residual.abs() < 1e-9, "{}", c.top_residual);
+        for (v, want) in c.nu.iter().zip([-0.5, 1.5, 0.5]) {
+            assert!((v - want).abs() < 1e-9, "{}", c.nu);
+        }
+        let c = yielding.command(0.01, &balance, &position, &manip, &bounds);
+        assert!((c.manipulability_scale - 0.175).abs() < 1e-12);
+        assert!(c.top_residual.abs() < 1e-9, "{}", c.top_residual);
+        // Manipulability first: the yield does not act.
+        let mut first = Controller::new(
+            Hierarchy::ManipulabilityFirst,
+            Composition::Recursive,
+            DampingThresholds::uniform(1e-6),
+        );
+        let c = first.command(0.0, &balance, &position, &manip, &bounds);
+        assert_eq!(c.manipulability_scale, 1.0);
     }
 
     #[test]

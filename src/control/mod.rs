@@ -8,6 +8,7 @@
 mod grasp;
 mod hierarchy;
 mod limits;
+mod manipulability_yield;
 mod oscillation;
 mod pinv;
 mod priority;
@@ -22,6 +23,7 @@ pub use hierarchy::{
     Command, Composition, Controller, DampingThresholds, Hierarchy, HierarchyKind, Priority,
 };
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
+pub use manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 pub use oscillation::{OscillationGuard, OscillationSettings};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
 pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};

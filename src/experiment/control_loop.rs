@@ -268,7 +268,8 @@ impl ControlLoop {
                 s.control.composition,
                 s.control.damping_thresholds(),
             )
-            .with_oscillation_guard(s.control.oscillation_guard),
+            .with_oscillation_guard(s.control.oscillation_guard)
+            .with_manipulability_yield(s.control.manipulability_yield),
             balance_task: empty_task(),
             position_task: empty_task(),
             manipulability_task: empty_task(),

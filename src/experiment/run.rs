@@ -19,7 +19,7 @@ use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
 use crate::trace::top_level::TopLevelAccumulator;
-use crate::trace::{RaisedDamping, SlowedReference};
+use crate::trace::{RaisedDamping, SlowedReference, YieldedManipulability};
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -307,6 +307,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let mut top_level = TopLevelAccumulator::default();
     let mut raised: Option<RaisedDamping> = None;
     let mut slowed: Option<SlowedReference> = None;
+    let mut yielded: Option<YieldedManipulability> = None;
     let simulated = prepared.simulate_steps(|state, step| {
         let record = &step.record;
         trace.push_step(record)?;
@@ -320,6 +321,16 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             });
             r.steps += 1;
             r.full_steps += usize::from(weight >= 1.0);
+        }
+        let scale = step.command.manipulability_scale;
+        if scale < 1.0 {
+            let y = yielded.get_or_insert(YieldedManipulability {
+                steps: 0,
+                left_out: 0,
+                first_t: record.t,
+            });
+            y.steps += 1;
+            y.left_out += usize::from(scale == 0.0);
         }
         if step.reference_rate < 1.0 {
             let s = slowed.get_or_insert(SlowedReference {
@@ -407,6 +418,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     .with_top_level(top_level.finish())
     .with_raised_damping(raised)
     .with_slowed_reference(slowed)
+    .with_yielded_manipulability(yielded)
     .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {

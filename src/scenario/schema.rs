@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::control::{
     Composition, DampingThresholds, HierarchyKind, OscillationSettings, TimeScalingSettings,
+    YieldSettings,
 };
 use crate::robot::{RobotDescription, Side};
 use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
@@ -348,6 +349,10 @@ pub struct ControlConfig {
     /// The hand reference's clock slows down while the command nears the joints' velocity
     /// limits (`control.time_scaling:`, method.md 6.16).
     pub time_scaling: TimeScalingSettings,
+    /// The manipulability task, while it is the lowest level, yields where it would raise
+    /// the balance's or the hand task's residual (`control.manipulability_yield:`,
+    /// method.md 6.17).
+    pub manipulability_yield: YieldSettings,
     /// The affine-invariant distance `d_max` beyond which the manipulability task's error is
     /// clamped to that length (`K_M min(1, d_max / d) e_M`); a value above every distance
     /// of the run (e.g. 100) turns the clamp off.
@@ -396,6 +401,7 @@ impl Default for ControlConfig {
             task_damping: TaskDamping::default(),
             oscillation_guard: OscillationSettings::default(),
             time_scaling: TimeScalingSettings::default(),
+            manipulability_yield: YieldSettings::default(),
             manipulability_error_clamp: 1.8,
             composition: Composition::Recursive,
             end_effectors: None,

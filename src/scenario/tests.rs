@@ -662,3 +662,37 @@ fn the_error_clamp_reads_its_distance_and_refuses_a_bad_one() {
         assert!(f.error(&bad).ends_with(&want), "{}", f.error(&bad));
     }
 }
+
+#[test]
+fn the_manipulability_yield_reads_its_settings_and_refuses_bad_ones() {
+    let f = Fixture::new();
+    let s = f.load(GOOD).unwrap();
+    assert_eq!(
+        s.control.manipulability_yield,
+        crate::control::YieldSettings::default()
+    );
+    let text = format!("{GOOD}  manipulability_yield:\n    enabled: false\n    tolerance: 0.001\n");
+    let s = f.load(&text).unwrap();
+    let y = s.control.manipulability_yield;
+    assert_eq!((y.enabled, y.tolerance, y.recovery), (false, 0.001, 0.2));
+    let again = Scenario::from_yaml(&s.to_yaml(), &f.path()).unwrap();
+    assert_eq!(again.control.manipulability_yield, y);
+    for (yaml, want) in [
+        (
+            "    tolerance: -1\n",
+            "key `control.manipulability_yield.tolerance`: must be a positive number, got -1",
+        ),
+        (
+            "    recovery: 0\n",
+            "key `control.manipulability_yield.recovery`: must be a positive number, got 0",
+        ),
+    ] {
+        let bad = format!("{GOOD}  manipulability_yield:\n{yaml}");
+        assert!(f.error(&bad).ends_with(want), "{}", f.error(&bad));
+    }
+    assert!(
+        f.error(&format!("{GOOD}  manipulability_yield:\n    share: 1\n"))
+            .contains("share"),
+        "an unknown key is named"
+    );
+}

@@ -306,6 +306,9 @@ pub(super) fn validate(
         ));
     }
     c.positive("control.time_scaling.recovery", scaling.recovery)?;
+    let yielding = &ctl.manipulability_yield;
+    c.positive("control.manipulability_yield.tolerance", yielding.tolerance)?;
+    c.positive("control.manipulability_yield.recovery", yielding.recovery)?;
     c.positive(
         "control.manipulability_error_clamp",
         ctl.manipulability_error_clamp,

@@ -147,6 +147,18 @@ pub struct SlowedReference {
     pub final_lag: f64,
 }
 
+/// The control steps whose manipulability task yielded to the levels above it
+/// (`control::ManipulabilityYield`, method.md 6.17).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct YieldedManipulability {
+    /// Steps with a scale below 1.
+    pub steps: usize,
+    /// Steps at which the task was left out (scale 0).
+    pub left_out: usize,
+    /// Time of the first such step, s.
+    pub first_t: f64,
+}
+
 /// The content of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -202,6 +214,10 @@ pub struct Summary {
     /// When the hand reference ran slower than the run's time (absent when it never did).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slowed_reference: Option<SlowedReference>,
+    /// When the manipulability task yielded to the levels above it (absent when it never
+    /// did).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yielded_manipulability: Option<YieldedManipulability>,
     /// The joints of the named start posture that the run moved into the robot's
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -301,6 +317,7 @@ impl Summary {
             top_level: None,
             raised_damping: None,
             slowed_reference: None,
+            yielded_manipulability: None,
             start_posture_changes: Vec::new(),
             attainable: None,
         })
@@ -315,6 +332,15 @@ impl Summary {
     /// The summary with the oscillation guard's record.
     pub fn with_raised_damping(mut self, raised: Option<RaisedDamping>) -> Summary {
         self.raised_damping = raised;
+        self
+    }
+
+    /// The summary with the manipulability yield's record.
+    pub fn with_yielded_manipulability(
+        mut self,
+        yielded: Option<YieldedManipulability>,
+    ) -> Summary {
+        self.yielded_manipulability = yielded;
         self
     }
 

@@ -17,6 +17,9 @@ fn side_reach(guard: bool, clamp: f64) -> RunReport {
             ("control.target", json!([0.3, -0.8, 1.1])),
             ("control.oscillation_guard.enabled", json!(guard)),
             ("control.manipulability_error_clamp", json!(clamp)),
+            // The guard and the clamp are measured on the controller without the yield of
+            // method.md 6.17, which keeps this reach within 3 mm on its own.
+            ("control.manipulability_yield.enabled", json!(false)),
         ],
     );
     r

@@ -13,6 +13,9 @@ fn side_reach_up(scaling: bool) -> RunReport {
         &[
             ("control.target", json!([0.246, -0.835, 1.476])),
             ("control.time_scaling.enabled", json!(scaling)),
+            // The clock is measured on the controller without the yield of method.md
+            // 6.17, which keeps this reach in balance on the run's own time too.
+            ("control.manipulability_yield.enabled", json!(false)),
         ],
     );
     r
@@ -49,7 +52,8 @@ fn the_slowed_reference_keeps_the_side_reach_in_balance_and_on_target() {
 }
 
 /// A reach the arm follows within 0.7 of its velocity limits is not slowed: the shipped
-/// position-first run is the same, row for row, with the time scaling on or off.
+/// position-first run (without the yield of method.md 6.17, under which its command comes
+/// nearer the limits) is the same, row for row, with the time scaling on or off.
 #[test]
 fn a_reach_within_the_share_runs_on_time() {
     let runs: Vec<RunReport> = [true, false]
@@ -57,7 +61,10 @@ fn a_reach_within_the_share_runs_on_time() {
         .map(|scaling| {
             run(
                 &scenarios().join("sm_position_first.yaml"),
-                &[("control.time_scaling.enabled", json!(scaling))],
+                &[
+                    ("control.time_scaling.enabled", json!(scaling)),
+                    ("control.manipulability_yield.enabled", json!(false)),
+                ],
             )
             .0
         })

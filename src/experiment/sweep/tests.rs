@@ -300,6 +300,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         top_level: None,
         raised_damping: None,
         slowed_reference: None,
+        yielded_manipulability: None,
         start_posture_changes: Vec::new(),
         attainable: None,
     };
