@@ -252,7 +252,9 @@ impl Controller {
 
     /// The generalized velocity at time `t` for the balance, position and manipulability
     /// tasks, with joint `j`'s velocity (generalized index `6 + j`) kept within
-    /// `bounds[j]` by saturation in the null space ([`Saturation`]).
+    /// `bounds[j]` by saturation in the null space ([`Saturation`]). Under position first
+    /// the manipulability task, the lowest level, yields where the saturation would make it
+    /// cost the levels above ([`ManipulabilityYield`]).
     pub fn command(
         &mut self,
         t: f64,
