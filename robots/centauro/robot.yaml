@@ -42,6 +42,12 @@ legs:
 # The joints that spin the wheels (part of the `legs` group; the simulator locks them).
 wheels: [j_wheel_1, j_wheel_2, j_wheel_3, j_wheel_4]
 
+# Per foot (in the order of `feet`), the joint that turns the wheel about the vertical
+# through its centre (its axis passes 0.85 mm from the wheel's centre): the controller sets
+# it so that no wheel's heading turns, since a locked wheel on the ground turns about the
+# vertical only by scrubbing (docs/method.md 6.18).
+steering: [ankle_yaw_1, ankle_yaw_2, ankle_yaw_3, ankle_yaw_4]
+
 # Held at their initial value in the simulator: the neck, the spinning velodyne and the
 # wrist force/torque joints (range [0, 0]).
 frozen_joints: [neck_yaw, neck_pitch, neck_velodyne, j_ft_1, j_ft_2]

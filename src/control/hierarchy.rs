@@ -2,13 +2,14 @@
 
 use std::cell::Cell;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::grasp::TaskBox;
 use super::limits::{Saturation, VelocityBounds};
 use super::manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 use super::oscillation::{OscillationGuard, OscillationSettings};
 use super::priority::{RecursiveTaskPriority, Task, literal_composition};
+use super::wheel_heading::WheelHeadingHold;
 
 /// The secondary task that has priority at a control step (method.md section 6); traces
 /// record it in their `priority` column.
@@ -193,6 +194,10 @@ pub struct Command {
     /// The scale of the manipulability task's desired velocity under this command (1: its
     /// own; below 1 while it yields, [`ManipulabilityYield`]).
     pub manipulability_scale: f64,
+    /// The largest wheel heading rate the command leaves, rad/s: zero once
+    /// [`Controller::hold_wheel_headings`] has set the steering joints, unless one is at a
+    /// bound ([`WheelHeadingHold`]).
+    pub heading_rate_left: f64,
 }
 
 /// `|xdot - A nu|` without allocating.
@@ -232,6 +237,7 @@ impl Controller {
                 top_residual_alone: 0.0,
                 raised_damping: 0.0,
                 manipulability_scale: 1.0,
+                heading_rate_left: 0.0,
             },
         }
     }
@@ -467,6 +473,25 @@ impl Controller {
         } else {
             command.top_residual
         };
+        command.heading_rate_left = 0.0;
+        &self.command
+    }
+
+    /// The last command with every foot's steering joint set so that each wheel's heading
+    /// returns to its start (`turns`, rad, the wheels' turns since then;
+    /// [`WheelHeadingHold::apply`], within `bounds`, the bounds of that command);
+    /// [`Command::heading_rate_left`] says what a bound left. The top level's
+    /// residuals stay those of the hierarchy's solution: a steering joint turns its wheel
+    /// about an axis through the wheel's centre, which the balance rows barely see.
+    pub fn hold_wheel_headings(
+        &mut self,
+        hold: &WheelHeadingHold,
+        foot_jacobians: &[Matrix6xX<f64>],
+        turns: &[f64],
+        bounds: &[VelocityBounds],
+    ) -> &Command {
+        let command = &mut self.command;
+        command.heading_rate_left = hold.apply(foot_jacobians, turns, bounds, &mut command.nu);
         &self.command
     }
 }

@@ -14,6 +14,7 @@ mod pinv;
 mod priority;
 mod tasks;
 mod time_scaling;
+mod wheel_heading;
 
 pub use grasp::{
     CarriedLoad, RelativeGrasp, TaskBox, carried_angular_momentum, common_pose_box,
@@ -32,3 +33,4 @@ pub use tasks::{
     position_task,
 };
 pub use time_scaling::{JointMotion, MIN_RATE, TimeScaling, TimeScalingSettings};
+pub use wheel_heading::{WheelHeadingHold, heading_turn};

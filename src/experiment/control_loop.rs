@@ -9,12 +9,13 @@ use super::robot::{Evaluation, RobotKinematics, description_of};
 use crate::control::HierarchyKind;
 use crate::control::{
     self, BalanceReference, CarriedLoad, Command, Controller, Hierarchy, JointMotion,
-    OrientationHold, RelativeGrasp, Task, TaskBox, TimeScaling, VelocityBounds,
-    joint_velocity_bounds,
+    OrientationHold, RelativeGrasp, Task, TaskBox, TimeScaling, VelocityBounds, WheelHeadingHold,
+    heading_turn, joint_velocity_bounds,
 };
 use crate::kinematics::Model;
 use crate::learning::Profile;
 use crate::minimum_jerk::minimum_jerk;
+use crate::robot::{RobotDescription, RobotError};
 use crate::scenario::{GraspMode, Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;
@@ -117,6 +118,9 @@ pub struct ControlStep<'a> {
     pub reference_rate: f64,
     /// The hand reference's time at this step, s.
     pub reference_time: f64,
+    /// The largest turn of a wheel about the vertical since the first state, rad (its
+    /// absolute value; [`heading_turn`]).
+    pub wheel_turn: f64,
 }
 
 /// The control loop of one run: balance, position and manipulability tasks, composed in
@@ -152,6 +156,12 @@ pub struct ControlLoop {
     with_load: bool,
     joints_in_trace: bool,
     controller: Controller,
+    /// The steering joints that keep the wheels' headings (empty: none held).
+    steering: WheelHeadingHold,
+    /// The foot orientations at the first state, for [`ControlStep::wheel_turn`].
+    start_foot_rotations: Vec<UnitQuaternion<f64>>,
+    /// Each wheel's turn about the vertical since the first state, rad.
+    wheel_turns: Vec<f64>,
     balance_task: Task,
     position_task: Task,
     manipulability_task: Task,
@@ -205,7 +215,19 @@ impl ControlLoop {
             &s.ellipsoid_joints(),
         )?
         .with_momentum(relative);
+        let steering_columns = if s.control.hold_wheel_heading {
+            steering_columns(&description, robot.model())?
+        } else {
+            Vec::new()
+        };
         let eval0 = robot.evaluate(first)?;
+        let steering = steering_hold(
+            &description,
+            steering_columns,
+            s.control.gains.feet,
+            &eval0.foot_jacobians,
+        )?;
+        let start_foot_rotations = eval0.foot_rotations.clone();
         let balance = BalanceReference {
             feet: eval0.feet.clone(),
             com: eval0.com,
@@ -270,6 +292,9 @@ impl ControlLoop {
             )
             .with_oscillation_guard(s.control.oscillation_guard)
             .with_manipulability_yield(s.control.manipulability_yield),
+            steering,
+            wheel_turns: Vec::with_capacity(start_foot_rotations.len()),
+            start_foot_rotations,
             balance_task: empty_task(),
             position_task: empty_task(),
             manipulability_task: empty_task(),
@@ -503,7 +528,7 @@ impl ControlLoop {
         } else {
             &self.position_task
         };
-        let command = self.controller.command_in_box(
+        self.controller.command_in_box(
             t,
             balance,
             position,
@@ -511,6 +536,23 @@ impl ControlLoop {
             &self.manipulability_task,
             &self.bounds,
         );
+        self.wheel_turns.clear();
+        self.wheel_turns.extend(
+            eval.foot_rotations
+                .iter()
+                .zip(&self.start_foot_rotations)
+                .map(|(r, r0)| heading_turn(r, r0)),
+        );
+        let command = self.controller.hold_wheel_headings(
+            &self.steering,
+            &eval.foot_jacobians,
+            &self.wheel_turns,
+            &self.bounds,
+        );
+        let wheel_turn = self
+            .wheel_turns
+            .iter()
+            .fold(0.0, |m: f64, t| m.max(t.abs()));
         let n = self.qdot.len();
         let nv = command.nu.len();
         self.qdot
@@ -539,8 +581,70 @@ impl ControlLoop {
             feet_references: &self.balance.feet,
             reference_rate,
             reference_time,
+            wheel_turn,
         })
     }
+}
+
+/// The generalized columns (`6 + j`) of the description's steering joints, in foot order.
+fn steering_columns(
+    description: &RobotDescription,
+    model: &Model,
+) -> Result<Vec<usize>, RobotError> {
+    description
+        .steering
+        .iter()
+        .enumerate()
+        .map(|(f, joint)| {
+            model.joint_index(joint).map(|j| 6 + j).ok_or_else(|| {
+                steering_error(
+                    description,
+                    f,
+                    format!("steering joint `{joint}` is not an actuated joint of the model"),
+                )
+            })
+        })
+        .collect()
+}
+
+fn steering_error(description: &RobotDescription, f: usize, message: String) -> RobotError {
+    description.invalid(format!("steering[{f}]"), &description.steering[f], message)
+}
+
+/// The hold of the steering joints at `columns` with the feet's gain `gain`, each checked
+/// at the first state: it must turn its foot about the vertical (`|J_f,wz[a]| >= 0.5`)
+/// about an axis within 1 cm of the wheel's centre (`|J_f,v[a]| <= 0.01` m/rad), or
+/// setting it would move the foot the balance task holds.
+fn steering_hold(
+    description: &RobotDescription,
+    columns: Vec<usize>,
+    gain: f64,
+    foot_jacobians: &[nalgebra::Matrix6xX<f64>],
+) -> Result<WheelHeadingHold, RobotError> {
+    let invalid = |f: usize, message: String| steering_error(description, f, message);
+    for (f, (&a, jf)) in columns.iter().zip(foot_jacobians).enumerate() {
+        let joint = &description.steering[f];
+        let foot = &description.feet[f];
+        let turn = jf[(5, a)];
+        let lever = jf.fixed_view::<3, 1>(0, a).norm();
+        if turn.abs() < 0.5 {
+            return Err(invalid(
+                f,
+                format!(
+                    "steering joint `{joint}` turns foot `{foot}` about the vertical at {turn:.3} rad/rad at the start posture: its axis must be near vertical (at least 0.5)"
+                ),
+            ));
+        }
+        if lever > 0.01 {
+            return Err(invalid(
+                f,
+                format!(
+                    "steering joint `{joint}` moves the centre of foot `{foot}` by {lever:.4} m/rad: its axis must pass within 1 cm of the wheel's centre"
+                ),
+            ));
+        }
+    }
+    Ok(WheelHeadingHold::new(columns, gain))
 }
 
 /// The error columns of one step: the largest hand distance to its goal (the initial

@@ -40,6 +40,8 @@ pub struct Evaluation {
     pub feet: Vec<Vector3<f64>>,
     /// Point Jacobians (6 x (6 + n), linear rows first) of the foot contact points.
     pub foot_jacobians: Vec<Matrix6xX<f64>>,
+    /// Foot link orientations, world.
+    pub foot_rotations: Vec<UnitQuaternion<f64>>,
     /// Hand positions, world, in the scenario's end-effector order.
     pub hands: Vec<Vector3<f64>>,
     /// Point Jacobians of the hands (linear rows 0..3, angular rows 3..6).
@@ -118,6 +120,7 @@ impl RobotKinematics {
         let evaluation = Evaluation {
             feet: vec![Vector3::zeros(); feet.len()],
             foot_jacobians: vec![Matrix6xX::zeros(nv); feet.len()],
+            foot_rotations: vec![UnitQuaternion::identity(); feet.len()],
             hands: vec![Vector3::zeros(); hand_ids.len()],
             hand_jacobians: vec![Matrix6xX::zeros(nv); hand_ids.len()],
             hand_rotations: vec![UnitQuaternion::identity(); hand_ids.len()],
@@ -206,7 +209,9 @@ impl RobotKinematics {
                 &origin,
                 &mut e.foot_jacobians[f],
             );
-            e.feet[f] = link_pose(&self.data, *id).translation.vector;
+            let pose = link_pose(&self.data, *id);
+            e.feet[f] = pose.translation.vector;
+            e.foot_rotations[f] = pose.rotation;
         }
         for (h, id) in self.hands.iter().enumerate() {
             point_jacobian(

@@ -19,7 +19,7 @@ use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
 use crate::trace::top_level::TopLevelAccumulator;
-use crate::trace::{RaisedDamping, SlowedReference, YieldedManipulability};
+use crate::trace::{RaisedDamping, SlowedReference, WheelHeading, YieldedManipulability};
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -308,6 +308,10 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let mut raised: Option<RaisedDamping> = None;
     let mut slowed: Option<SlowedReference> = None;
     let mut yielded: Option<YieldedManipulability> = None;
+    let mut heading = WheelHeading {
+        max_turn: 0.0,
+        unheld_steps: 0,
+    };
     let simulated = prepared.simulate_steps(|state, step| {
         let record = &step.record;
         trace.push_step(record)?;
@@ -332,6 +336,8 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
             y.steps += 1;
             y.left_out += usize::from(scale == 0.0);
         }
+        heading.max_turn = heading.max_turn.max(step.wheel_turn);
+        heading.unheld_steps += usize::from(step.command.heading_rate_left > 1e-9);
         if step.reference_rate < 1.0 {
             let s = slowed.get_or_insert(SlowedReference {
                 steps: 0,
@@ -419,6 +425,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     .with_raised_damping(raised)
     .with_slowed_reference(slowed)
     .with_yielded_manipulability(yielded)
+    .with_wheel_heading(Some(heading))
     .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
     Ok(RunReport {

@@ -13,6 +13,7 @@
 //! legs: [hip_pitch_1, knee_pitch_1]
 //! wheels: [j_wheel_1]              # the joints that spin the feet (locked in the simulator)
 //! frozen_joints: [neck_yaw]        # actuated joints held at their initial value
+//! steering: [ankle_yaw_1]          # optional: per foot, the joint that turns it about the vertical
 //! operational_ranges: {knee_pitch_1: [-2.4, -1.0]}   # kept by the controller
 //! ```
 //!
@@ -129,6 +130,8 @@ struct DescriptionFile {
     #[serde(default)]
     frozen_joints: Vec<String>,
     #[serde(default)]
+    steering: Vec<String>,
+    #[serde(default)]
     operational_ranges: BTreeMap<String, [f64; 2]>,
 }
 
@@ -159,6 +162,10 @@ pub struct RobotDescription {
     pub wheels: Vec<String>,
     /// Actuated joints the simulator holds at their initial value.
     pub frozen_joints: Vec<String>,
+    /// Per foot (in foot order), the leg joint that turns the wheel about the vertical
+    /// through its centre, which the controller sets so that no wheel's heading turns
+    /// (method.md 6.18); empty when the robot names none.
+    pub steering: Vec<String>,
     /// Joint ranges narrower than the URDF's that the controller keeps (joint-name order);
     /// a start posture outside them is moved into them before a run.
     pub operational_ranges: Vec<OperationalRange>,
@@ -316,6 +323,7 @@ impl RobotDescription {
             legs: raw.legs,
             wheels: raw.wheels,
             frozen_joints: raw.frozen_joints,
+            steering: raw.steering,
             operational_ranges: OperationalRange::from_map(raw.operational_ranges),
         };
         description.check(&text, &robot)?;
@@ -387,13 +395,14 @@ impl RobotDescription {
             .iter()
             .map(|r| r.joint.clone())
             .collect();
-        let lists: [(&str, &[String]); 7] = [
+        let lists: [(&str, &[String]); 8] = [
             ("arms.right", &self.arms.right),
             ("arms.left", &self.arms.left),
             ("torso", &self.torso),
             ("legs", &self.legs),
             ("wheels", &self.wheels),
             ("frozen_joints", &self.frozen_joints),
+            ("steering", &self.steering),
             ("operational_ranges", &ranged),
         ];
         for (key, joints) in lists {
@@ -451,8 +460,73 @@ impl RobotDescription {
                 }
             }
         }
+        self.check_steering(text)?;
         // The lists before `frozen_joints` are the joint groups.
-        self.check_one_group_each(text, &lists[..lists.len() - 2])
+        self.check_one_group_each(text, &lists[..5])
+    }
+
+    /// `steering` names one leg joint per foot, none of them frozen (its geometry, an axis
+    /// through the wheel's centre, is checked on the kinematic model at the start of a run).
+    fn check_steering(&self, text: &str) -> Result<(), RobotError> {
+        let invalid = |key: String, message: String| RobotError::Invalid {
+            file: self.file.clone(),
+            line: key_line(text, "steering"),
+            key,
+            message,
+        };
+        if self.steering.is_empty() {
+            return Ok(());
+        }
+        if self.steering.len() != self.feet.len() {
+            return Err(invalid(
+                "steering".into(),
+                format!(
+                    "name one joint per foot: {} foot links, got {} joints",
+                    self.feet.len(),
+                    self.steering.len()
+                ),
+            ));
+        }
+        for (i, joint) in self.steering.iter().enumerate() {
+            let key = format!("steering[{i}]");
+            if !self.legs.contains(joint) {
+                return Err(invalid(
+                    key,
+                    format!("steering joint `{joint}` is not in `legs`"),
+                ));
+            }
+            if self.frozen_joints.contains(joint) {
+                return Err(invalid(
+                    key,
+                    format!("steering joint `{joint}` is frozen (`frozen_joints`)"),
+                ));
+            }
+            if self.steering[..i].contains(joint) {
+                return Err(invalid(
+                    key,
+                    format!("steering joint `{joint}` is named for two feet"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// An error of this description at `key`, on the line where `name` is written under it
+    /// (read from the file again), for the checks made outside [`RobotDescription::beside`],
+    /// on the kinematic model at the start of a run.
+    pub fn invalid(&self, key: String, name: &str, message: String) -> RobotError {
+        let text = std::fs::read_to_string(&self.file).unwrap_or_default();
+        let from = key_line(&text, &key).unwrap_or(0);
+        let line = lines_of(&text, name)
+            .into_iter()
+            .find(|&l| l >= from)
+            .or_else(|| key_line(&text, &key));
+        RobotError::Invalid {
+            file: self.file.clone(),
+            line,
+            key,
+            message,
+        }
     }
 
     /// The operational range of `joint`, if `robot.yaml` gives one.

@@ -45,6 +45,31 @@ fn a_description_reads_with_its_sides_and_groups() {
 }
 
 #[test]
+fn steering_names_one_free_leg_joint_per_foot() {
+    let (_dir, urdf) =
+        folder("postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\nsteering: [leg]\n");
+    assert_eq!(RobotDescription::beside(&urdf).unwrap().steering, ["leg"]);
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\nsteering: [leg, leg]\n"),
+        "DIR/robot.yaml:4: key `steering`: name one joint per foot: 1 foot links, got 2 joints"
+    );
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\ntorso: [leg]\nsteering: [leg]\n"),
+        "DIR/robot.yaml:4: key `steering[0]`: steering joint `leg` is not in `legs`"
+    );
+    assert_eq!(
+        error(
+            "postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\nfrozen_joints: [leg]\nsteering: [leg]\n"
+        ),
+        "DIR/robot.yaml:5: key `steering[0]`: steering joint `leg` is frozen (`frozen_joints`)"
+    );
+    assert_eq!(
+        error("postures: postures.yaml\nfeet: [foot]\nlegs: [leg]\nsteering: [knee]\n"),
+        "DIR/robot.yaml:4: key `steering[0]`: the URDF DIR/tiny.urdf has no joint `knee`"
+    );
+}
+
+#[test]
 fn errors_name_the_file_the_key_and_the_line() {
     assert_eq!(
         error("postures: postures.yaml\nfeet: [foot]\nhands: {right: palm}\n"),

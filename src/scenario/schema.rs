@@ -372,6 +372,8 @@ pub struct ControlConfig {
     pub ellipsoid_joints: Option<Vec<String>>,
     /// Balance also holds each wheel's rotation about the horizontal axes (no rolling).
     pub no_rolling: bool,
+    /// The robot's steering joints (robot.yaml `steering`) keep every wheel's heading.
+    pub hold_wheel_heading: bool,
     /// Balance also holds the base orientation.
     pub hold_base_orientation: bool,
     /// Balance also holds the base height.
@@ -409,6 +411,7 @@ impl Default for ControlConfig {
             reach_time: None,
             ellipsoid_joints: None,
             no_rolling: true,
+            hold_wheel_heading: true,
             hold_base_orientation: true,
             hold_base_height: true,
             max_steps: MAX_CONTROL_STEPS,

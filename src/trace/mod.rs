@@ -17,7 +17,7 @@ pub mod transfer_figure;
 pub use error::TraceError;
 pub use summary::{
     AttainableSummary, EarlyStop, ErrorStats, RaisedDamping, RunInfo, RunStatus, SlowedReference,
-    Summary, YieldedManipulability,
+    Summary, WheelHeading, YieldedManipulability,
 };
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,

@@ -159,6 +159,16 @@ pub struct YieldedManipulability {
     pub first_t: f64,
 }
 
+/// How far the wheels turned about the vertical (method.md 6.18).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WheelHeading {
+    /// The largest turn of any wheel from its heading at the first state, rad.
+    pub max_turn: f64,
+    /// Steps at which a steering joint's bound left part of a wheel's heading rate (0 when
+    /// no steering joint holds the headings).
+    pub unheld_steps: usize,
+}
+
 /// The content of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -218,6 +228,9 @@ pub struct Summary {
     /// did).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yielded_manipulability: Option<YieldedManipulability>,
+    /// How far the wheels turned about the vertical, when the run measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_heading: Option<WheelHeading>,
     /// The joints of the named start posture that the run moved into the robot's
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -318,6 +331,7 @@ impl Summary {
             raised_damping: None,
             slowed_reference: None,
             yielded_manipulability: None,
+            wheel_heading: None,
             start_posture_changes: Vec::new(),
             attainable: None,
         })
@@ -341,6 +355,12 @@ impl Summary {
         yielded: Option<YieldedManipulability>,
     ) -> Summary {
         self.yielded_manipulability = yielded;
+        self
+    }
+
+    /// The summary with the wheels' heading record.
+    pub fn with_wheel_heading(mut self, heading: Option<WheelHeading>) -> Summary {
+        self.wheel_heading = heading;
         self
     }
 

@@ -36,6 +36,7 @@ mod experiment_relative_grasp;
 mod experiment_time_scaling;
 mod experiment_transfer;
 mod experiment_upstream_urdf;
+mod experiment_wheel_heading;
 mod human_synthetic_claims;
 mod input_errors;
 mod input_fuzz;

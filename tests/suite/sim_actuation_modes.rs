@@ -149,8 +149,9 @@ fn the_straight_legged_reach_holds_in_motors_mode() {
 
 /// The same reach with the balance gains at 10 (the defaults before 2026-12-25), the
 /// manipulability task damped below 0.1 (`control.task_damping.manipulability`), without
-/// the error clamp, on the run's own time and without the yield of 6.17 (with it the hand
-/// ends 6.7-11.7 mm short, 5.1 mm apart), the controller this variant was measured
+/// the error clamp, on the run's own time, without the yield of 6.17 (with it the hand
+/// ends 6.7-11.7 mm short, 5.1 mm apart) and without the wheel-heading hold of 6.18 (with
+/// it the feet drift 7.0-15.8 mm), the controller this variant was measured
 /// with (2026-12-24: feet 3.3-5.3 mm, hand 5.6-9.3 mm). With the damping and the clamp of
 /// 6.15 together the hand ends 4.5-19.5 mm short, 15 mm apart (method.md 8.15); with the
 /// reference's time scaling of 6.16 one of the five drifts 16 mm and ends 43 mm short
@@ -164,6 +165,7 @@ fn a_damped_manipulability_task_keeps_the_motors_reach_in_balance() {
         ("control.manipulability_error_clamp", json!(100.0)),
         ("control.time_scaling.enabled", json!(false)),
         ("control.manipulability_yield.enabled", json!(false)),
+        ("control.hold_wheel_heading", json!(false)),
     ]);
 }
 

@@ -301,6 +301,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         raised_damping: None,
         slowed_reference: None,
         yielded_manipulability: None,
+        wheel_heading: None,
         start_posture_changes: Vec::new(),
         attainable: None,
     };
