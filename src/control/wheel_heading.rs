@@ -22,11 +22,6 @@ impl WheelHeadingHold {
         WheelHeadingHold { columns, gain }
     }
 
-    /// The generalized columns of the steering joints, in foot order.
-    pub fn columns(&self) -> &[usize] {
-        &self.columns
-    }
-
     /// Sets every steering joint's velocity so that its foot's heading rate `w_f = J_f,wz
     /// nu` (row 5 of the foot's point Jacobian, world vertical) is `-K theta_f`
     /// (`turns[f]`, rad): `nu_a <- nu_a - (w_f + K theta_f) / J_f,wz[a]`, clamped into the
