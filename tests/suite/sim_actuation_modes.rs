@@ -137,7 +137,9 @@ fn straight_legged_motors_reach_holds(overrides: &[(&str, serde_json::Value)]) {
 
 /// The straight-legged reach in motors mode with the default gains (`K_com = K_f = 5`;
 /// measured 2026-12-25: feet 2.5-2.8 mm, CoM 3.4-3.7 mm, hand 4.1-4.9 mm; with the
-/// reference's time scaling of method.md 6.16, feet 2.4-2.8 mm, hand 3.5-4.1 mm). With the
+/// reference's time scaling of method.md 6.16, feet 2.4-2.8 mm, hand 3.5-4.1 mm; with the
+/// yield of 6.17 and the wheel-heading hold of 6.18, feet 0.87-1.13 mm, hand 0.70-2.19
+/// mm). With the
 /// balance gains at 10, the defaults before, the feet drifted 16-33 mm, the hand ended
 /// 25-70 mm short and the outcome was chaotic (method.md 8.16). A joint motor's overshoot of a limit
 /// is a saturation, not a run failure (this reach once aborted with `joint j_arm1_4 beyond
