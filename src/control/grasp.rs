@@ -6,7 +6,7 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Matrix3xX, Matrix6xX, UnitQuaternion, Vector3,
 };
 
-use super::priority::Task;
+use super::task::Task;
 
 /// The pose the two hands keep relative to each other and the box their common point stays
 /// in, fixed at the start of a run. Hand 0 is the reference hand: the relative pose is hand

@@ -6,9 +6,11 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::grasp::TaskBox;
 use super::limits::{Saturation, VelocityBounds};
+use super::literal::literal_composition;
 use super::manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 use super::oscillation::{OscillationGuard, OscillationSettings};
-use super::priority::{RecursiveTaskPriority, Task, literal_composition};
+use super::priority::RecursiveTaskPriority;
+use super::task::Task;
 use super::wheel_heading::WheelHeadingHold;
 
 /// The secondary task that has priority at a control step (method.md section 6); traces

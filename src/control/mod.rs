@@ -8,10 +8,12 @@
 mod grasp;
 mod hierarchy;
 mod limits;
+mod literal;
 mod manipulability_yield;
 mod oscillation;
 mod pinv;
 mod priority;
+mod task;
 mod tasks;
 mod time_scaling;
 mod wheel_heading;
@@ -24,10 +26,12 @@ pub use hierarchy::{
     Command, Composition, Controller, DampingThresholds, Hierarchy, HierarchyKind, Priority,
 };
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
+pub use literal::literal_composition;
 pub use manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 pub use oscillation::{OscillationGuard, OscillationSettings};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
-pub use priority::{RecursiveTaskPriority, Task, literal_composition, recursive_task_priority};
+pub use priority::{RecursiveTaskPriority, recursive_task_priority};
+pub use task::Task;
 pub use tasks::{
     BalanceReference, OrientationHold, balance_task, error_clamp, manipulability_task,
     position_task,

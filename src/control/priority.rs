@@ -1,56 +1,21 @@
-//! Composition of prioritized velocity tasks: the recursive task-priority form (the
-//! default, method.md section 6; its measured effect in section 8) and the paper's literal
-//! eqs. 10-12.
+//! Composition of prioritized velocity tasks by recursive task priority (the default,
+//! method.md section 6; its measured effect in section 8); the paper's literal eqs. 10-12
+//! are in `literal.rs`.
 
 use nalgebra::{DMatrix, DVector};
 
 use nalgebra::SymmetricEigen;
 
-use super::pinv::{NULL_RELATIVE, damped_pinv, row_space_projector};
-
-/// A velocity task `A nu = xdot`: a Jacobian `A` (m x (6 + n)) and a desired task velocity.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Task {
-    /// The task Jacobian.
-    pub jacobian: DMatrix<f64>,
-    /// The desired task velocity (feed-forward plus gain times error).
-    pub velocity: DVector<f64>,
-}
-
-impl Task {
-    /// A task from its Jacobian and desired velocity (their row counts must agree).
-    pub fn new(jacobian: DMatrix<f64>, velocity: DVector<f64>) -> Task {
-        debug_assert_eq!(jacobian.nrows(), velocity.len());
-        Task { jacobian, velocity }
-    }
-
-    /// The residual `xdot - A nu` of a generalized velocity.
-    pub fn residual(&self, nu: &DVector<f64>) -> DVector<f64> {
-        &self.velocity - &self.jacobian * nu
-    }
-
-    /// Sets every entry to zero with `rows` rows and `dim` columns, reallocating only when
-    /// the shape changes (so that a task rebuilt every control step allocates nothing).
-    pub fn reset(&mut self, rows: usize, dim: usize) {
-        if self.jacobian.shape() != (rows, dim) {
-            self.jacobian = DMatrix::zeros(rows, dim);
-        } else {
-            self.jacobian.fill(0.0);
-        }
-        if self.velocity.len() != rows {
-            self.velocity = DVector::zeros(rows);
-        } else {
-            self.velocity.fill(0.0);
-        }
-    }
-}
+use super::pinv::NULL_RELATIVE;
+use super::task::Task;
 
 /// Recursive task priority, highest priority first, over the free coordinates of a
 /// generalized velocity (the others held at given velocities `nu_h`):
 /// `nu_k = nu_{k-1} + (A_k N_{k-1})^+ (xdot_k - A_k nu_h - A_k nu_{k-1})`,
 /// `N_k = N_{k-1} - (A_k N_{k-1})^# (A_k N_{k-1})`, from `nu_0 = 0` and `N_0 = I` on the
 /// free coordinates; the result is `nu_k + nu_h`. `^+` is the damped inverse of
-/// [`damped_pinv`] and `^#` the exact, rank-revealing one of [`row_space_projector`] (a
+/// [`damped_pinv`](super::damped_pinv) and `^#` the exact, rank-revealing one of
+/// [`row_space_projector`](super::row_space_projector) (a
 /// lower task never disturbs a higher one, even where damping is on), each with the null
 /// level relative to the task's own scale `||A_k||_F^2` before projection.
 ///
@@ -70,7 +35,7 @@ impl Task {
 /// members split off at once, and the cluster starts the level's next solve (the
 /// saturation's re-solves and the next control step). Only the remaining cases (an
 /// eigenvalue that neither can certify) go through the symmetric eigendecomposition of `G`, which
-/// applies the damping and the null level of [`damped_pinv`] direction by direction. All
+/// applies the damping and the null level of [`damped_pinv`](super::damped_pinv) direction by direction. All
 /// paths compute the same quantity; they differ by rounding, amplified in directions
 /// whose singular value is within a few orders of magnitude of the null level. A reused
 /// solver allocates nothing outside the eigendecomposition once its buffers have their
@@ -1142,35 +1107,10 @@ pub fn recursive_task_priority(tasks: &[Task], p0: &DMatrix<f64>, threshold: f64
         .clone()
 }
 
-/// The paper's literal composition (eqs. 10-12) of a balance task and two secondary tasks:
-/// `qdot_N = A_1^+ xdot_1 + (I - A_1^+ A_1) A_2^+ xdot_2` (eq. 11 or 12, computed without
-/// the balance task), then `nu = J_b^+ xdot_b + (I - J_b^+ J_b) qdot_N` (eq. 10); the
-/// projectors `I - A^+ A` are the exact ones ([`row_space_projector`]).
-/// Coordinates outside the selection `p0` are zeroed in the result (`nu <- P0 nu`). Each
-/// inverse is damped below its task's threshold, `thresholds = [balance, first, second]`.
-pub fn literal_composition(
-    balance: &Task,
-    first: &Task,
-    second: &Task,
-    p0: &DMatrix<f64>,
-    thresholds: [f64; 3],
-) -> DVector<f64> {
-    let dim = p0.nrows();
-    let identity = DMatrix::<f64>::identity(dim, dim);
-    let a1 = &first.jacobian * p0;
-    let a2 = &second.jacobian * p0;
-    let ab = &balance.jacobian * p0;
-    let ab_inv = damped_pinv(&ab, thresholds[0]);
-    let a1_inv = damped_pinv(&a1, thresholds[1]);
-    let a2_inv = damped_pinv(&a2, thresholds[2]);
-    let qdot_n = &a1_inv * &first.velocity
-        + (&identity - row_space_projector(&a1)) * (&a2_inv * &second.velocity);
-    let nu = &ab_inv * &balance.velocity + (&identity - row_space_projector(&ab)) * qdot_n;
-    p0 * nu
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::literal::literal_composition;
+    use super::super::pinv::{damped_pinv, row_space_projector};
     use super::*;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;

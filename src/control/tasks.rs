@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3xX, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 
-use super::priority::Task;
+use super::task::Task;
 
 /// The references and gains of the balance task, fixed at the start of a run.
 #[derive(Debug, Clone, PartialEq)]
