@@ -5,6 +5,7 @@
 //! Everything here works on plain matrices: the experiment computes the Jacobians with
 //! [`crate::kinematics`] and hands them over.
 
+mod dense;
 mod grasp;
 mod hierarchy;
 mod limits;

@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 
 use nalgebra::SymmetricEigen;
 
+use super::dense::{backward_substitute, cholesky_in_place, forward_substitute};
 use super::pinv::NULL_RELATIVE;
 use super::task::Task;
 
@@ -80,52 +81,6 @@ pub struct RecursiveTaskPriority {
 impl Default for RecursiveTaskPriority {
     fn default() -> Self {
         RecursiveTaskPriority::new()
-    }
-}
-
-/// Lower Cholesky factor of the leading `m x m` block of `a`, in place (the upper triangle
-/// is left as it was); `false` when a pivot is not positive.
-fn cholesky_in_place(a: &mut DMatrix<f64>, m: usize) -> bool {
-    for j in 0..m {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return false;
-        }
-        let l = d.sqrt();
-        a[(j, j)] = l;
-        for i in j + 1..m {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s / l;
-        }
-    }
-    true
-}
-
-/// Solves `L z = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
-fn forward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
-    for i in 0..m {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
-}
-
-/// Solves `L^T x = b` in place, `L` the lower factor in the leading `m x m` block of `l`.
-fn backward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
-    for i in (0..m).rev() {
-        let mut s = b[i];
-        for k in i + 1..m {
-            s -= l[(k, i)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
     }
 }
 
