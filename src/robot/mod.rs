@@ -276,6 +276,16 @@ fn key_line(text: &str, key: &str) -> Option<u64> {
         .map(|i| i as u64 + 1)
 }
 
+/// The line of the value `name` under `key` (a name may come in several lists: the first
+/// line from the key's on), else the key's own line.
+fn value_line(text: &str, key: &str, name: Option<&str>) -> Option<u64> {
+    name.and_then(|n| {
+        let from = key_line(text, key).unwrap_or(0);
+        lines_of(text, n).into_iter().find(|&l| l >= from)
+    })
+    .or_else(|| key_line(text, key))
+}
+
 impl RobotDescription {
     /// Reads the `robot.yaml` in the folder of the URDF at `urdf` and checks it against that
     /// URDF: every link a link of the URDF, every joint an actuated (revolute, continuous or
@@ -333,13 +343,7 @@ impl RobotDescription {
     fn check(&self, text: &str, robot: &urdf_rs::Robot) -> Result<(), RobotError> {
         let invalid = |key: String, name: Option<&str>, message: String| RobotError::Invalid {
             file: self.file.clone(),
-            line: name
-                .and_then(|n| {
-                    // A name may come in several lists: the line is the one under the key.
-                    let from = key_line(text, &key).unwrap_or(0);
-                    lines_of(text, n).into_iter().find(|&l| l >= from)
-                })
-                .or_else(|| key_line(text, &key)),
+            line: value_line(text, &key, name),
             key,
             message,
         };
@@ -516,11 +520,7 @@ impl RobotDescription {
     /// on the kinematic model at the start of a run.
     pub fn invalid(&self, key: String, name: &str, message: String) -> RobotError {
         let text = std::fs::read_to_string(&self.file).unwrap_or_default();
-        let from = key_line(&text, &key).unwrap_or(0);
-        let line = lines_of(&text, name)
-            .into_iter()
-            .find(|&l| l >= from)
-            .or_else(|| key_line(&text, &key));
+        let line = value_line(&text, &key, Some(name));
         RobotError::Invalid {
             file: self.file.clone(),
             line,
