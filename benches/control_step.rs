@@ -1,14 +1,14 @@
 //! One control step (kinematics, the three tasks, the recursive task priority within joint
 //! bounds, the trace row) of every shipped scenario, through the same [`ControlLoop`] that
 //! `mantra run` uses, on the states the shipped runs visit: the setup records them with
-//! [`mantra::experiment::record`] (the run's own preparation and loop), and each iteration
+//! [`mantra::experiment::collect_states`] (the run's own preparation and loop), and each iteration
 //! replays the next recorded state.
 
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use mantra::experiment::record;
+use mantra::experiment::collect_states;
 use mantra::scenario::Scenario;
 
 const SCENARIOS: [&str; 4] = [
@@ -23,7 +23,7 @@ fn bench(c: &mut Criterion) {
     let cache = root.join("target/bench-cache");
     for name in SCENARIOS {
         let s = Scenario::load(&root.join(format!("scenarios/{name}.yaml"))).unwrap();
-        let mut recording = record(&s, &cache).unwrap();
+        let mut recording = collect_states(&s, &cache).unwrap();
         assert!(
             recording.failure.is_none(),
             "{name}: {:?}",

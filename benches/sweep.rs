@@ -33,7 +33,7 @@ fn sweep_speedup(c: &mut Criterion) {
                     shard: None,
                     progress: false,
                 };
-                run_experiments(&sweep, &options, false).unwrap()
+                run_experiments(&sweep, &options, &Default::default()).unwrap()
             })
         });
     }

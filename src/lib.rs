@@ -27,9 +27,9 @@ pub mod io;
 pub mod kinematics;
 pub mod learning;
 pub mod minimum_jerk;
+pub mod observe;
 pub mod paper;
 pub mod plot;
-#[cfg(feature = "record")]
 pub mod record;
 pub mod robot;
 pub mod scenario;

@@ -5,8 +5,8 @@
 
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, UnitQuaternion, Vector3};
 
+use crate::control::Evaluation;
 use crate::control::RelativeGrasp;
-use crate::experiment::Evaluation;
 
 /// The constraints of the position-led phases.
 #[derive(Debug, Clone, PartialEq)]

@@ -170,8 +170,12 @@ fn resimulate(
 ) -> Result<Vec<Sample>, AttainableError> {
     let stored = trace.numbers("manip_dist")?;
     let times = trace.times();
-    let grasp = prepared.control.relative_grasp().cloned();
-    let rotations = prepared.control.held_orientations().map(<[_]>::to_vec);
+    let grasp = prepared.control.controller().relative_grasp().cloned();
+    let rotations = prepared
+        .control
+        .controller()
+        .held_orientations()
+        .map(<[_]>::to_vec);
     let hold_of = |priority: Priority, references: &[Vector3<f64>]| match (priority, &grasp) {
         (Priority::Manipulability, _) => Hold::Free,
         (Priority::Position, Some(g)) => Hold::Relative(g.clone()),
@@ -330,7 +334,7 @@ pub fn attainable(
     let samples = resimulate(&mut prepared, &trace, &rows, &files)?;
     let robot = prepared.control.robot();
     let model = robot.model();
-    let free = free_joints(robot, prepared.control.frozen_joints());
+    let free = free_joints(robot, &prepared.control.controller().limits().frozen);
     let ranges = prepared.control.joint_ranges();
     let kind = match s.task {
         TransferTask::Sm => EllipsoidKind::Velocity,

@@ -34,7 +34,7 @@ pub fn reachable(
     let prepared = prepare(s, cache, false)?;
     let state = prepared.world.read_state();
     let robot = prepared.control.robot();
-    let free = free_joints(robot, prepared.control.frozen_joints());
+    let free = free_joints(robot, &prepared.control.controller().limits().frozen);
     let ranges = prepared.control.joint_ranges();
     let settings = Settings::default();
     targets

@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use crate::observe::Observers;
+
 mod analyze;
 mod attainable;
 mod bench;
@@ -113,6 +115,29 @@ fn error_line(err: &anyhow::Error) -> String {
 }
 
 /// A count flag's value that must be at least 1 (clap names the flag in its error).
+/// The observers of the runs `--record` asks for: the Rerun recorder, or (in a build without
+/// the `record` feature) an error that says how to get it.
+fn observers(record: bool) -> anyhow::Result<Observers> {
+    if record {
+        with_recorder(Observers::default())
+    } else {
+        Ok(Observers::default())
+    }
+}
+
+#[cfg(feature = "record")]
+fn with_recorder(observers: Observers) -> anyhow::Result<Observers> {
+    Ok(observers.with(|| Box::new(crate::record::Recorder::default())))
+}
+
+#[cfg(not(feature = "record"))]
+fn with_recorder(_: Observers) -> anyhow::Result<Observers> {
+    anyhow::bail!(
+        "--record needs mantra built with the `record` feature (Rerun recording): install it with `{}`",
+        crate::record::RECORD_INSTALL_COMMAND
+    )
+}
+
 fn at_least_one(text: &str) -> Result<usize, String> {
     match text.parse::<usize>() {
         Ok(0) => Err("must be at least 1".to_string()),

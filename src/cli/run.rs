@@ -35,9 +35,7 @@ pub struct Args {
 /// Runs `mantra run`: learns (or reuses the cached model), simulates, writes the outputs;
 /// a run that fails inside the simulation exits non-zero after writing what it has.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    if args.record && !cfg!(feature = "record") {
-        anyhow::bail!(experiment::ExperimentError::RecordingUnavailable);
-    }
+    let observers = super::observers(args.record)?;
     let scenario = Scenario::load_with_overrides(&args.scenario, &args.set)?;
     let out = args.out.unwrap_or_else(|| scenario.output_directory());
     let options = RunOptions {
@@ -45,7 +43,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         joints: args.joints,
         progress: std::io::stderr().is_terminal(),
         cache_dir: None,
-        record: args.record,
+        observers,
     };
     let report = experiment::run(&scenario, &options)
         .with_context(|| format!("running {}", args.scenario.display()))?;

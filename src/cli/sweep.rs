@@ -7,7 +7,6 @@ use std::time::Duration;
 
 use anyhow::Context;
 
-use crate::experiment;
 use crate::experiment::slurm::{self, MAX_SHARDS, SlurmJob, SlurmTime, WaitLimit, find_program};
 use crate::experiment::sweep::{
     DEFAULT_MAX_RUNS, SUMMARY_CSV, Shard, Sweep, SweepOptions, SweepSummary, collect,
@@ -224,9 +223,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .sweep
         .clone()
         .context("a sweep file is needed: mantra sweep SWEEP.yaml")?;
-    if args.record && !cfg!(feature = "record") {
-        anyhow::bail!(experiment::ExperimentError::RecordingUnavailable);
-    }
+    let observers = super::observers(args.record)?;
     let sweep = Sweep::load_with_limit(&path, args.max_runs.unwrap_or(DEFAULT_MAX_RUNS))?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let out = args.out.clone().unwrap_or_else(|| sweep.default_out());
@@ -243,7 +240,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         shard,
         progress: std::io::stderr().is_terminal(),
     };
-    let outcomes = run_experiments(&sweep, &options, args.record)?;
+    let outcomes = run_experiments(&sweep, &options, &observers)?;
     let failed: Vec<String> = outcomes
         .iter()
         .filter_map(|o| Some(format!("{}: {}", o.spec.name, o.failure()?)))

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 
 use crate::experiment::slurm::find_program;
-use crate::experiment::{RECORDING_FILE, RERUN_VERSION};
+use crate::record::{RECORDING_FILE, RERUN_VERSION};
 
 /// Arguments of `mantra view`.
 #[derive(Debug, clap::Args)]

@@ -479,6 +479,12 @@ impl Controller {
         &self.command
     }
 
+    /// The last command ([`Controller::command_in_box`], then
+    /// [`Controller::hold_wheel_headings`]).
+    pub fn last_command(&self) -> &Command {
+        &self.command
+    }
+
     /// The last command with every foot's steering joint set so that each wheel's heading
     /// returns to its start (`turns`, rad, the wheels' turns since then;
     /// [`WheelHeadingHold::apply`], within `bounds`, the bounds of that command);

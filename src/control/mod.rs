@@ -6,7 +6,9 @@
 //! [`crate::kinematics`] and hands them over.
 
 mod dense;
+mod evaluation;
 mod grasp;
+mod hand_reference;
 mod hierarchy;
 mod limits;
 mod literal;
@@ -17,12 +19,15 @@ mod priority;
 mod task;
 mod tasks;
 mod time_scaling;
+mod transfer;
 mod wheel_heading;
 
+pub use evaluation::Evaluation;
 pub use grasp::{
     CarriedLoad, RelativeGrasp, TaskBox, carried_angular_momentum, common_pose_box,
     relative_pose_task,
 };
+pub use hand_reference::{HandGoal, HandReferences};
 pub use hierarchy::{
     Command, Composition, Controller, DampingThresholds, Hierarchy, HierarchyKind, Priority,
 };
@@ -38,4 +43,8 @@ pub use tasks::{
     position_task,
 };
 pub use time_scaling::{JointMotion, MIN_RATE, TimeScaling, TimeScalingSettings};
+pub use transfer::{
+    BalanceSettings, Grasp, JointLimits, LIMIT_MARGIN, StepFigures, TransferController,
+    TransferSettings,
+};
 pub use wheel_heading::{WheelHeadingHold, heading_turn};

@@ -92,20 +92,12 @@ pub enum ExperimentError {
         /// The trace module's error.
         source: TraceError,
     },
-    /// The Rerun recording could not be written.
-    #[cfg(feature = "record")]
+    /// An observer of the run failed (its file, and its own error).
     #[error("{}: {source}", path.display())]
-    Recording {
-        /// The recording file.
+    Observer {
+        /// The file the observer writes.
         path: PathBuf,
-        /// The recorder's error (boxed: it is large, and every run result carries the
-        /// error type).
-        source: Box<crate::record::RecordError>,
+        /// The observer's error.
+        source: crate::observe::ObserverError,
     },
-    /// A recording was asked for, but this build of mantra cannot write one.
-    #[error(
-        "--record needs mantra built with the `record` feature (Rerun recording): install it with `{}`",
-        crate::experiment::RECORD_INSTALL_COMMAND
-    )]
-    RecordingUnavailable,
 }

@@ -12,13 +12,10 @@ pub mod slurm;
 mod start_posture;
 pub mod sweep;
 
-pub use control_loop::{ControlLoop, ControlStep, LOAD_COLUMNS, RunFailure};
+pub use control_loop::{ControlLoop, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};
 pub use error::ExperimentError;
-pub use outputs::{ATTAINABLE_FILE, RECORDING_FILE, RERUN_VERSION, RUN_OUTPUTS};
-pub use robot::{Evaluation, RobotKinematics};
-pub use run::{
-    Prepared, RECORD_INSTALL_COMMAND, Recording, RunOptions, RunReport, Simulated, prepare, record,
-    run,
-};
+pub use outputs::{ATTAINABLE_FILE, RUN_OUTPUTS};
+pub use robot::RobotKinematics;
+pub use run::{Prepared, RunOptions, RunReport, Simulated, StateLog, collect_states, prepare, run};
 pub use start_posture::{StartPostureError, into_operational_ranges};

@@ -6,11 +6,6 @@ use std::path::Path;
 
 use super::error::ExperimentError;
 
-/// The Rerun recording of a run (`mantra run --record`, feature `record`).
-pub const RECORDING_FILE: &str = "recording.rrd";
-/// The Rerun version recordings are written with; the viewer must be the same version.
-pub const RERUN_VERSION: &str = "0.36.3";
-
 /// The attainable optimum of a run, written into its folder by `mantra attainable`.
 pub const ATTAINABLE_FILE: &str = "attainable.csv";
 
@@ -24,7 +19,7 @@ pub const RUN_OUTPUTS: [&str; 9] = [
     "trace.csv",
     "postures.csv",
     "summary.json",
-    "recording.rrd",
+    crate::record::RECORDING_FILE,
     "figure6.svg",
     ATTAINABLE_FILE,
 ];

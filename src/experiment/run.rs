@@ -5,13 +5,15 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::control_loop::{ControlLoop, ControlStep, LIMIT_MARGIN, RunFailure};
+use super::control_loop::{ControlLoop, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
 use super::robot::description_of;
 use crate::control::HierarchyKind;
+use crate::control::LIMIT_MARGIN;
 use crate::io::write_atomic;
 use crate::kinematics::{BaseKind, JointChange, Model, Postures};
+use crate::observe::{ControlStep, ObserverError, Observers, RunObserver, RunStart};
 use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
@@ -33,13 +35,9 @@ pub struct RunOptions {
     /// Folder of learned models keyed by demonstrations and settings (default: `.cache`
     /// next to the output folder).
     pub cache_dir: Option<PathBuf>,
-    /// Write a Rerun recording of the run, `recording.rrd` (needs the `record` feature;
-    /// without it the run is refused with [`ExperimentError::RecordingUnavailable`]).
-    pub record: bool,
+    /// The run's observers (default: none; the Rerun recorder is one).
+    pub observers: Observers,
 }
-
-/// The command that installs mantra with recording (the `record` feature).
-pub const RECORD_INSTALL_COMMAND: &str = "cargo install --path . --features record";
 
 /// What a run produced: its summary (status `failed` with the error and the control step
 /// when the simulation stopped early) and its trace.
@@ -234,9 +232,6 @@ impl Prepared {
 /// error and the control step, and returned as a report. Errors before the loop are
 /// returned as errors. The outputs of an earlier run in `options.out` are removed first.
 pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
-    if options.record && !cfg!(feature = "record") {
-        return Err(ExperimentError::RecordingUnavailable);
-    }
     let out = &options.out;
     super::outputs::clear_stale_outputs(out)?;
     write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
@@ -282,25 +277,22 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         t: 0.0,
         configuration: prepared.world.read_state().configuration(),
     };
-    #[cfg(feature = "record")]
-    let mut recorder = if options.record {
-        Some(
-            crate::record::Recorder::new(
-                &out.join(crate::record::RECORDING_FILE),
-                s,
-                prepared.control.robot(),
-                &prepared.desired.profile,
-            )
-            .map_err(|source| ExperimentError::Recording {
-                path: out.join(crate::record::RECORDING_FILE),
-                source: Box::new(source),
-            })?,
-        )
-    } else {
-        None
+    let mut observers = options.observers.make();
+    let observer_error = |o: &dyn RunObserver, source| ExperimentError::Observer {
+        path: out.join(o.output()),
+        source,
     };
-    #[cfg(feature = "record")]
-    let mut recording_error = None;
+    let start = RunStart {
+        scenario: s,
+        out,
+        model: prepared.control.robot().model(),
+        first: prepared.control.robot().evaluation(),
+        profile: &prepared.desired.profile,
+    };
+    for o in &mut observers {
+        o.start(&start).map_err(|e| observer_error(o.as_ref(), e))?;
+    }
+    let mut observer_errors: Vec<Option<ObserverError>> = observers.iter().map(|_| None).collect();
 
     let started = Instant::now();
     let mut k = 0;
@@ -358,28 +350,15 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         if kept[..kept.len() - 1].contains(&k) && postures.last().is_none_or(|p| p.t < record.t) {
             postures.push(last.clone());
         }
-        #[cfg(feature = "record")]
-        if let Some(r) = recorder.as_mut()
-            && recording_error.is_none()
-            && let Err(e) = r.observe(state, step)
-        {
-            recording_error = Some(e);
+        for (o, error) in observers.iter_mut().zip(&mut observer_errors) {
+            if error.is_none() {
+                *error = o.observe(state, step).err();
+            }
         }
         k += 1;
         bar.inc(1);
         Ok(())
     });
-    #[cfg(feature = "record")]
-    if let Some(r) = recorder {
-        let finished = match recording_error {
-            Some(e) => Err(e),
-            None => r.finish(),
-        };
-        finished.map_err(|source| ExperimentError::Recording {
-            path: out.join(crate::record::RECORDING_FILE),
-            source: Box::new(source),
-        })?;
-    }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     if k > 0 && postures.last().is_none_or(|p| p.t < last.t) {
@@ -428,6 +407,15 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     .with_wheel_heading(Some(heading))
     .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
+    // The observers finish after the run's own outputs are written: a failed observer
+    // loses none of them.
+    for (o, error) in observers.iter_mut().zip(observer_errors) {
+        let finished = match error {
+            Some(e) => Err(e),
+            None => o.finish(),
+        };
+        finished.map_err(|e| observer_error(o.as_ref(), e))?;
+    }
     Ok(RunReport {
         summary,
         trace,
@@ -437,7 +425,7 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
 
 /// The states a run visits and its control loop, to replay control steps on them
 /// (benchmarks, tests).
-pub struct Recording {
+pub struct StateLog {
     /// The control loop the run used (it keeps no state from step to step but its
     /// references and buffers, so it replays any recorded state).
     pub control: ControlLoop,
@@ -450,14 +438,14 @@ pub struct Recording {
 /// Runs scenario `s` through the same [`prepare`] and [`Prepared::simulate`] as [`run`]
 /// (without the joint columns and without outputs) and records the states of its control
 /// loop.
-pub fn record(s: &Scenario, cache_dir: &Path) -> Result<Recording, ExperimentError> {
+pub fn collect_states(s: &Scenario, cache_dir: &Path) -> Result<StateLog, ExperimentError> {
     let mut prepared = prepare(s, cache_dir, false)?;
     let mut states = Vec::with_capacity(prepared.steps + 1);
     let simulated = prepared.simulate(|state, record| {
         states.push((record.t, state.clone()));
         Ok(())
     });
-    Ok(Recording {
+    Ok(StateLog {
         control: prepared.control,
         states,
         failure: simulated.failure,

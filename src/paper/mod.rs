@@ -765,7 +765,7 @@ fn execute(job: &Job, out: &Path, cache: &Path) -> Result<Done, PaperError> {
                 joints: r.joints,
                 progress: false,
                 cache_dir: Some(cache.to_path_buf()),
-                record: false,
+                observers: Default::default(),
             };
             let report = experiment::run(&r.scenario, &options).map_err(|e| fail(e.to_string()))?;
             Ok(Done::Run(r.key.clone(), Box::new(report)))

@@ -114,7 +114,7 @@ pub fn run_scenario_traced(
         joints,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
-        record: false,
+        observers: Default::default(),
     };
     let report =
         experiment::run(&s, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use mantra::experiment::RERUN_VERSION;
+use mantra::record::RERUN_VERSION;
 
 #[test]
 fn the_rerun_version_is_the_one_in_the_lock_file() {

@@ -9,7 +9,8 @@ use std::path::Path;
 
 use mantra::experiment::{self, RunOptions};
 use mantra::kinematics::{BaseKind, Configuration, Data, Model, forward_kinematics, link_pose};
-use mantra::record::{PLOTTED_COLUMNS, RECORDING_FILE, TIMELINE, read_recording};
+use mantra::observe::Observers;
+use mantra::record::{PLOTTED_COLUMNS, RECORDING_FILE, Recorder, TIMELINE, read_recording};
 use mantra::scenario::Scenario;
 use mantra::scene::{RobotShapes, ellipsoid_scale};
 use nalgebra::{DVector, Quaternion, SymmetricEigen, UnitQuaternion, Vector3};
@@ -83,7 +84,7 @@ fn a_recorded_sm_run_reads_back_with_the_traces_poses_ellipsoids_and_errors() {
         joints: true,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
-        record: true,
+        observers: Observers::default().with(|| Box::new(Recorder::default())),
     };
     let report = experiment::run(&s, &options).unwrap();
     let trace = &report.trace;

@@ -50,14 +50,14 @@ fn replaying_a_recorded_run_gives_the_runs_trace_and_the_old_loops_golden() {
                 joints: false,
                 progress: false,
                 cache_dir: Some(cache.clone()),
-                record: false,
+                observers: Default::default(),
             },
         )
         .unwrap();
         assert_eq!(report.summary.error, None, "{name}");
         assert!(report.summary.control_time_s.is_some(), "{name}");
 
-        let mut recording = experiment::record(&s, &cache).unwrap();
+        let mut recording = experiment::collect_states(&s, &cache).unwrap();
         assert!(recording.failure.is_none(), "{name}");
         assert_eq!(recording.states.len(), report.trace.len(), "{name}");
         let mut replayed = Trace::standard(&recording.control.extra_columns()).unwrap();

@@ -44,7 +44,7 @@ fn run(
         joints: false,
         progress: false,
         cache_dir: Some(out.join(".cache")),
-        record: false,
+        observers: Default::default(),
     };
     let report = experiment::run(&s, &options).unwrap();
     (report.trace, report.summary)

@@ -30,7 +30,7 @@ fn sm_on(urdf: &Path, work: &Path) -> f64 {
         joints: false,
         progress: false,
         cache_dir: Some(work.join("cache")),
-        record: false,
+        observers: Default::default(),
     };
     let report = experiment::run(&scenario, &options).unwrap();
     let s = &report.summary;

@@ -65,7 +65,7 @@ fn a_steering_joint_off_the_wheel_centre_is_refused() {
         joints: false,
         progress: false,
         cache_dir: Some(dir.path().join("cache")),
-        record: false,
+        observers: Default::default(),
     };
     let message = experiment::run(&s, &options).unwrap_err().to_string();
     let expected = format!(

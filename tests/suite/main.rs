@@ -30,6 +30,7 @@ mod docs_references;
 mod experiment_control_loop;
 mod experiment_golden_traces;
 mod experiment_manipulability_yield;
+mod experiment_observers;
 mod experiment_operational_ranges;
 mod experiment_oscillation_guard;
 mod experiment_relative_grasp;

@@ -32,7 +32,7 @@ fn the_small_robot_stands_on_its_four_wheels() {
         joints: false,
         progress: false,
         cache_dir: Some(work.path().join("cache")),
-        record: false,
+        observers: Default::default(),
     };
     let report = experiment::run(&s, &options).unwrap();
     assert_eq!(

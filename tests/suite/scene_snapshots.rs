@@ -125,7 +125,7 @@ fn mantra_plot_draws_the_snapshots_from_any_folder_and_names_a_missing_urdf() {
             joints: false,
             progress: false,
             cache_dir: Some(dir.path().join("cache")),
-            record: false,
+            observers: Default::default(),
         },
     )
     .unwrap();

@@ -14,6 +14,7 @@ use super::{
 };
 use crate::experiment::{ExperimentError, RunOptions};
 use crate::io::write_atomic;
+use crate::observe::Observers;
 use crate::scenario::Scenario;
 use crate::trace::summary::{RunStatus, Summary};
 
@@ -191,7 +192,7 @@ pub fn run_experiment(
     cache: &Path,
     spec: &RunSpec,
     dir: &Path,
-    record: bool,
+    observers: &Observers,
 ) -> Result<Summary, ExperimentError> {
     let scenario = Scenario::from_value(spec.scenario.clone(), base)?;
     let options = RunOptions {
@@ -199,21 +200,21 @@ pub fn run_experiment(
         joints: false,
         progress: false,
         cache_dir: Some(cache.to_path_buf()),
-        record,
+        observers: observers.clone(),
     };
     crate::experiment::run(&scenario, &options).map(|report| report.summary)
 }
 
-/// [`run_sweep`] with every run an experiment ([`run_experiment`]; with `record`, each run
-/// also writes its Rerun recording), the learned models shared through the cache folder
+/// [`run_sweep`] with every run an experiment ([`run_experiment`], each with fresh
+/// `observers`: with the Rerun recorder, each run writes its recording), the learned models shared through the cache folder
 /// `OUT/.cache`: what `mantra sweep` runs.
 pub fn run_experiments(
     sweep: &Sweep,
     options: &SweepOptions,
-    record: bool,
+    observers: &Observers,
 ) -> Result<Vec<RunOutcome>, SweepError> {
     let cache = options.out.join(CACHE_DIR);
     run_sweep(sweep, options, |spec, dir| {
-        run_experiment(&sweep.base, &cache, spec, dir, record)
+        run_experiment(&sweep.base, &cache, spec, dir, observers)
     })
 }
