@@ -22,6 +22,7 @@ pub mod cli;
 pub mod control;
 pub mod ellipsoid;
 pub mod experiment;
+pub mod figures;
 pub mod human;
 pub mod io;
 pub mod kinematics;

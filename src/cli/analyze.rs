@@ -6,9 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
+use crate::figures::AnalysisFigure;
 use crate::human::analysis::{analyze, summary_table};
 use crate::human::demonstrations::Demonstrations;
-use crate::human::figure::AnalysisFigure;
 use crate::io::write_atomic;
 use crate::plot::save_figure;
 

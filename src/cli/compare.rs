@@ -5,9 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
+use crate::figures::ErrorTracesFigure;
 use crate::io::write_atomic;
 use crate::plot::save_figure;
-use crate::trace::compare::{ComparisonTable, ErrorTracesFigure, load_runs};
+use crate::trace::compare::{ComparisonTable, load_runs};
 
 /// Arguments of `mantra compare`.
 #[derive(Debug, clap::Args)]

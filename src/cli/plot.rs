@@ -6,13 +6,12 @@ use std::process::ExitCode;
 use crate::plot::save_figure;
 use anyhow::Context;
 
+use crate::figures::{Snapshots, TransferFigure};
 use crate::kinematics::{BaseKind, Model};
-use crate::scene::snapshot::Snapshots;
 use crate::scene::{POSTURES_FILE, RobotShapes, ellipsoid_scale, read_postures};
 use crate::trace::Trace;
 use crate::trace::compare::{SUMMARY_FILE, TRACE_FILE};
 use crate::trace::summary::Summary;
-use crate::trace::transfer_figure::TransferFigure;
 
 /// Arguments of `mantra plot`.
 #[derive(Debug, clap::Args)]

@@ -6,9 +6,10 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use crate::attainable::reach::reach_map;
+use crate::figures::ReachMapFigure;
 use crate::io::write_atomic;
 use crate::plot::save_figure;
-use crate::trace::reach_map::{ReachMapFigure, cells_csv, summary_markdown};
+use crate::trace::reach_map::{cells_csv, summary_markdown};
 
 /// Arguments of `mantra reach-map`.
 #[derive(Debug, clap::Args)]

@@ -5,7 +5,6 @@ pub mod arm;
 pub mod arm_triangle;
 pub mod body;
 pub mod demonstrations;
-pub mod figure;
 pub mod jacobian;
 mod key_poses;
 pub mod labels;

@@ -27,15 +27,14 @@ use crate::experiment::sweep::{
     RunOutcome, RunSpec, Sweep, SweepError, SweepSummary, write_manifest,
 };
 use crate::experiment::{self, RunOptions};
+use crate::figures::{AnalysisFigure, ErrorTracesFigure, TransferFigure};
 use crate::human::analysis::{Analysis, analyze};
-use crate::human::figure::AnalysisFigure;
 use crate::human::synthetic::{Participant, demonstrate};
 use crate::io::write_atomic;
 use crate::kinematics::{self, BaseKind, Configuration, Model};
 use crate::plot::save_figure;
 use crate::scenario::{self, Scenario, TransferTask};
-use crate::trace::compare::{ComparisonTable, ErrorTracesFigure, RunRecord};
-use crate::trace::transfer_figure::TransferFigure;
+use crate::trace::compare::{ComparisonTable, RunRecord};
 use crate::trace::{AttainableSummary, Summary, Trace};
 use after_switch::AfterSwitchRow;
 use claims::{Claim, SmRun};

@@ -1,14 +1,12 @@
 //! What a run looks like, independent of any viewer: the robot's collision shapes read from
 //! its URDF and posed by the project's kinematics, the manipulability ellipsoid as a solid
 //! and the support polygon of the feet. `mantra plot` draws it in orthographic views
-//! ([`snapshot`]); the Rerun recording (feature `record`) logs the same shapes.
+//! (`figures::snapshot`); the Rerun recording (feature `record`) logs the same shapes.
 //!
 //! Conventions (docs/method.md section 11): a shape's geometry is given in its own frame,
 //! which is the URDF `<collision><origin>` in the link frame; cylinders and capsules lie
 //! along that frame's z axis, centred on its origin (a capsule's caps extend `radius`
 //! beyond `length / 2`); a `<mesh>` is its convex hull, as in the simulator.
-
-pub mod snapshot;
 
 use std::path::{Path, PathBuf};
 

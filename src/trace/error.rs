@@ -103,10 +103,3 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), TraceError> {
         source,
     })
 }
-
-impl From<TraceError> for crate::plot::PlotError {
-    /// A trace column a figure needs is missing or unreadable.
-    fn from(error: TraceError) -> Self {
-        crate::plot::PlotError::Input(Box::new(error))
-    }
-}

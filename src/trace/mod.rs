@@ -3,7 +3,8 @@
 //! - [`Trace`]: the per-step table `mantra run` writes as `trace.csv`;
 //! - [`Summary`]: `summary.json`, with [`ErrorStats`] of every error column;
 //! - [`compare`], [`golden`]: runs side by side, and checks against stored (golden) traces;
-//! - [`transfer_figure`]: the paper's figure 6 of a run.
+//!
+//! Their figures are drawn in `figures`.
 
 pub mod compare;
 pub mod error;
@@ -12,7 +13,6 @@ pub mod reach_map;
 pub mod summary;
 pub mod table;
 pub mod top_level;
-pub mod transfer_figure;
 
 pub use error::TraceError;
 pub use summary::{

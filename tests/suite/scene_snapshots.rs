@@ -7,10 +7,10 @@ use std::path::Path;
 use std::process::Command;
 
 use mantra::experiment::{self, RunOptions};
+use mantra::figures::snapshot::{Snapshots, TITLE_HEIGHT};
 use mantra::kinematics::{BaseKind, Model, Postures};
 use mantra::plot::render_png;
 use mantra::scenario::Scenario;
-use mantra::scene::snapshot::{Snapshots, TITLE_HEIGHT};
 use mantra::scene::{Posture, RobotShapes};
 
 fn decode(png_bytes: &[u8]) -> (u32, u32, Vec<u8>) {

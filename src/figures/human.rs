@@ -9,8 +9,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::analysis::Analysis;
 use crate::ellipsoid::{PROJECTIONS, projected_ellipse};
+use crate::human::analysis::Analysis;
 use crate::plot::{Figure, PlotError};
 
 /// The analysis figure of one demonstration set.

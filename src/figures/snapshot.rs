@@ -2,19 +2,21 @@
 //! collision shapes in orthographic side (x right, z up, seen from -y) and top (x right,
 //! y up, seen from above) views, with the reproduced (blue) and desired (green) ellipsoids
 //! at the hand. Each shape is drawn as the convex hull of its projected surface points
-//! ([`Geometry::hull_points`](super::Geometry::hull_points)), far shapes first; an
+//! ([`Geometry::hull_points`](crate::scene::Geometry::hull_points)), far shapes first; an
 //! ellipsoid `{c + s M^1/2 u}` projects on a coordinate plane as the ellipse of the 2 x 2
-//! sub-matrix of `s^2 M` (module `trace::transfer_figure`). Every panel shares one metric scale
+//! sub-matrix of `s^2 M` ([`crate::ellipsoid::projected_ellipse`]). Every panel shares one metric scale
 //! per view, so that postures compare pixel for pixel.
 
 use nalgebra::{Matrix3, Point3, Vector2, Vector3};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Posture, RobotShapes, SceneError, posed_shapes};
 use crate::ellipsoid::projected_ellipse;
 use crate::kinematics::{Data, Model};
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
+use crate::scene::{
+    Posture, RobotShapes, SceneError, ellipsoid_center, posed_shapes, support_polygon,
+};
 
 /// An orthographic view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -137,7 +139,7 @@ impl Snapshots {
                 .iter()
                 .map(|&h| crate::kinematics::link_pose(&data, h).translation.vector)
                 .collect();
-            let center = super::ellipsoid_center(&hand_positions);
+            let center = ellipsoid_center(&hand_positions);
             panels.push(Panel {
                 label: label.clone(),
                 shapes: world,
@@ -337,5 +339,5 @@ impl Figure for Snapshots {
 /// The convex hull of 2-D points, counter-clockwise (Andrew's monotone chain).
 fn convex_hull_2d(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
     let feet: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::new(p.x, p.y, 0.0)).collect();
-    super::support_polygon(&feet)
+    support_polygon(&feet)
 }

@@ -2,20 +2,18 @@
 //! reproduced (`m_*`) manipulability ellipsoids at regular times, projected on the xy, xz
 //! and yz planes, below them the manipulability distance and the position error over
 //! time, with the switch time marked, and (when the run's postures are known) the posture
-//! snapshots of [`crate::scene::snapshot`].
+//! snapshots of [`super::snapshot`].
 //!
-//! The projection of the ellipsoid `{M^1/2 u : |u| <= 1}` on the coordinate plane (i, j)
-//! is the ellipse of the 2 x 2 sub-matrix `[[M_ii, M_ij], [M_ij, M_jj]]`: its boundary is
-//! `V diag(sqrt(l)) (cos a, sin a)` with `V diag(l) V^T` that sub-matrix.
+//! The ellipsoids project as [`crate::ellipsoid::projected_ellipse`] does.
 
 use nalgebra::{Matrix2, Matrix3, SymmetricEigen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::compare::format_significant;
-use super::table::{Priority, Trace};
 use crate::ellipsoid::{PROJECTIONS, projected_ellipse};
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
+use crate::trace::compare::format_significant;
+use crate::trace::{Priority, Trace};
 
 /// The time of the first row whose priority differs from the first row's, if any.
 pub fn switch_time_of(trace: &Trace) -> Option<f64> {
@@ -31,7 +29,7 @@ pub struct TransferFigure<'a> {
     rows: Vec<usize>,
     switch_time: Option<f64>,
     title: String,
-    snapshots: Option<crate::scene::snapshot::Snapshots>,
+    snapshots: Option<super::snapshot::Snapshots>,
 }
 
 /// Pixel height of the posture snapshots' row.
@@ -39,7 +37,7 @@ const SNAPSHOT_HEIGHT: u32 = 420;
 
 impl<'a> TransferFigure<'a> {
     /// The figure with the posture snapshots drawn below the error curves.
-    pub fn with_snapshots(mut self, snapshots: crate::scene::snapshot::Snapshots) -> Self {
+    pub fn with_snapshots(mut self, snapshots: super::snapshot::Snapshots) -> Self {
         self.snapshots = Some(snapshots);
         self
     }
