@@ -17,6 +17,7 @@ mod common;
 #[path = "../entry_points/mod.rs"]
 mod entry_points;
 
+mod architecture_layering;
 mod cli_attainable;
 mod cli_bench;
 mod cli_inspect;
