@@ -49,6 +49,34 @@ pub(super) fn backward_substitute(l: &DMatrix<f64>, m: usize, b: &mut [f64]) {
     }
 }
 
+/// Solves `L Y = X` in place for `k` rows, `L` the lower factor in the leading `k x k`
+/// block of `l` and row `i` of `X` stored as `len` contiguous values at `data[i ld..]`
+/// (a column of `X^T` with leading dimension `ld`): row `i` becomes
+/// `(x_i - sum_(j < i) l_ij y_j) / l_ii`, the division done as a multiplication by
+/// `1 / l_ii`. With `ld = len = 1` it is a forward substitution on a vector.
+pub(super) fn solve_lower_columns(
+    l: &DMatrix<f64>,
+    k: usize,
+    data: &mut [f64],
+    ld: usize,
+    len: usize,
+) {
+    for i in 0..k {
+        let (done, rest) = data.split_at_mut(i * ld);
+        let row = &mut rest[..len];
+        for j in 0..i {
+            let lij = l[(i, j)];
+            for (x, y) in row.iter_mut().zip(&done[j * ld..j * ld + len]) {
+                *x -= lij * y;
+            }
+        }
+        let inv = 1.0 / l[(i, i)];
+        for x in row.iter_mut() {
+            *x *= inv;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

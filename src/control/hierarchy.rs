@@ -9,7 +9,7 @@ use super::limits::{Saturation, VelocityBounds};
 use super::literal::literal_composition;
 use super::manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 use super::oscillation::{OscillationGuard, OscillationSettings};
-use super::priority::RecursiveTaskPriority;
+use super::rtp::RecursiveTaskPriority;
 use super::task::Task;
 use super::wheel_heading::WheelHeadingHold;
 

@@ -157,7 +157,7 @@ pub fn scale_into_bounds(nu: &mut DVector<f64>, offset: usize, bounds: &[Velocit
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::priority::RecursiveTaskPriority;
+    use crate::control::rtp::RecursiveTaskPriority;
     use crate::control::task::Task;
     use nalgebra::DMatrix;
 

@@ -15,7 +15,7 @@ mod literal;
 mod manipulability_yield;
 mod oscillation;
 mod pinv;
-mod priority;
+mod rtp;
 mod task;
 mod tasks;
 mod time_scaling;
@@ -36,7 +36,7 @@ pub use literal::literal_composition;
 pub use manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 pub use oscillation::{OscillationGuard, OscillationSettings};
 pub use pinv::{damped_pinv, row_space_projector, smallest_singular_value};
-pub use priority::{RecursiveTaskPriority, recursive_task_priority};
+pub use rtp::{RecursiveTaskPriority, recursive_task_priority};
 pub use task::Task;
 pub use tasks::{
     BalanceReference, OrientationHold, balance_task, error_clamp, manipulability_task,
