@@ -94,12 +94,38 @@ pub(super) fn robot(
     Ok((robot, description))
 }
 
-/// Checks every value of a resolved scenario on its URDF `robot`; the first problem found
-/// is returned.
 /// The largest gravity magnitude a scenario may give, m/s^2 (about 10 g; Jupiter's surface
 /// gravity is 24.8).
 const MAX_GRAVITY: f64 = 100.0;
 
+/// One group of checks of a resolved scenario on its URDF robot.
+type SectionCheck = fn(&Checker, &Scenario, &urdf_rs::Robot) -> Result<(), ScenarioError>;
+
+/// The checks of a resolved scenario, section by section, in the order their errors are
+/// reported: the first failing check names the scenario's error.
+const CHECKS: &[SectionCheck] = &[
+    robot_posture,
+    world,
+    demonstrations_source,
+    demonstrations_actions,
+    learning,
+    control_timing,
+    control_gains,
+    control_damping,
+    control_scaling,
+    control_hands,
+    control_grasp,
+    control_target,
+    control_ellipsoid_joints,
+    desired,
+    physics_solver,
+    physics_motor_gains,
+    physics_frozen_joints,
+    physics_step_divides_period,
+];
+
+/// Checks every value of a resolved scenario on its URDF `robot`; the first problem found
+/// is returned.
 pub(super) fn validate(
     s: &Scenario,
     robot: &urdf_rs::Robot,
@@ -107,13 +133,20 @@ pub(super) fn validate(
     origins: &KeyOrigins,
 ) -> Result<(), ScenarioError> {
     let c = Checker { file, origins };
+    CHECKS.iter().try_for_each(|check| check(&c, s, robot))
+}
 
-    // Robot.
+/// `robot.posture` names a posture.
+fn robot_posture(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     if s.robot.posture.trim().is_empty() {
         return Err(c.err("robot.posture", "must name a posture"));
     }
+    Ok(())
+}
 
-    // World.
+/// `world`: a gravity the robot can stand in, frictions, the load's and the props' sizes,
+/// and a load for task c5.
+fn world(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     c.finite("world.gravity", &s.world.gravity)?;
     let g = s.world.gravity;
     let magnitude = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
@@ -144,8 +177,16 @@ pub(super) fn validate(
     if s.task == TransferTask::C5 && s.world.load.is_none() {
         return Err(c.err("world.load", "task c5 carries a load: give `world.load`"));
     }
+    Ok(())
+}
 
-    // Demonstrations.
+/// `demonstrations`: either a file that exists or a synthetic participant of a covered
+/// stature demonstrating the scenario's task, not both.
+fn demonstrations_source(
+    c: &Checker,
+    s: &Scenario,
+    _: &urdf_rs::Robot,
+) -> Result<(), ScenarioError> {
     let d = &s.demonstrations;
     match (&d.synthetic, &d.file) {
         (Some(_), Some(_)) => {
@@ -180,6 +221,16 @@ pub(super) fn validate(
         }
         (None, None) => {}
     }
+    Ok(())
+}
+
+/// `demonstrations.actions`: at least one action of the task, distinct and in the task's
+/// order.
+fn demonstrations_actions(
+    c: &Checker,
+    s: &Scenario,
+    _: &urdf_rs::Robot,
+) -> Result<(), ScenarioError> {
     let known = task_actions(s.task);
     let actions = s.actions();
     if actions.is_empty() {
@@ -209,13 +260,20 @@ pub(super) fn validate(
         }
         last = Some(pos);
     }
+    Ok(())
+}
 
-    // Learning.
+/// `learning.states`: at least one state.
+fn learning(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     if s.learning.states == 0 {
         return Err(c.err("learning.states", "must be at least 1"));
     }
+    Ok(())
+}
 
-    // Control.
+/// `control` timing: a positive duration and period, a switch time inside the run, and no
+/// more control steps than `control.max_steps`.
+fn control_timing(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     let ctl = &s.control;
     c.positive("control.duration", ctl.duration)?;
     c.positive("control.period", ctl.period)?;
@@ -246,16 +304,23 @@ pub(super) fn validate(
             ),
         ));
     }
-    c.non_negative("control.gains.position", ctl.gains.position)?;
-    c.non_negative("control.gains.manipulability", ctl.gains.manipulability)?;
-    c.non_negative("control.gains.com", ctl.gains.com)?;
-    c.non_negative("control.gains.feet", ctl.gains.feet)?;
-    for (key, k) in [
+    Ok(())
+}
+
+/// `control.gains`: each gain zero or positive, and small enough on the control period for
+/// the error to converge.
+fn control_gains(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
+    let ctl = &s.control;
+    let gains = [
         ("control.gains.position", ctl.gains.position),
         ("control.gains.manipulability", ctl.gains.manipulability),
         ("control.gains.com", ctl.gains.com),
         ("control.gains.feet", ctl.gains.feet),
-    ] {
+    ];
+    for (key, k) in gains {
+        c.non_negative(key, k)?;
+    }
+    for (key, k) in gains {
         if k * ctl.period >= 1.0 {
             return Err(c.err(
                 key,
@@ -266,6 +331,12 @@ pub(super) fn validate(
             ));
         }
     }
+    Ok(())
+}
+
+/// `control` damping: the damping threshold, the tasks' damping and the oscillation guard.
+fn control_damping(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
+    let ctl = &s.control;
     c.positive("control.damping_threshold", ctl.damping_threshold)?;
     for (key, value) in [
         ("control.task_damping.balance", ctl.task_damping.balance),
@@ -294,6 +365,13 @@ pub(super) fn validate(
             format!("must be a finite number >= 0, got {}", guard.release),
         ));
     }
+    Ok(())
+}
+
+/// `control` scaling: the time scaling's share of the velocity limits, the manipulability
+/// yield, the manipulability error clamp and the reach time.
+fn control_scaling(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
+    let ctl = &s.control;
     let scaling = &ctl.time_scaling;
     c.positive("control.time_scaling.share", scaling.share)?;
     if scaling.share > 1.0 {
@@ -316,6 +394,12 @@ pub(super) fn validate(
     if let Some(t) = ctl.reach_time {
         c.positive("control.reach_time", t)?;
     }
+    Ok(())
+}
+
+/// `control.end_effectors`: one link of the URDF per hand the task uses (the hands the
+/// robot's description names, for c5), two different links for two hands.
+fn control_hands(c: &Checker, s: &Scenario, robot: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     let effectors = s.end_effectors();
     let sides: &[Side] = match s.task {
         TransferTask::Sm => &[Side::Right],
@@ -375,14 +459,26 @@ pub(super) fn validate(
     if effectors.len() == 2 && effectors[0] == effectors[1] {
         return Err(c.err("control.end_effectors", "the two hands must differ"));
     }
+    Ok(())
+}
+
+/// `control` grasp: its bounds, and a `relative` grasp only of a load held by two hands.
+fn control_grasp(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
+    let ctl = &s.control;
     c.positive("control.grasp_bound", ctl.grasp_bound)?;
     c.non_negative("control.grasp_rotation_bound", ctl.grasp_rotation_bound)?;
-    if ctl.grasp == GraspMode::Relative && (s.world.load.is_none() || effectors.len() != 2) {
+    if ctl.grasp == GraspMode::Relative && (s.world.load.is_none() || s.end_effectors().len() != 2)
+    {
         return Err(c.err(
             "control.grasp",
             "a `relative` grasp needs a `world.load` gripped by two hands (task c5)",
         ));
     }
+    Ok(())
+}
+
+/// `control.target`: a finite point, or `hold` for task c5.
+fn control_target(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     match s.target() {
         Target::Hold => {}
         Target::Point(p) => {
@@ -395,6 +491,15 @@ pub(super) fn validate(
             }
         }
     }
+    Ok(())
+}
+
+/// `control.ellipsoid_joints`: at least one joint group, each a known one.
+fn control_ellipsoid_joints(
+    c: &Checker,
+    s: &Scenario,
+    _: &urdf_rs::Robot,
+) -> Result<(), ScenarioError> {
     let groups = s.ellipsoid_joints();
     if groups.is_empty() {
         return Err(c.err("control.ellipsoid_joints", "name at least one joint group"));
@@ -411,8 +516,12 @@ pub(super) fn validate(
             ));
         }
     }
+    Ok(())
+}
 
-    // Desired profile.
+/// `desired`: a constant that is a symmetric positive definite matrix, or a profile file
+/// that exists.
+fn desired(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     match &s.desired {
         Desired::Learned => {}
         Desired::Constant(m) => {
@@ -428,8 +537,11 @@ pub(super) fn validate(
         }
         Desired::Profile(p) => c.exists("desired.profile", p)?,
     }
+    Ok(())
+}
 
-    // Physics.
+/// `physics` solver: a positive step and at least one iteration of each solver given.
+fn physics_solver(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
     c.positive("physics.step", s.physics.step)?;
     if s.physics.pgs_iterations == Some(0) {
         return Err(c.err("physics.pgs_iterations", "must be at least 1"));
@@ -437,29 +549,45 @@ pub(super) fn validate(
     if s.physics.solver_iterations == Some(0) {
         return Err(c.err("physics.solver_iterations", "must be at least 1"));
     }
-    if let Some(gains) = &s.physics.motor_gains {
-        let at_most = |key: &str, v: f64| {
-            if v > MAX_MOTOR_GAIN {
-                Err(c.err(
-                    key,
-                    format!(
-                        "must be at most {MAX_MOTOR_GAIN:e} (the physics engine computes in \
-                         single precision), got {v}"
-                    ),
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        if let Some(k) = gains.stiffness {
-            c.positive("physics.motor_gains.stiffness", k)?;
-            at_most("physics.motor_gains.stiffness", k)?;
+    Ok(())
+}
+
+/// `physics.motor_gains`: a positive stiffness and a non-negative damping, each at most
+/// [`MAX_MOTOR_GAIN`].
+fn physics_motor_gains(c: &Checker, s: &Scenario, _: &urdf_rs::Robot) -> Result<(), ScenarioError> {
+    let Some(gains) = &s.physics.motor_gains else {
+        return Ok(());
+    };
+    let at_most = |key: &str, v: f64| {
+        if v > MAX_MOTOR_GAIN {
+            Err(c.err(
+                key,
+                format!(
+                    "must be at most {MAX_MOTOR_GAIN:e} (the physics engine computes in \
+                     single precision), got {v}"
+                ),
+            ))
+        } else {
+            Ok(())
         }
-        if let Some(d) = gains.damping {
-            c.non_negative("physics.motor_gains.damping", d)?;
-            at_most("physics.motor_gains.damping", d)?;
-        }
+    };
+    if let Some(k) = gains.stiffness {
+        c.positive("physics.motor_gains.stiffness", k)?;
+        at_most("physics.motor_gains.stiffness", k)?;
     }
+    if let Some(d) = gains.damping {
+        c.non_negative("physics.motor_gains.damping", d)?;
+        at_most("physics.motor_gains.damping", d)?;
+    }
+    Ok(())
+}
+
+/// `physics.frozen_joints`: joints of the URDF.
+fn physics_frozen_joints(
+    c: &Checker,
+    s: &Scenario,
+    robot: &urdf_rs::Robot,
+) -> Result<(), ScenarioError> {
     for (i, joint) in s.physics.frozen_joints.iter().flatten().enumerate() {
         if !robot.joints.iter().any(|j| &j.name == joint) {
             return Err(c.err(
@@ -471,13 +599,22 @@ pub(super) fn validate(
             ));
         }
     }
-    let ratio = ctl.period / s.physics.step;
+    Ok(())
+}
+
+/// `physics.step`: the control period is a whole multiple of it.
+fn physics_step_divides_period(
+    c: &Checker,
+    s: &Scenario,
+    _: &urdf_rs::Robot,
+) -> Result<(), ScenarioError> {
+    let ratio = s.control.period / s.physics.step;
     if ratio < 0.999_999 || (ratio - ratio.round()).abs() > 1e-6 {
         return Err(c.err(
             "physics.step",
             format!(
                 "the control period {} s must be a whole multiple of the physics step {} s",
-                ctl.period, s.physics.step
+                s.control.period, s.physics.step
             ),
         ));
     }
