@@ -121,22 +121,7 @@ impl Sweep {
             path: path.to_path_buf(),
             message: format!("base scenario: {e}"),
         })?;
-        let key_err = |section: &str, key: &str, e: scenario::ScenarioError| SweepError::Key {
-            path: path.to_path_buf(),
-            section: section.to_string(),
-            key: key.to_string(),
-            source: Box::new(e),
-        };
-        let empty = |message: String| SweepError::Empty {
-            path: path.to_path_buf(),
-            message,
-        };
-        let count = file
-            .grid
-            .values()
-            .map(Vec::len)
-            .chain([file.variants.as_ref().map_or(1, Vec::len), file.repetitions])
-            .try_fold(1usize, usize::checked_mul);
+        let count = file.run_count();
         if count.is_none_or(|n| n > max_runs) {
             return Err(SweepError::TooLarge {
                 path: path.to_path_buf(),
@@ -145,121 +130,20 @@ impl Sweep {
             });
         }
         for (key, v) in &file.set {
-            scenario::set_key(&mut value, key, v.clone()).map_err(|e| key_err("set", key, e))?;
+            scenario::set_key(&mut value, key, v.clone())
+                .map_err(|e| key_error(path, "set", key, e))?;
         }
-        // The grid, as a list of parameter combinations.
-        let mut combos: Vec<Vec<(String, serde_json::Value)>> = vec![Vec::new()];
-        for (key, values) in &file.grid {
-            if values.is_empty() {
-                return Err(empty(format!("grid key `{key}` has no values")));
-            }
-            for v in values {
-                let mut probe = value.clone();
-                scenario::set_key(&mut probe, key, v.clone())
-                    .map_err(|e| key_err("grid", key, e))?;
-            }
-            combos = combos
-                .into_iter()
-                .flat_map(|c| {
-                    values.iter().map(move |v| {
-                        let mut c = c.clone();
-                        c.push((key.clone(), v.clone()));
-                        c
-                    })
-                })
-                .collect();
-        }
-        let variants = match &file.variants {
-            Some(v) if v.is_empty() => return Err(empty("`variants` is an empty list".into())),
-            Some(v) => v.clone(),
-            None => vec![BTreeMap::new()],
-        };
-        if file.grid.is_empty() && file.variants.is_none() && file.repetitions <= 1 {
-            return Err(empty(
-                "no `grid`, no `variants` and no `repetitions`: nothing to sweep".into(),
-            ));
-        }
-        if file.repetitions == 0 {
-            return Err(empty("`repetitions` is 0".into()));
-        }
+        let combos = file.grid_combinations(&value, path)?;
+        let variants = file.variants(path)?;
         let seed_key = file
             .seed_key
             .clone()
             .unwrap_or_else(|| DEFAULT_SEED_KEY.to_string());
-        let base_seed = if file.repetitions > 1 {
-            let mut node = &value;
-            for part in seed_key.split('.') {
-                node = node.get(part).unwrap_or(&serde_json::Value::Null);
-            }
-            let seed = node.as_u64().unwrap_or(1);
-            let mut probe = value.clone();
-            scenario::set_key(&mut probe, &seed_key, serde_json::json!(seed))
-                .map_err(|e| key_err("seed_key", &seed_key, e))?;
-            Some(seed)
-        } else {
-            None
-        };
-        let mut runs = Vec::new();
-        let mut param_names: Vec<String> = file.grid.keys().cloned().collect();
-        for variant in &variants {
-            for key in variant.keys() {
-                if !param_names.contains(key) {
-                    param_names.push(key.clone());
-                }
-            }
-        }
-        if base_seed.is_some() && !param_names.contains(&seed_key) {
-            param_names.push(seed_key.clone());
-        }
-        for combo in &combos {
-            for (vi, variant) in variants.iter().enumerate() {
-                for rep in 0..file.repetitions {
-                    let mut params = combo.clone();
-                    for (k, v) in variant {
-                        params.retain(|(pk, _)| pk != k);
-                        params.push((k.clone(), v.clone()));
-                    }
-                    if let Some(seed) = base_seed {
-                        params.retain(|(pk, _)| *pk != seed_key);
-                        params.push((seed_key.clone(), serde_json::json!(seed + rep as u64)));
-                    }
-                    let mut scenario_value = value.clone();
-                    for (k, v) in &params {
-                        scenario::set_key(&mut scenario_value, k, v.clone())
-                            .map_err(|e| key_err(&format!("variants[{vi}]"), k, e))?;
-                    }
-                    runs.push((params, scenario_value));
-                }
-            }
-        }
-        let short = |key: &str| key.rsplit('.').next().unwrap_or(key).to_string();
-        let shorts: Vec<String> = param_names.iter().map(|k| short(k)).collect();
-        let unique_short = (0..shorts.len()).all(|i| !shorts[..i].contains(&shorts[i]));
-        let width = runs.len().saturating_sub(1).to_string().len().max(3);
-        let runs: Vec<RunSpec> = runs
-            .into_iter()
-            .enumerate()
-            .map(|(index, (params, scenario))| {
-                let mut name = format!("{index:0width$}");
-                for key in &param_names {
-                    if let Some((_, v)) = params.iter().find(|(k, _)| k == key) {
-                        let label = if unique_short {
-                            short(key)
-                        } else {
-                            key.clone()
-                        };
-                        name.push('_');
-                        name.push_str(&name_part(&format!("{label}-{}", value_text(v))));
-                    }
-                }
-                RunSpec {
-                    index,
-                    name,
-                    params,
-                    scenario,
-                }
-            })
-            .collect();
+        let base_seed = file.base_seed(&value, &seed_key, path)?;
+        let param_names = file.param_names(&variants, base_seed.map(|_| seed_key.as_str()));
+        let seed = base_seed.map(|s| (seed_key.as_str(), s));
+        let runs = file.runs(&combos, &variants, seed, &value, path)?;
+        let runs = named_runs(&param_names, runs);
         for run in &runs {
             Scenario::from_value(run.scenario.clone(), &base).map_err(|e| SweepError::Invalid {
                 path: path.to_path_buf(),
@@ -274,4 +158,206 @@ impl Sweep {
             runs,
         })
     }
+}
+
+/// A run's parameters: (dotted key, value) in order.
+type Params = Vec<(String, serde_json::Value)>;
+
+/// A key of the sweep file's `section` the scenario schema refuses.
+fn key_error(path: &Path, section: &str, key: &str, e: scenario::ScenarioError) -> SweepError {
+    SweepError::Key {
+        path: path.to_path_buf(),
+        section: section.to_string(),
+        key: key.to_string(),
+        source: Box::new(e),
+    }
+}
+
+/// A sweep file that leaves something empty, or has nothing to sweep.
+fn empty_error(path: &Path, message: String) -> SweepError {
+    SweepError::Empty {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+impl SweepFile {
+    /// The number of runs: the grid's combinations times the variants times the
+    /// repetitions (`None`: more than `usize::MAX`).
+    fn run_count(&self) -> Option<usize> {
+        self.grid
+            .values()
+            .map(Vec::len)
+            .chain([self.variants.as_ref().map_or(1, Vec::len), self.repetitions])
+            .try_fold(1usize, usize::checked_mul)
+    }
+
+    /// The grid's parameter combinations, in sweep order; every grid key has values, and
+    /// each value is one the scenario schema accepts on `value`.
+    fn grid_combinations(
+        &self,
+        value: &serde_json::Value,
+        path: &Path,
+    ) -> Result<Vec<Params>, SweepError> {
+        let mut combos: Vec<Params> = vec![Vec::new()];
+        for (key, values) in &self.grid {
+            if values.is_empty() {
+                return Err(empty_error(path, format!("grid key `{key}` has no values")));
+            }
+            for v in values {
+                let mut probe = value.clone();
+                scenario::set_key(&mut probe, key, v.clone())
+                    .map_err(|e| key_error(path, "grid", key, e))?;
+            }
+            combos = combos
+                .into_iter()
+                .flat_map(|c| {
+                    values.iter().map(move |v| {
+                        let mut c = c.clone();
+                        c.push((key.clone(), v.clone()));
+                        c
+                    })
+                })
+                .collect();
+        }
+        Ok(combos)
+    }
+
+    /// The variants (one empty variant when the file gives none); refuses an empty list,
+    /// a file with nothing to sweep, and 0 repetitions.
+    fn variants(
+        &self,
+        path: &Path,
+    ) -> Result<Vec<BTreeMap<String, serde_json::Value>>, SweepError> {
+        let variants = match &self.variants {
+            Some(v) if v.is_empty() => {
+                return Err(empty_error(path, "`variants` is an empty list".into()));
+            }
+            Some(v) => v.clone(),
+            None => vec![BTreeMap::new()],
+        };
+        if self.grid.is_empty() && self.variants.is_none() && self.repetitions <= 1 {
+            return Err(empty_error(
+                path,
+                "no `grid`, no `variants` and no `repetitions`: nothing to sweep".into(),
+            ));
+        }
+        if self.repetitions == 0 {
+            return Err(empty_error(path, "`repetitions` is 0".into()));
+        }
+        Ok(variants)
+    }
+
+    /// The seed of the first repetition, when the runs repeat: the base scenario's value at
+    /// `seed_key` (1 when it has none), checked as a key of the scenario schema.
+    fn base_seed(
+        &self,
+        value: &serde_json::Value,
+        seed_key: &str,
+        path: &Path,
+    ) -> Result<Option<u64>, SweepError> {
+        if self.repetitions <= 1 {
+            return Ok(None);
+        }
+        let mut node = value;
+        for part in seed_key.split('.') {
+            node = node.get(part).unwrap_or(&serde_json::Value::Null);
+        }
+        let seed = node.as_u64().unwrap_or(1);
+        let mut probe = value.clone();
+        scenario::set_key(&mut probe, seed_key, serde_json::json!(seed))
+            .map_err(|e| key_error(path, "seed_key", seed_key, e))?;
+        Ok(Some(seed))
+    }
+
+    /// The parameter names in `summary.csv` column order: the grid's keys, the variants'
+    /// new keys, then the seed key of repeated runs.
+    fn param_names(
+        &self,
+        variants: &[BTreeMap<String, serde_json::Value>],
+        seed_key: Option<&str>,
+    ) -> Vec<String> {
+        let mut names: Vec<String> = self.grid.keys().cloned().collect();
+        for variant in variants {
+            for key in variant.keys() {
+                if !names.contains(key) {
+                    names.push(key.clone());
+                }
+            }
+        }
+        if let Some(seed_key) = seed_key
+            && !names.iter().any(|n| n == seed_key)
+        {
+            names.push(seed_key.to_string());
+        }
+        names
+    }
+
+    /// Every run's parameters and scenario, in sweep order: each grid combination, in it
+    /// each variant (its keys override the grid's), in it each repetition (with its seed
+    /// `(seed key, first seed)` counted up).
+    fn runs(
+        &self,
+        combos: &[Params],
+        variants: &[BTreeMap<String, serde_json::Value>],
+        seed: Option<(&str, u64)>,
+        value: &serde_json::Value,
+        path: &Path,
+    ) -> Result<Vec<(Params, serde_json::Value)>, SweepError> {
+        let mut runs = Vec::new();
+        for combo in combos {
+            for (vi, variant) in variants.iter().enumerate() {
+                for rep in 0..self.repetitions {
+                    let mut params = combo.clone();
+                    for (k, v) in variant {
+                        params.retain(|(pk, _)| pk != k);
+                        params.push((k.clone(), v.clone()));
+                    }
+                    if let Some((seed_key, seed)) = seed {
+                        params.retain(|(pk, _)| pk != seed_key);
+                        params.push((seed_key.to_string(), serde_json::json!(seed + rep as u64)));
+                    }
+                    let mut scenario_value = value.clone();
+                    for (k, v) in &params {
+                        scenario::set_key(&mut scenario_value, k, v.clone())
+                            .map_err(|e| key_error(path, &format!("variants[{vi}]"), k, e))?;
+                    }
+                    runs.push((params, scenario_value));
+                }
+            }
+        }
+        Ok(runs)
+    }
+}
+
+/// The runs with their index and folder name: the index, zero-padded, then each
+/// parameter as `key-value` (the key's last part when those are unique).
+fn named_runs(param_names: &[String], runs: Vec<(Params, serde_json::Value)>) -> Vec<RunSpec> {
+    let short = |key: &str| key.rsplit('.').next().unwrap_or(key).to_string();
+    let shorts: Vec<String> = param_names.iter().map(|k| short(k)).collect();
+    let unique_short = (0..shorts.len()).all(|i| !shorts[..i].contains(&shorts[i]));
+    let width = runs.len().saturating_sub(1).to_string().len().max(3);
+    runs.into_iter()
+        .enumerate()
+        .map(|(index, (params, scenario))| {
+            let mut name = format!("{index:0width$}");
+            for key in param_names {
+                if let Some((_, v)) = params.iter().find(|(k, _)| k == key) {
+                    let label = if unique_short {
+                        short(key)
+                    } else {
+                        key.clone()
+                    };
+                    name.push('_');
+                    name.push_str(&name_part(&format!("{label}-{}", value_text(v))));
+                }
+            }
+            RunSpec {
+                index,
+                name,
+                params,
+                scenario,
+            }
+        })
+        .collect()
 }
