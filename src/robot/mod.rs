@@ -340,60 +340,11 @@ impl RobotDescription {
         Ok(description)
     }
 
+    /// Checks the description against the URDF `robot` (`text` is the description file,
+    /// for the lines of errors); the first problem found is returned.
     fn check(&self, text: &str, robot: &urdf_rs::Robot) -> Result<(), RobotError> {
-        let invalid = |key: String, name: Option<&str>, message: String| RobotError::Invalid {
-            file: self.file.clone(),
-            line: value_line(text, &key, name),
-            key,
-            message,
-        };
-        let urdf = self.urdf.display();
-        if !self.postures.is_file() {
-            return Err(invalid(
-                "postures".into(),
-                None,
-                format!(
-                    "the postures file {} does not exist",
-                    self.postures.display()
-                ),
-            ));
-        }
-        if self.feet.is_empty() {
-            return Err(invalid(
-                "feet".into(),
-                None,
-                "name at least one foot link".into(),
-            ));
-        }
-        if let Some(r) = self.wheel_radius
-            && !(r.is_finite() && r > 0.0)
-        {
-            return Err(invalid(
-                "wheel_radius".into(),
-                None,
-                format!("must be a finite number > 0, got {r}"),
-            ));
-        }
-        let mut links: Vec<(String, &str)> = self
-            .feet
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (format!("feet[{i}]"), f.as_str()))
-            .collect();
-        for side in [Side::Right, Side::Left] {
-            if let Some(hand) = self.hand(side) {
-                links.push((format!("hands.{}", side.as_str()), hand));
-            }
-        }
-        for (key, link) in links {
-            if !robot.links.iter().any(|l| l.name == link) {
-                return Err(invalid(
-                    key,
-                    Some(link),
-                    format!("the URDF {urdf} has no link `{link}`"),
-                ));
-            }
-        }
+        self.check_postures_and_feet(text)?;
+        self.check_links(text, robot)?;
         let ranged: Vec<String> = self
             .operational_ranges
             .iter()
@@ -416,57 +367,146 @@ impl RobotDescription {
                 } else {
                     format!("{key}[{i}]")
                 };
-                match robot.joints.iter().find(|j| &j.name == joint) {
-                    None => {
-                        return Err(invalid(
-                            key,
-                            Some(joint),
-                            format!("the URDF {urdf} has no joint `{joint}`"),
-                        ));
-                    }
-                    Some(j)
-                        if !matches!(
-                            j.joint_type,
-                            urdf_rs::JointType::Revolute
-                                | urdf_rs::JointType::Continuous
-                                | urdf_rs::JointType::Prismatic
-                        ) =>
-                    {
-                        return Err(invalid(
-                            key,
-                            Some(joint),
-                            format!(
-                                "joint `{joint}` of the URDF {urdf} is not actuated (revolute, continuous or prismatic)"
-                            ),
-                        ));
-                    }
-                    Some(j) if key.starts_with("wheels") && !self.feet.contains(&j.child.link) => {
-                        return Err(invalid(
-                            key,
-                            Some(joint),
-                            format!(
-                                "wheel joint `{joint}` does not carry a foot: its child link `{}` is not in `feet`",
-                                j.child.link
-                            ),
-                        ));
-                    }
-                    Some(j) if key.starts_with("operational_ranges") => {
-                        let range = &self.operational_ranges[i];
-                        let (lower, upper) = match j.joint_type {
-                            urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-                            _ => (j.limit.lower, j.limit.upper),
-                        };
-                        if let Some(message) = range.misfit(lower, upper) {
-                            return Err(invalid(key, Some(joint), message));
-                        }
-                    }
-                    Some(_) => {}
-                }
+                self.check_joint(text, robot, key, i, joint)?;
             }
         }
         self.check_steering(text)?;
         // The lists before `frozen_joints` are the joint groups.
         self.check_one_group_each(text, &lists[..5])
+    }
+
+    /// An error of this description at `key`, on the line of `text` where `name` is written
+    /// under it (else the key's line).
+    fn error_at(&self, text: &str, key: String, name: Option<&str>, message: String) -> RobotError {
+        RobotError::Invalid {
+            file: self.file.clone(),
+            line: value_line(text, &key, name),
+            key,
+            message,
+        }
+    }
+
+    /// The postures file exists, at least one foot is named, and the wheel radius, when
+    /// given, is positive.
+    fn check_postures_and_feet(&self, text: &str) -> Result<(), RobotError> {
+        if !self.postures.is_file() {
+            return Err(self.error_at(
+                text,
+                "postures".into(),
+                None,
+                format!(
+                    "the postures file {} does not exist",
+                    self.postures.display()
+                ),
+            ));
+        }
+        if self.feet.is_empty() {
+            return Err(self.error_at(
+                text,
+                "feet".into(),
+                None,
+                "name at least one foot link".into(),
+            ));
+        }
+        if let Some(r) = self.wheel_radius
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(self.error_at(
+                text,
+                "wheel_radius".into(),
+                None,
+                format!("must be a finite number > 0, got {r}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Every foot and hand is a link of the URDF `robot`.
+    fn check_links(&self, text: &str, robot: &urdf_rs::Robot) -> Result<(), RobotError> {
+        let mut links: Vec<(String, &str)> = self
+            .feet
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (format!("feet[{i}]"), f.as_str()))
+            .collect();
+        for side in [Side::Right, Side::Left] {
+            if let Some(hand) = self.hand(side) {
+                links.push((format!("hands.{}", side.as_str()), hand));
+            }
+        }
+        for (key, link) in links {
+            if !robot.links.iter().any(|l| l.name == link) {
+                return Err(self.error_at(
+                    text,
+                    key,
+                    Some(link),
+                    format!("the URDF {} has no link `{link}`", self.urdf.display()),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `joint`, the `i`-th of the list at `key`, is an actuated joint of the URDF `robot`;
+    /// a wheel joint carries a foot, and an operational range (the `i`-th) fits the joint's
+    /// limits.
+    fn check_joint(
+        &self,
+        text: &str,
+        robot: &urdf_rs::Robot,
+        key: String,
+        i: usize,
+        joint: &str,
+    ) -> Result<(), RobotError> {
+        let urdf = self.urdf.display();
+        match robot.joints.iter().find(|j| j.name == joint) {
+            None => Err(self.error_at(
+                text,
+                key,
+                Some(joint),
+                format!("the URDF {urdf} has no joint `{joint}`"),
+            )),
+            Some(j)
+                if !matches!(
+                    j.joint_type,
+                    urdf_rs::JointType::Revolute
+                        | urdf_rs::JointType::Continuous
+                        | urdf_rs::JointType::Prismatic
+                ) =>
+            {
+                Err(self.error_at(
+                    text,
+                    key,
+                    Some(joint),
+                    format!(
+                        "joint `{joint}` of the URDF {urdf} is not actuated (revolute, continuous or prismatic)"
+                    ),
+                ))
+            }
+            Some(j) if key.starts_with("wheels") && !self.feet.contains(&j.child.link) => {
+                Err(self.error_at(
+                    text,
+                    key,
+                    Some(joint),
+                    format!(
+                        "wheel joint `{joint}` does not carry a foot: its child link `{}` is not in `feet`",
+                        j.child.link
+                    ),
+                ))
+            }
+            Some(j) if key.starts_with("operational_ranges") => {
+                let range = &self.operational_ranges[i];
+                let (lower, upper) = match j.joint_type {
+                    urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+                    _ => (j.limit.lower, j.limit.upper),
+                };
+                match range.misfit(lower, upper) {
+                    Some(message) => Err(self.error_at(text, key, Some(joint), message)),
+                    None => Ok(()),
+                }
+            }
+            Some(_) => Ok(()),
+        }
     }
 
     /// `steering` names one leg joint per foot, none of them frozen (its geometry, an axis
