@@ -262,6 +262,18 @@ fn level_names(plan: &PlanSpec, carrying: bool) -> Vec<String> {
         .collect()
 }
 
+/// `name`, referred to at `at`, is one of the `levels` a plan may use.
+fn check_level_name(levels: &[String], name: &str, at: &str) -> Result<(), String> {
+    if levels.iter().any(|l| l == name) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{at}: unknown level `{name}` (known: {})",
+            levels.join(", ")
+        ))
+    }
+}
+
 impl KeyPoses {
     /// Reads and checks key poses in the asset's format; the message names the asset and
     /// the line, or the key, at fault.
@@ -298,23 +310,33 @@ impl PlanSpec {
     /// keys are in increasing order ending at 1, and the actions are the task's.
     fn check(&self, carrying: bool) -> Result<(), String> {
         let levels = level_names(self, carrying);
-        let level = |name: &str, at: &str| {
-            if levels.iter().any(|l| l == name) {
-                Ok(())
-            } else {
-                Err(format!(
-                    "{at}: unknown level `{name}` (known: {})",
-                    levels.join(", ")
-                ))
-            }
-        };
-        let trunk = |name: &str, at: &str| {
-            if self.trunks.contains_key(name) {
-                Ok(())
-            } else {
-                Err(format!("{at}: unknown trunk `{name}`"))
-            }
-        };
+        self.check_trunks(&levels)?;
+        if let Some(c) = &self.carry {
+            self.check_trunk_name(&c.trunk, "carry")?;
+            check_level_name(&levels, &c.to, "carry")?;
+        }
+        for (name, h) in &self.hands {
+            self.check_hand(h, &format!("hands.{name}"), &levels)?;
+        }
+        if self.start.at.is_some() {
+            return Err("start: the initial pose has no `at`".into());
+        }
+        self.check_key(&self.start, "start", &levels)?;
+        self.check_actions(carrying, &levels)
+    }
+
+    /// `name`, referred to at `at`, is one of the plan's trunks.
+    fn check_trunk_name(&self, name: &str, at: &str) -> Result<(), String> {
+        if self.trunks.contains_key(name) {
+            Ok(())
+        } else {
+            Err(format!("{at}: unknown trunk `{name}`"))
+        }
+    }
+
+    /// Every trunk is of one kind (a pose, a blend `between` two trunks, or a choice by
+    /// level), names trunks and `levels` that exist, and is not defined through itself.
+    fn check_trunks(&self, levels: &[String]) -> Result<(), String> {
         for (name, t) in &self.trunks {
             let at = format!("trunks.{name}");
             let pose = (t.pitch.is_some(), t.squat.is_some(), t.hip_x.is_some());
@@ -333,7 +355,7 @@ impl PlanSpec {
             }
             if let Some(pair) = &t.between {
                 for n in pair {
-                    trunk(n, &at)?;
+                    self.check_trunk_name(n, &at)?;
                 }
             }
             if kinds[2] {
@@ -343,11 +365,11 @@ impl PlanSpec {
                 };
                 for c in cmp {
                     if let LevelRef::Name(n) = c {
-                        level(n, &at)?;
+                        check_level_name(levels, n, &at)?;
                     }
                 }
-                trunk(then, &at)?;
-                trunk(otherwise, &at)?;
+                self.check_trunk_name(then, &at)?;
+                self.check_trunk_name(otherwise, &at)?;
             }
         }
         // No trunk may depend on itself.
@@ -356,32 +378,28 @@ impl PlanSpec {
             self.trunk_depends(name, &mut seen)
                 .map_err(|cycle| format!("trunks.{name}: defined through itself ({cycle})"))?;
         }
-        if let Some(c) = &self.carry {
-            trunk(&c.trunk, "carry")?;
-            level(&c.to, "carry")?;
-        }
-        for (name, h) in &self.hands {
-            self.check_hand(h, &format!("hands.{name}"), &level)?;
-        }
-        let check_key = |k: &KeySpec, at: &str| -> Result<(), String> {
-            trunk(&k.trunk, at)?;
-            for (side, h) in [("right", &k.right), ("left", &k.left)] {
-                match h {
-                    HandRef::Name(n) if !self.hands.contains_key(n) => {
-                        return Err(format!("{at}.{side}: unknown hand `{n}`"));
-                    }
-                    HandRef::Name(_) => {}
-                    HandRef::Inline(spec) => {
-                        self.check_hand(spec, &format!("{at}.{side}"), &level)?
-                    }
+        Ok(())
+    }
+
+    /// The key pose `k`, at `at`, names a trunk and, for each hand, a hand of the plan or
+    /// an inline hand that checks.
+    fn check_key(&self, k: &KeySpec, at: &str, levels: &[String]) -> Result<(), String> {
+        self.check_trunk_name(&k.trunk, at)?;
+        for (side, h) in [("right", &k.right), ("left", &k.left)] {
+            match h {
+                HandRef::Name(n) if !self.hands.contains_key(n) => {
+                    return Err(format!("{at}.{side}: unknown hand `{n}`"));
                 }
+                HandRef::Name(_) => {}
+                HandRef::Inline(spec) => self.check_hand(spec, &format!("{at}.{side}"), levels)?,
             }
-            Ok(())
-        };
-        if self.start.at.is_some() {
-            return Err("start: the initial pose has no `at`".into());
         }
-        check_key(&self.start, "start")?;
+        Ok(())
+    }
+
+    /// The actions are the task's, in its order, each of a positive duration, with keys
+    /// at increasing `at` ending at 1.
+    fn check_actions(&self, carrying: bool, levels: &[String]) -> Result<(), String> {
         let expected = if carrying {
             DemonstratedTask::C5.actions()
         } else {
@@ -412,7 +430,7 @@ impl PlanSpec {
                     ));
                 }
                 last = t;
-                check_key(k, &kat)?;
+                self.check_key(k, &kat, levels)?;
             }
             if last != 1.0 {
                 return Err(format!("{at}: the last key must be at 1, not {last}"));
@@ -443,12 +461,9 @@ impl PlanSpec {
         Ok(())
     }
 
-    fn check_hand(
-        &self,
-        h: &HandSpec,
-        at: &str,
-        level: &dyn Fn(&str, &str) -> Result<(), String>,
-    ) -> Result<(), String> {
+    /// The hand `h`, at `at`, is given by a posture or by a point, whose height is a level
+    /// of `levels` or a carry height of the plan's `carry`.
+    fn check_hand(&self, h: &HandSpec, at: &str, levels: &[String]) -> Result<(), String> {
         match (&h.posture, &h.point) {
             (Some(_), None) => Ok(()),
             (None, Some(p)) => {
@@ -456,7 +471,7 @@ impl PlanSpec {
                     return Err(format!("{at}.point: give y, or lateral and dy, not both"));
                 }
                 match (&p.height.level, p.height.carry) {
-                    (Some(l), None) => level(l, &format!("{at}.point.height")),
+                    (Some(l), None) => check_level_name(levels, l, &format!("{at}.point.height")),
                     (None, Some(_)) if !p.height.add.is_empty() => Err(format!(
                         "{at}.point.height: `add` goes with a level, not with carry"
                     )),
