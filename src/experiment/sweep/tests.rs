@@ -140,16 +140,35 @@ fn bad_sweeps_are_rejected_before_anything_runs() {
     assert_eq!(Shard::parse("1/3").unwrap(), Shard { index: 1, count: 3 });
 }
 
-#[test]
-fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
-    let dir = tempfile::tempdir().unwrap();
+/// The sweep of the runner tests, written in `dir`: switch times 0.5, 1.0 and 1.5 (whose
+/// runs [`fake_run`] fails), each repeated twice; six runs.
+fn failing_sweep(dir: &Path) -> Sweep {
     let path = write_sweep(
-        dir.path(),
+        dir,
         "grid:\n  control.switch_time: [0.5, 1.0, 1.5]\nrepetitions: 2\n",
     );
-    let sweep = Sweep::load(&path).unwrap();
+    Sweep::load(&path).unwrap()
+}
+
+/// Runs all of `sweep` into `out` with [`fake_run`]; its outcomes and its `summary.csv`.
+fn run_unsharded(sweep: &Sweep, out: &Path) -> (Vec<RunOutcome>, String) {
+    let outcomes = run_sweep(sweep, &options(out, None, false), fake_run).unwrap();
+    let csv = std::fs::read_to_string(out.join(SUMMARY_CSV)).unwrap();
+    (outcomes, csv)
+}
+
+/// Runs the shard `shard` (`I/N`) of `sweep` into `out` with [`fake_run`].
+fn run_shard(sweep: &Sweep, out: &Path, shard: &str) -> Vec<RunOutcome> {
+    let shard = Some(Shard::parse(shard).unwrap());
+    run_sweep(sweep, &options(out, shard, false), fake_run).unwrap()
+}
+
+#[test]
+fn runs_record_failures_and_resume_reruns_only_the_failed_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = failing_sweep(dir.path());
     let full = dir.path().join("full");
-    let outcomes = run_sweep(&sweep, &options(&full, None, false), fake_run).unwrap();
+    let (outcomes, csv) = run_unsharded(&sweep, &full);
     assert_eq!(outcomes.len(), 6);
     let failed: Vec<&str> = outcomes
         .iter()
@@ -160,7 +179,6 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
         failed,
         ["004_switch_time-1.5_seed-1", "005_switch_time-1.5_seed-2"]
     );
-    let csv = std::fs::read_to_string(full.join(SUMMARY_CSV)).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert!(lines[0].starts_with(
         "index,run,status,error,control.switch_time,demonstrations.synthetic.seed,steps,"
@@ -188,14 +206,23 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
         std::fs::read_to_string(full.join(SUMMARY_CSV)).unwrap(),
         csv
     );
+    // An unsharded sweep has no shard summaries to collect.
+    let e = collect(&full).unwrap_err().to_string();
+    assert!(
+        e.ends_with("no shard summaries (summary.shard-I-of-N.csv)"),
+        "{e}"
+    );
+}
+
+#[test]
+fn shards_are_disjoint_and_collect_to_the_same_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = failing_sweep(dir.path());
+    let (_, csv) = run_unsharded(&sweep, &dir.path().join("full"));
+    let lines: Vec<&str> = csv.lines().collect();
     // Shards 0/2 and 1/2 are disjoint and collect into the same summary.
     let sharded = dir.path().join("sharded");
-    let s0 = run_sweep(
-        &sweep,
-        &options(&sharded, Some(Shard::parse("0/2").unwrap()), false),
-        fake_run,
-    )
-    .unwrap();
+    let s0 = run_shard(&sweep, &sharded, "0/2");
     // Shard 1 missing: its runs are named and marked failed, the others reported.
     let partial = collect(&sharded).unwrap();
     assert_eq!(partial.rows, 6);
@@ -215,12 +242,7 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
         "1,001_switch_time-0.5_seed-2,failed,did not finish: its shard wrote no \
          summary.shard-1-of-2.csv,0.5,2,,,"
     ));
-    let s1 = run_sweep(
-        &sweep,
-        &options(&sharded, Some(Shard::parse("1/2").unwrap()), false),
-        fake_run,
-    )
-    .unwrap();
+    let s1 = run_shard(&sweep, &sharded, "1/2");
     let i0: Vec<usize> = s0.iter().map(|o| o.spec.index).collect();
     let i1: Vec<usize> = s1.iter().map(|o| o.spec.index).collect();
     assert_eq!((i0, i1), (vec![0, 2, 4], vec![1, 3, 5]));
@@ -231,6 +253,17 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
         std::fs::read_to_string(sharded.join(SUMMARY_CSV)).unwrap(),
         csv
     );
+}
+
+#[test]
+fn a_shard_that_died_is_collected_from_its_run_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = failing_sweep(dir.path());
+    let (_, csv) = run_unsharded(&sweep, &dir.path().join("full"));
+    let lines: Vec<&str> = csv.lines().collect();
+    let sharded = dir.path().join("sharded");
+    run_shard(&sweep, &sharded, "0/2");
+    run_shard(&sweep, &sharded, "1/2");
     // Shard 1's task died while running run 3: run 1 is read from its folder, run 5
     // keeps its error, run 3 did not finish.
     std::fs::remove_file(sharded.join("summary.shard-1-of-2.csv")).unwrap();
@@ -255,11 +288,6 @@ fn runs_record_failures_resume_and_shards_collect_to_the_same_summary() {
     let e = collect(&sharded).unwrap_err().to_string();
     assert!(
         e.ends_with("missing shard summaries: summary.shard-1-of-2.csv"),
-        "{e}"
-    );
-    let e = collect(&dir.path().join("full")).unwrap_err().to_string();
-    assert!(
-        e.ends_with("no shard summaries (summary.shard-I-of-N.csv)"),
         "{e}"
     );
 }
