@@ -225,11 +225,11 @@ pub(crate) fn mesh_wheel_radius(
     Ok(radius)
 }
 
-/// Loads the `<mesh>` collisions of `link` and removes them from it: their vertices,
-/// scaled and placed by the collision's origin, in the link's frame.
 /// A mesh file and its vertices.
 type MeshPoints = (PathBuf, Vec<Point3<f64>>);
 
+/// Loads the `<mesh>` collisions of `link` and removes them from it: their vertices,
+/// scaled and placed by the collision's origin, in the link's frame.
 fn take_meshes(link: &mut urdf_rs::Link) -> Result<Vec<MeshPoints>, SimError> {
     let mut meshes = Vec::new();
     let mut kept = Vec::with_capacity(link.collision.len());
@@ -442,6 +442,163 @@ pub(crate) fn actuated_joint_names(robot: &urdf_rs::Robot) -> Result<Vec<String>
         .collect())
 }
 
+/// Every original link's body and frame pose in it (see [`Description::link_frames`]).
+type LinkFrames = HashMap<String, (String, Isometry3<f64>)>;
+
+/// The root link of `robot` and its actuated joints (indices into `robot.joints`) in the
+/// kinematics' coordinate order, checked to be all reachable from the root and `count`
+/// (the length of the initial joint positions) in number.
+fn actuated_in_order(
+    robot: &urdf_rs::Robot,
+    count: usize,
+) -> Result<(String, Vec<usize>), SimError> {
+    let (root, children) = tree(robot)?;
+    let order = depth_first(&root, &children, robot);
+    if order.len() != robot.joints.len() {
+        return Err(SimError::Robot(
+            "some joints are not reachable from the root link".to_string(),
+        ));
+    }
+    let actuated: Vec<usize> = order
+        .into_iter()
+        .filter(|&j| is_actuated(&robot.joints[j]))
+        .collect();
+    if count != actuated.len() {
+        return Err(SimError::Length {
+            what: "initial joint positions".to_string(),
+            got: count,
+            expected: actuated.len(),
+        });
+    }
+    Ok((root, actuated))
+}
+
+/// The actuated joint `urdf` as the simulator uses it: continuous joints unbounded, a
+/// missing effort limit (zero) infinite, the position limits checked `lower <= upper`.
+fn actuated_joint(urdf: &urdf_rs::Joint, frozen: bool) -> Result<ActuatedJoint, SimError> {
+    let continuous = urdf.joint_type == urdf_rs::JointType::Continuous;
+    let effort = if urdf.limit.effort > 0.0 {
+        urdf.limit.effort
+    } else {
+        f64::INFINITY
+    };
+    let (lower, upper) = (urdf.limit.lower, urdf.limit.upper);
+    if !continuous && (lower.is_nan() || upper.is_nan() || lower > upper) {
+        return Err(SimError::Robot(format!(
+            "joint `{}`: position limits lower = {} > upper = {}: fix the <limit> of the joint (lower <= upper)",
+            urdf.name, urdf.limit.lower, urdf.limit.upper
+        )));
+    }
+    Ok(ActuatedJoint {
+        name: urdf.name.clone(),
+        kind: if urdf.joint_type == urdf_rs::JointType::Prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        },
+        lower: if continuous {
+            f64::NEG_INFINITY
+        } else {
+            urdf.limit.lower
+        },
+        upper: if continuous {
+            f64::INFINITY
+        } else {
+            urdf.limit.upper
+        },
+        effort,
+        frozen,
+    })
+}
+
+/// Merges every link of `prepared` attached by a fixed joint into its parent, one joint at
+/// a time: the inertias combined ([`Inertia::combined`]), the child's collisions, visuals
+/// and child joints moved to the parent through the joint's origin `T`
+/// (`origin' = T origin`), and the frames of `link_frames` on the child's body moved to the
+/// parent's (`pose' = T pose`).
+fn merge_fixed_links(
+    prepared: &mut urdf_rs::Robot,
+    link_frames: &mut LinkFrames,
+) -> Result<(), SimError> {
+    while let Some(j) = prepared
+        .joints
+        .iter()
+        .position(|j| j.joint_type == urdf_rs::JointType::Fixed)
+    {
+        let joint = prepared.joints.remove(j);
+        let offset = origin_to_iso(&joint.origin);
+        let child_index = prepared
+            .links
+            .iter()
+            .position(|l| l.name == joint.child.link)
+            .ok_or_else(|| SimError::Robot(format!("missing link {}", joint.child.link)))?;
+        let child = prepared.links.remove(child_index);
+        let parent = prepared
+            .links
+            .iter_mut()
+            .find(|l| l.name == joint.parent.link)
+            .ok_or_else(|| SimError::Robot(format!("missing link {}", joint.parent.link)))?;
+        Inertia::of(parent)
+            .combined(&Inertia::of(&child).transformed(&offset))
+            .write(parent);
+        for mut c in child.collision {
+            c.origin = iso_to_origin(&(offset * origin_to_iso(&c.origin)));
+            parent.collision.push(c);
+        }
+        for mut v in child.visual {
+            v.origin = iso_to_origin(&(offset * origin_to_iso(&v.origin)));
+            parent.visual.push(v);
+        }
+        for other in &mut prepared.joints {
+            if other.parent.link == child.name {
+                other.parent.link = joint.parent.link.clone();
+                other.origin = iso_to_origin(&(offset * origin_to_iso(&other.origin)));
+            }
+        }
+        for (body, pose) in link_frames.values_mut() {
+            if *body == child.name {
+                *body = joint.parent.link.clone();
+                *pose = offset * *pose;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The convex hull of every mesh `(link, path, vertices in the link frame)`, in the frame
+/// of the body that carries the link; a hull without volume is a [`MeshError`].
+fn convex_hulls(
+    meshes: Vec<(String, PathBuf, Vec<Point3<f64>>)>,
+    link_frames: &LinkFrames,
+) -> Result<Vec<MeshHull>, SimError> {
+    let mut hulls = Vec::with_capacity(meshes.len());
+    for (link, path, points) in meshes {
+        let (body, pose) = &link_frames[&link];
+        let in_body: Vec<Vector> = points
+            .iter()
+            .map(|p| {
+                let q = pose * p;
+                Vector::new(q.x as Real, q.y as Real, q.z as Real)
+            })
+            .collect();
+        let flat = || MeshError {
+            link: link.clone(),
+            path: path.clone(),
+            message: "its convex hull has no volume (the vertices are flat or fewer than four)"
+                .into(),
+        };
+        let shape = SharedShape::convex_hull(&in_body).ok_or_else(flat)?;
+        if shape.mass_properties(1.0).mass() <= 1e-12 {
+            return Err(flat().into());
+        }
+        hulls.push(MeshHull {
+            body: body.clone(),
+            shape,
+        });
+    }
+    Ok(hulls)
+}
+
 impl Description {
     /// Prepares `robot` for the simulator: joints named in `frozen` (actuated joint names)
     /// become fixed at their value in `q0` (kinematics order), and, if `merge`, every link
@@ -453,68 +610,19 @@ impl Description {
         q0: &[f64],
         merge: bool,
     ) -> Result<Self, SimError> {
-        let (root, children) = tree(robot)?;
-        let order = depth_first(&root, &children, robot);
-        if order.len() != robot.joints.len() {
-            return Err(SimError::Robot(
-                "some joints are not reachable from the root link".to_string(),
-            ));
-        }
-        let actuated: Vec<usize> = order
-            .into_iter()
-            .filter(|&j| is_actuated(&robot.joints[j]))
-            .collect();
-        if q0.len() != actuated.len() {
-            return Err(SimError::Length {
-                what: "initial joint positions".to_string(),
-                got: q0.len(),
-                expected: actuated.len(),
-            });
-        }
+        let (root, actuated) = actuated_in_order(robot, q0.len())?;
         let mut joints = Vec::with_capacity(actuated.len());
         let mut prepared = robot.clone();
         for (k, &j) in actuated.iter().enumerate() {
             let urdf = &robot.joints[j];
-            let continuous = urdf.joint_type == urdf_rs::JointType::Continuous;
-            let effort = if urdf.limit.effort > 0.0 {
-                urdf.limit.effort
-            } else {
-                f64::INFINITY
-            };
-            let (lower, upper) = (urdf.limit.lower, urdf.limit.upper);
-            if !continuous && (lower.is_nan() || upper.is_nan() || lower > upper) {
-                return Err(SimError::Robot(format!(
-                    "joint `{}`: position limits lower = {} > upper = {}: fix the <limit> of the joint (lower <= upper)",
-                    urdf.name, urdf.limit.lower, urdf.limit.upper
-                )));
+            let joint = actuated_joint(urdf, frozen.contains(&urdf.name))?;
+            if joint.frozen {
+                let fixed = &mut prepared.joints[j];
+                let origin = origin_to_iso(&fixed.origin) * joint_motion(urdf, q0[k]);
+                fixed.origin = iso_to_origin(&origin);
+                fixed.joint_type = urdf_rs::JointType::Fixed;
             }
-            let is_frozen = frozen.contains(&urdf.name);
-            joints.push(ActuatedJoint {
-                name: urdf.name.clone(),
-                kind: if urdf.joint_type == urdf_rs::JointType::Prismatic {
-                    JointKind::Prismatic
-                } else {
-                    JointKind::Revolute
-                },
-                lower: if continuous {
-                    f64::NEG_INFINITY
-                } else {
-                    urdf.limit.lower
-                },
-                upper: if continuous {
-                    f64::INFINITY
-                } else {
-                    urdf.limit.upper
-                },
-                effort,
-                frozen: is_frozen,
-            });
-            if is_frozen {
-                let joint = &mut prepared.joints[j];
-                let origin = origin_to_iso(&joint.origin) * joint_motion(urdf, q0[k]);
-                joint.origin = iso_to_origin(&origin);
-                joint.joint_type = urdf_rs::JointType::Fixed;
-            }
+            joints.push(joint);
         }
         let mut meshes = Vec::new();
         for link in &mut prepared.links {
@@ -523,82 +631,15 @@ impl Description {
                 meshes.push((link.name.clone(), path, points));
             }
         }
-        let mut link_frames: HashMap<String, (String, Isometry3<f64>)> = robot
+        let mut link_frames: LinkFrames = robot
             .links
             .iter()
             .map(|l| (l.name.clone(), (l.name.clone(), Isometry3::identity())))
             .collect();
         if merge {
-            while let Some(j) = prepared
-                .joints
-                .iter()
-                .position(|j| j.joint_type == urdf_rs::JointType::Fixed)
-            {
-                let joint = prepared.joints.remove(j);
-                let offset = origin_to_iso(&joint.origin);
-                let child_index = prepared
-                    .links
-                    .iter()
-                    .position(|l| l.name == joint.child.link)
-                    .ok_or_else(|| SimError::Robot(format!("missing link {}", joint.child.link)))?;
-                let child = prepared.links.remove(child_index);
-                let parent = prepared
-                    .links
-                    .iter_mut()
-                    .find(|l| l.name == joint.parent.link)
-                    .ok_or_else(|| {
-                        SimError::Robot(format!("missing link {}", joint.parent.link))
-                    })?;
-                Inertia::of(parent)
-                    .combined(&Inertia::of(&child).transformed(&offset))
-                    .write(parent);
-                for mut c in child.collision {
-                    c.origin = iso_to_origin(&(offset * origin_to_iso(&c.origin)));
-                    parent.collision.push(c);
-                }
-                for mut v in child.visual {
-                    v.origin = iso_to_origin(&(offset * origin_to_iso(&v.origin)));
-                    parent.visual.push(v);
-                }
-                for other in &mut prepared.joints {
-                    if other.parent.link == child.name {
-                        other.parent.link = joint.parent.link.clone();
-                        other.origin = iso_to_origin(&(offset * origin_to_iso(&other.origin)));
-                    }
-                }
-                for (body, pose) in link_frames.values_mut() {
-                    if *body == child.name {
-                        *body = joint.parent.link.clone();
-                        *pose = offset * *pose;
-                    }
-                }
-            }
+            merge_fixed_links(&mut prepared, &mut link_frames)?;
         }
-        let mut hulls = Vec::with_capacity(meshes.len());
-        for (link, path, points) in meshes {
-            let (body, pose) = &link_frames[&link];
-            let in_body: Vec<Vector> = points
-                .iter()
-                .map(|p| {
-                    let q = pose * p;
-                    Vector::new(q.x as Real, q.y as Real, q.z as Real)
-                })
-                .collect();
-            let flat = || MeshError {
-                link: link.clone(),
-                path: path.clone(),
-                message: "its convex hull has no volume (the vertices are flat or fewer than four)"
-                    .into(),
-            };
-            let shape = SharedShape::convex_hull(&in_body).ok_or_else(flat)?;
-            if shape.mass_properties(1.0).mass() <= 1e-12 {
-                return Err(flat().into());
-            }
-            hulls.push(MeshHull {
-                body: body.clone(),
-                shape,
-            });
-        }
+        let hulls = convex_hulls(meshes, &link_frames)?;
         Ok(Self {
             robot: prepared,
             joints,

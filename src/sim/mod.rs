@@ -9,20 +9,25 @@
 //! simulator uses it: frozen joints, merged fixed links), `robot` (the multibody), `props`
 //! (ground, boxes, load), `actuation` (kinematic joints or motors), `contact_motion` (the
 //! prescribed joint motion at the contacts, kinematic mode), [`state`] (readout),
-//! `failure` (checks), [`error`], [`world`] and `step_cost` (the cost of the physics step
-//! that `mantra bench sim` measures).
+//! `failure` (checks), [`error`], [`world`] (the `World` struct and its readout), `building`
+//! (building a world from the robot), `stepping` (the command and the control period),
+//! `momentum` (kinematic mode: the base's momentum balance) and `step_cost` (the cost of the
+//! physics step that `mantra bench sim` measures).
 
 mod actuation;
+mod building;
 pub mod config;
 mod contact_motion;
 mod description;
 pub(crate) use description::{mesh_vertices, origin_to_iso, resolve_mesh_paths};
 pub mod error;
 mod failure;
+mod momentum;
 mod props;
 mod robot;
 pub mod state;
 mod step_cost;
+mod stepping;
 pub mod world;
 
 pub use config::{

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use nalgebra::{DVector, Isometry3, Quaternion, Translation3, UnitQuaternion};
 use rapier3d::prelude::*;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+use rapier3d_urdf::{UrdfJointHandle, UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
 use super::config::{Actuation, MotorGains};
 use super::description::{Description, JointKind};
@@ -20,11 +20,30 @@ pub(crate) const WORLD_GROUP: Group = Group::GROUP_3;
 
 /// The contact hooks of the robot's colliders: in kinematic mode their contacts get the
 /// prescribed joint motion (`sim::contact_motion`).
-pub(crate) fn contact_hooks(actuation: Actuation) -> ActiveHooks {
+fn contact_hooks(actuation: Actuation) -> ActiveHooks {
     match actuation {
         Actuation::Kinematic => ActiveHooks::MODIFY_SOLVER_CONTACTS,
         Actuation::Motors => ActiveHooks::empty(),
     }
+}
+
+/// `builder` made a collider of the robot: massless (the links' URDF inertias carry the
+/// mass), with the friction `friction`, colliding with the ground and the props only, with
+/// the contact hooks of the actuation mode.
+pub(crate) fn robot_collider(
+    builder: ColliderBuilder,
+    friction: f64,
+    actuation: Actuation,
+) -> ColliderBuilder {
+    builder
+        .density(0.0)
+        .friction(friction as Real)
+        .collision_groups(InteractionGroups::new(
+            ROBOT_GROUP,
+            WORLD_GROUP,
+            InteractionTestMode::And,
+        ))
+        .active_hooks(contact_hooks(actuation))
 }
 
 /// Converts a nalgebra pose to Rapier's f32 pose.
@@ -99,6 +118,113 @@ fn shift_root(multibody: &mut Multibody, shift: &nalgebra::Vector3<f64>) {
     multibody.apply_displacements(&displacement);
 }
 
+/// Makes the unfrozen actuated joints of the loaded `urdf` actuated joints of the multibody:
+/// in kinematic mode locked (prescribed, see [`RobotMultibody::insert`]), in motor mode
+/// with a motor holding `q0` within the joint's effort limit. Returns, per joint of
+/// `urdf.joints`, the kinematics index of the joint (`None` for fixed and frozen joints) and
+/// its frame on the parent.
+fn actuate_joints(
+    urdf: &mut UrdfRobot,
+    description: &Description,
+    q0: &[f64],
+    actuation: Actuation,
+    gains: MotorGains,
+) -> (Vec<Option<usize>>, Vec<Pose>) {
+    let index: HashMap<&str, usize> = description
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| (j.name.as_str(), k))
+        .collect();
+    let mut kin_index = Vec::with_capacity(urdf.joints.len());
+    let mut frames = Vec::with_capacity(urdf.joints.len());
+    for joint in &mut urdf.joints {
+        let name = &description.robot.joints[joint.urdf_joint_index].name;
+        // Frozen joints are fixed joints of the prepared robot: no coordinate, no motor.
+        let k = index
+            .get(name.as_str())
+            .copied()
+            .filter(|&k| !description.joints[k].frozen);
+        if let Some(k) = k {
+            let info = &description.joints[k];
+            let axis = match info.kind {
+                JointKind::Revolute => JointAxis::AngX,
+                JointKind::Prismatic => JointAxis::LinX,
+            };
+            let data = &mut joint.joint;
+            match actuation {
+                Actuation::Kinematic => {
+                    data.locked_axes = JointAxesMask::LOCKED_FIXED_AXES;
+                    data.limit_axes = JointAxesMask::empty();
+                    data.motor_axes = JointAxesMask::empty();
+                }
+                Actuation::Motors => {
+                    data.set_motor(
+                        axis,
+                        q0[k] as Real,
+                        0.0,
+                        gains.stiffness as Real,
+                        gains.damping as Real,
+                    );
+                    data.set_motor_max_force(axis, info.effort as Real);
+                }
+            }
+        }
+        kin_index.push(k);
+        frames.push(joint.joint.local_frame1);
+    }
+    (kin_index, frames)
+}
+
+/// Per joint in kinematics order its multibody slot, and per multibody link the kinematics
+/// index of the joint that moves it (`RobotMultibody::slots` and `link_joints`).
+type SlotTables = (Vec<Option<JointSlot>>, Vec<Option<usize>>);
+
+/// The multibody slot of every joint in kinematics order (`None` for frozen joints) and,
+/// per multibody link, the kinematics index of the joint that moves it, from the inserted
+/// `joints` with their kinematics indices `kin_index` and parent frames `frames`
+/// ([`actuate_joints`]).
+fn joint_slots(
+    description: &Description,
+    joints: &[UrdfJointHandle<Option<MultibodyJointHandle>>],
+    kin_index: Vec<Option<usize>>,
+    frames: Vec<Pose>,
+    physics: &PhysicsWorld,
+) -> Result<SlotTables, SimError> {
+    let mut slots = vec![None; description.joints.len()];
+    let mut link_joints = Vec::new();
+    for ((joint, k), frame1) in joints.iter().zip(kin_index).zip(frames) {
+        let Some(k) = k else { continue };
+        let handle = joint.joint.ok_or_else(|| {
+            SimError::Robot(format!(
+                "joint `{}` could not be inserted into the multibody",
+                description.joints[k].name
+            ))
+        })?;
+        let (axis, coordinate) = match description.joints[k].kind {
+            JointKind::Revolute => (JointAxis::AngX, 3),
+            JointKind::Prismatic => (JointAxis::LinX, 0),
+        };
+        let link_id = physics
+            .multibody_joints
+            .get(handle)
+            .map(|(_, link_id)| link_id)
+            .ok_or_else(|| SimError::Robot("a multibody joint is missing".to_string()))?;
+        if link_joints.len() <= link_id {
+            link_joints.resize(link_id + 1, None);
+        }
+        link_joints[link_id] = Some(k);
+        slots[k] = Some(JointSlot {
+            handle,
+            coordinate,
+            axis,
+            link_id,
+            frame1,
+        });
+    }
+    Ok((slots, link_joints))
+}
+
 /// The inserted robot.
 #[derive(Debug, Clone)]
 pub(crate) struct RobotMultibody {
@@ -139,65 +265,18 @@ impl RobotMultibody {
             enable_joint_collisions: false,
             make_roots_fixed: false,
             shift: to_pose(base),
-            collider_blueprint: ColliderBuilder::default()
-                .density(0.0)
-                .friction(wheel_friction as Real)
-                .collision_groups(InteractionGroups::new(
-                    ROBOT_GROUP,
-                    WORLD_GROUP,
-                    InteractionTestMode::And,
-                ))
-                .active_hooks(contact_hooks(actuation)),
+            collider_blueprint: robot_collider(
+                ColliderBuilder::default(),
+                wheel_friction,
+                actuation,
+            ),
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             squeeze_empty_fixed_links: false,
             ..UrdfLoaderOptions::default()
         };
         let mut urdf =
             UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
-        let index: HashMap<&str, usize> = description
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(k, j)| (j.name.as_str(), k))
-            .collect();
-        // Kinematics index of every joint of `urdf.joints`, and its frame on the parent.
-        let mut kin_index = Vec::with_capacity(urdf.joints.len());
-        let mut frames = Vec::with_capacity(urdf.joints.len());
-        for joint in &mut urdf.joints {
-            let name = &description.robot.joints[joint.urdf_joint_index].name;
-            // Frozen joints are fixed joints of the prepared robot: no coordinate, no motor.
-            let k = index
-                .get(name.as_str())
-                .copied()
-                .filter(|&k| !description.joints[k].frozen);
-            if let Some(k) = k {
-                let info = &description.joints[k];
-                let axis = match info.kind {
-                    JointKind::Revolute => JointAxis::AngX,
-                    JointKind::Prismatic => JointAxis::LinX,
-                };
-                let data = &mut joint.joint;
-                match actuation {
-                    Actuation::Kinematic => {
-                        data.locked_axes = JointAxesMask::LOCKED_FIXED_AXES;
-                        data.limit_axes = JointAxesMask::empty();
-                        data.motor_axes = JointAxesMask::empty();
-                    }
-                    Actuation::Motors => {
-                        data.set_motor(
-                            axis,
-                            q0[k] as Real,
-                            0.0,
-                            gains.stiffness as Real,
-                            gains.damping as Real,
-                        );
-                        data.set_motor_max_force(axis, info.effort as Real);
-                    }
-                }
-            }
-            kin_index.push(k);
-            frames.push(joint.joint.local_frame1);
-        }
+        let (kin_index, frames) = actuate_joints(&mut urdf, description, q0, actuation, gains);
         let link_names: Vec<String> = urdf
             .links
             .iter()
@@ -216,37 +295,8 @@ impl RobotMultibody {
         let root = *bodies.get(&description.root).ok_or_else(|| {
             SimError::Robot(format!("root link `{}` has no body", description.root))
         })?;
-        let mut slots = vec![None; description.joints.len()];
-        let mut link_joints = Vec::new();
-        for ((joint, k), frame1) in handles.joints.iter().zip(kin_index).zip(frames) {
-            let Some(k) = k else { continue };
-            let handle = joint.joint.ok_or_else(|| {
-                SimError::Robot(format!(
-                    "joint `{}` could not be inserted into the multibody",
-                    description.joints[k].name
-                ))
-            })?;
-            let (axis, coordinate) = match description.joints[k].kind {
-                JointKind::Revolute => (JointAxis::AngX, 3),
-                JointKind::Prismatic => (JointAxis::LinX, 0),
-            };
-            let link_id = physics
-                .multibody_joints
-                .get(handle)
-                .map(|(_, link_id)| link_id)
-                .ok_or_else(|| SimError::Robot("a multibody joint is missing".to_string()))?;
-            if link_joints.len() <= link_id {
-                link_joints.resize(link_id + 1, None);
-            }
-            link_joints[link_id] = Some(k);
-            slots[k] = Some(JointSlot {
-                handle,
-                coordinate,
-                axis,
-                link_id,
-                frame1,
-            });
-        }
+        let (slots, link_joints) =
+            joint_slots(description, &handles.joints, kin_index, frames, physics)?;
         let robot = Self {
             root,
             bodies,

@@ -1,47 +1,32 @@
-//! The simulated world: building it from a URDF, an initial posture and a [`SimConfig`];
-//! the controller interface `read_state` / `send_command` / `step`.
+//! The simulated world: the [`World`] struct, its state readout and accessors; the
+//! controller interface is `read_state` here, `send_command` / `step` in `sim/stepping.rs`.
+//! Building a world is in `sim/building.rs`, the kinematic mode's momentum model in
+//! `sim/momentum.rs`.
 
-use std::collections::HashSet;
-use std::path::Path;
-
-use nalgebra::{
-    DVector, Isometry3, Matrix3, Matrix6xX, Quaternion, Translation3, UnitQuaternion, Vector3,
-    Vector6,
-};
+use nalgebra::{DVector, Isometry3, Vector3, Vector6};
 use rapier3d::prelude::*;
-use rapier3d_urdf::urdf_rs;
 
-use crate::kinematics::{
-    BaseKind, Data, Model, Postures, base_velocity_for_momentum, centroidal_momentum_matrix,
-    forward_kinematics,
-};
-
-use super::actuation::{advance_motor_targets, limited_velocity};
-use super::config::{Actuation, BasePose, SimConfig};
-use super::contact_motion::ContactMotion;
-use super::description::{
-    Description, actuated_joint_names, mesh_wheel_radius, resolve_mesh_paths,
-};
-use super::error::{PhysicsFailure, SimError};
-use super::failure::{Snapshot, check};
-use super::props::{insert_box, insert_ground, insert_load};
-use super::robot::{ROBOT_GROUP, RobotMultibody, WORLD_GROUP, contact_hooks, to_iso, to_pose};
+use super::config::{Actuation, SimConfig};
+use super::description::Description;
+use super::error::PhysicsFailure;
+use super::momentum::MomentumModel;
+use super::robot::{RobotMultibody, to_iso};
 use super::state::RobotState;
-
-/// How far a given start pose may put a wheel below the ground, m.
-const GROUND_PENETRATION_TOLERANCE: f64 = 1e-3;
 
 /// A foot: the body carrying the wheel and the wheel's ball collider.
 #[derive(Debug, Clone, Copy)]
-struct Foot {
-    collider: ColliderHandle,
+pub(super) struct Foot {
+    /// The wheel's ball collider.
+    pub(super) collider: ColliderHandle,
 }
 
 /// A link frame attached to a body.
 #[derive(Debug, Clone, Copy)]
-struct Frame {
-    body: RigidBodyHandle,
-    offset: Isometry3<f64>,
+pub(super) struct Frame {
+    /// The body carrying the link.
+    pub(super) body: RigidBodyHandle,
+    /// The link frame's pose in the body's frame.
+    pub(super) offset: Isometry3<f64>,
 }
 
 /// The Rapier world holding the robot, the ground, the optional load and the props.
@@ -51,440 +36,46 @@ struct Frame {
 /// joints in depth-first order from the root, children in file order), see
 /// [`World::joint_names`].
 pub struct World {
-    config: SimConfig,
-    physics: PhysicsWorld,
-    description: Description,
-    robot: RobotMultibody,
-    feet: Vec<Foot>,
-    ground: Option<ColliderHandle>,
-    momentum: MomentumModel,
-    hands: Option<[Frame; 2]>,
-    load: Option<RigidBodyHandle>,
-    wheel_radius: f64,
-    q0: DVector<f64>,
-    command: DVector<f64>,
-    motor_reference: DVector<f64>,
+    /// The settings it was built with.
+    pub(super) config: SimConfig,
+    /// Rapier's bodies, colliders, joints and pipeline.
+    pub(super) physics: PhysicsWorld,
+    /// The robot as the simulator uses it.
+    pub(super) description: Description,
+    /// The robot's multibody.
+    pub(super) robot: RobotMultibody,
+    /// The feet, in the order of `links.feet`.
+    pub(super) feet: Vec<Foot>,
+    /// The ground's collider, if there is a ground.
+    pub(super) ground: Option<ColliderHandle>,
+    /// Kinematic mode: the model that gives the base the reaction of the joint motion.
+    pub(super) momentum: MomentumModel,
+    /// The left and the right hand frames, if the robot has hands.
+    pub(super) hands: Option<[Frame; 2]>,
+    /// The load's body, if there is a load.
+    pub(super) load: Option<RigidBodyHandle>,
+    /// The radius of the feet's balls, m.
+    pub(super) wheel_radius: f64,
+    /// The initial joint positions (kinematics order).
+    pub(super) q0: DVector<f64>,
+    /// The joint-velocity command (kinematics order, zero for frozen joints).
+    pub(super) command: DVector<f64>,
+    /// Motor mode: the integrated command the motors track.
+    pub(super) motor_reference: DVector<f64>,
     /// Kinematic mode: the prescribed joint positions and rates (kinematics order).
-    prescribed: (DVector<f64>, DVector<f64>),
+    pub(super) prescribed: (DVector<f64>, DVector<f64>),
     /// Kinematic mode: the momentum the robot carries, `[p; L_O]` (angular part about the
     /// world origin), once the first step has read it from the state.
-    carried: Option<Vector6<f64>>,
-    initial_height: f64,
-    physics_steps: u64,
-    failure: Option<PhysicsFailure>,
-}
-
-/// The project's kinematic model of the robot, used in kinematic mode to give the floating
-/// base the reaction of the prescribed joint motion (see [`World::step`]).
-struct MomentumModel {
-    model: Model,
-    data: Data,
-    a_g: Matrix6xX<f64>,
-}
-
-impl MomentumModel {
-    /// The kinematic model of `urdf` (the simulator's URDF crate writes it back as text for
-    /// the kinematics' parser), checked to share the description's joint order.
-    fn new(urdf: &urdf_rs::Robot, description: &Description) -> Result<Self, SimError> {
-        let text = urdf_rs::write_to_string(urdf)
-            .map_err(|e| SimError::Robot(format!("cannot write the URDF back: {e}")))?;
-        let model = Model::from_urdf_str(&text, Path::new(&urdf.name), BaseKind::Floating)
-            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
-        let same_order = model
-            .joint_names()
-            .iter()
-            .eq(description.joints.iter().map(|j| &j.name));
-        if !same_order {
-            return Err(SimError::Robot(
-                "the kinematics' joint order differs from the simulator's".to_string(),
-            ));
-        }
-        let data = Data::new(&model);
-        let a_g = Matrix6xX::zeros(model.nv());
-        Ok(Self { model, data, a_g })
-    }
-}
-
-fn read_urdf(path: &Path) -> Result<urdf_rs::Robot, SimError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let mut robot = urdf_rs::read_from_string(&text).map_err(|e| SimError::Urdf {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    resolve_mesh_paths(&mut robot, path);
-    Ok(robot)
-}
-
-/// Radius of the wheel collision of `link`: its URDF cylinder or sphere, else the extent
-/// of its collision mesh about the axis of the joint that carries it.
-fn wheel_radius_from_urdf(
-    urdf: &urdf_rs::Robot,
-    link: &urdf_rs::Link,
-) -> Result<Option<f64>, SimError> {
-    let primitive = link.collision.iter().find_map(|c| match c.geometry {
-        urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
-            Some(radius)
-        }
-        _ => None,
-    });
-    if primitive.is_some() {
-        return Ok(primitive);
-    }
-    let axis = urdf
-        .joints
-        .iter()
-        .find(|j| j.child.link == link.name)
-        .map_or(Vector3::z(), |j| Vector3::from(j.axis.xyz.0));
-    mesh_wheel_radius(link, &axis)
+    pub(super) carried: Option<Vector6<f64>>,
+    /// The base height at the start, m.
+    pub(super) initial_height: f64,
+    /// Physics steps simulated so far.
+    pub(super) physics_steps: u64,
+    /// The failure that stopped the run, if any.
+    pub(super) failure: Option<PhysicsFailure>,
 }
 
 impl World {
-    /// Builds the world from the URDF file at `path` with the joints at `q0` (kinematics
-    /// order; see [`World::from_robot`]).
-    pub fn from_urdf_file(path: &Path, q0: &[f64], config: SimConfig) -> Result<Self, SimError> {
-        Self::from_robot(&read_urdf(path)?, q0, config)
-    }
-
-    /// Builds the world: the robot as one multibody with a free-floating root (bodies that
-    /// never sleep, self-contacts off), every foot a ball of the wheel radius at the wheel
-    /// link origin, the base level at x = y = 0 with its height chosen so that the lowest
-    /// wheel just touches the ground (`z_base = r - min_i z_wheel_i` for the base at the
-    /// origin), all at rest; then the ground, the props and the load (centred between the
-    /// hands, axes along the base's, attached to both hands by fixed joints).
-    pub fn from_robot(
-        urdf: &urdf_rs::Robot,
-        q0: &[f64],
-        config: SimConfig,
-    ) -> Result<Self, SimError> {
-        config.validate()?;
-        let links: HashSet<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
-        for (i, foot) in config.links.feet.iter().enumerate() {
-            if !links.contains(foot.as_str()) {
-                return Err(SimError::UnknownLink {
-                    key: format!("links.feet[{i}]"),
-                    link: foot.clone(),
-                });
-            }
-        }
-        if config.links.feet.is_empty() {
-            return Err(SimError::InvalidConfig {
-                key: "links.feet".to_string(),
-                message: "the robot needs at least one foot".to_string(),
-            });
-        }
-        match (&config.links.hands, &config.load) {
-            (None, Some(_)) => {
-                return Err(SimError::LoadWithoutHands(
-                    "the configuration names no hand links (`links.hands`)".to_string(),
-                ));
-            }
-            (Some(hands), load) => {
-                for (i, hand) in hands.iter().enumerate() {
-                    if !links.contains(hand.as_str()) {
-                        return Err(if load.is_some() {
-                            SimError::LoadWithoutHands(format!(
-                                "the URDF has no link `{hand}` (`links.hands[{i}]`)"
-                            ))
-                        } else {
-                            SimError::UnknownLink {
-                                key: format!("links.hands[{i}]"),
-                                link: hand.clone(),
-                            }
-                        });
-                    }
-                }
-            }
-            (None, None) => {}
-        }
-        let foot_link = |name: &str| urdf.links.iter().find(|l| l.name == name);
-        let wheel_radius = match config.links.wheel_radius {
-            Some(r) => r,
-            None => match foot_link(&config.links.feet[0]) {
-                Some(link) => wheel_radius_from_urdf(urdf, link)?,
-                None => None,
-            }
-            .ok_or_else(|| SimError::InvalidConfig {
-                key: "links.wheel_radius".to_string(),
-                message: format!(
-                    "wheel link `{}` has no cylinder, sphere or mesh collision to take the radius from; give it",
-                    config.links.feet[0]
-                ),
-            })?,
-        };
-        // The wheels touch the ground through the simulator's ball colliders only.
-        let mut robot = urdf.clone();
-        for link in &mut robot.links {
-            if config.links.feet.contains(&link.name) {
-                link.collision.clear();
-            }
-        }
-        let actuated: HashSet<&str> = urdf
-            .joints
-            .iter()
-            .filter(|j| {
-                matches!(
-                    j.joint_type,
-                    urdf_rs::JointType::Revolute
-                        | urdf_rs::JointType::Continuous
-                        | urdf_rs::JointType::Prismatic
-                )
-            })
-            .map(|j| j.name.as_str())
-            .collect();
-        let mut frozen = HashSet::new();
-        for (i, name) in config.frozen_joints.iter().enumerate() {
-            if !actuated.contains(name.as_str()) {
-                return Err(SimError::UnknownJoint {
-                    key: format!("frozen_joints[{i}]"),
-                    joint: name.clone(),
-                });
-            }
-            frozen.insert(name.clone());
-        }
-        for joint in &urdf.joints {
-            if config.links.feet.contains(&joint.child.link)
-                && actuated.contains(joint.name.as_str())
-            {
-                frozen.insert(joint.name.clone());
-            }
-        }
-        let description = Description::new(&robot, &frozen, q0, config.merge_fixed_links)?;
-        for (k, joint) in description.joints.iter().enumerate() {
-            if !q0[k].is_finite() {
-                return Err(SimError::NonFiniteInput {
-                    what: "initial joint positions".to_string(),
-                    index: k,
-                    joint: joint.name.clone(),
-                    value: q0[k],
-                });
-            }
-            if q0[k] < joint.lower || q0[k] > joint.upper {
-                return Err(SimError::InitialOutOfRange {
-                    joint: joint.name.clone(),
-                    q: q0[k],
-                    lower: joint.lower,
-                    upper: joint.upper,
-                });
-            }
-        }
-        // Base height: lowest wheel centre one radius above the ground.
-        let poses = description.body_poses(q0);
-        let frame_pose = |link: &str| -> Result<Isometry3<f64>, SimError> {
-            let (body, offset) = description
-                .link_frames
-                .get(link)
-                .ok_or_else(|| SimError::Robot(format!("link `{link}` has no frame")))?;
-            let body_pose = poses
-                .get(body)
-                .ok_or_else(|| SimError::Robot(format!("link `{body}` is not reachable")))?;
-            Ok(body_pose * offset)
-        };
-        let mut lowest = f64::INFINITY;
-        for foot in &config.links.feet {
-            lowest = lowest.min(frame_pose(foot)?.translation.vector.z);
-        }
-        let base = match &config.base_pose {
-            Some(pose) => {
-                let [x, y, z] = pose.position;
-                let [w, i, j, k] = pose.quaternion;
-                Isometry3::from_parts(
-                    Translation3::new(x, y, z),
-                    UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k)),
-                )
-            }
-            None => Isometry3::from_parts(
-                Translation3::new(0.0, 0.0, wheel_radius - lowest),
-                UnitQuaternion::identity(),
-            ),
-        };
-        let initial_height = base.translation.vector.z;
-        if config.ground {
-            // A given base pose must not sink a wheel into the ground.
-            for foot in &config.links.feet {
-                let z = (base * frame_pose(foot)?).translation.vector.z - wheel_radius;
-                if z < -GROUND_PENETRATION_TOLERANCE {
-                    return Err(SimError::InvalidConfig {
-                        key: "base_pose".to_string(),
-                        message: format!(
-                            "puts wheel `{foot}` {:.1} mm below the ground (wheel radius {wheel_radius} m); raise the base",
-                            -z * 1e3
-                        ),
-                    });
-                }
-            }
-        }
-        let momentum = MomentumModel::new(urdf, &description)?;
-
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = Vector::new(
-            config.gravity[0] as Real,
-            config.gravity[1] as Real,
-            config.gravity[2] as Real,
-        );
-        physics.integration_parameters.dt = config.physics_step as Real;
-        let parameters = &mut physics.integration_parameters;
-        parameters.num_solver_iterations = config.solver_iterations;
-        parameters.num_internal_pgs_iterations = config.pgs_iterations;
-        parameters.num_internal_stabilization_iterations = config.stabilization_iterations;
-        parameters.friction_in_bias_pass = config.friction_in_bias_pass;
-        let robot = RobotMultibody::insert(
-            &description,
-            &base,
-            q0,
-            config.actuation,
-            config.motor_gains,
-            config.ground_friction,
-            &mut physics,
-        )?;
-        let frame = |link: &str| -> Result<Frame, SimError> {
-            let (body, offset) = description
-                .link_frames
-                .get(link)
-                .ok_or_else(|| SimError::Robot(format!("link `{link}` has no frame")))?;
-            let body = *robot
-                .bodies
-                .get(body)
-                .ok_or_else(|| SimError::Robot(format!("link `{body}` has no body")))?;
-            Ok(Frame {
-                body,
-                offset: *offset,
-            })
-        };
-        for hull in &description.hulls {
-            let body = *robot
-                .bodies
-                .get(&hull.body)
-                .ok_or_else(|| SimError::Robot(format!("link `{}` has no body", hull.body)))?;
-            physics.insert_collider(
-                ColliderBuilder::new(hull.shape.clone())
-                    .density(0.0)
-                    .friction(config.ground_friction as Real)
-                    .collision_groups(InteractionGroups::new(
-                        ROBOT_GROUP,
-                        WORLD_GROUP,
-                        InteractionTestMode::And,
-                    ))
-                    .active_hooks(contact_hooks(config.actuation)),
-                Some(body),
-            );
-        }
-        let mut feet = Vec::with_capacity(config.links.feet.len());
-        for foot in &config.links.feet {
-            let f = frame(foot)?;
-            let collider = physics.insert_collider(
-                ColliderBuilder::ball(wheel_radius as Real)
-                    .position(to_pose(&f.offset))
-                    .density(0.0)
-                    .friction(config.ground_friction as Real)
-                    .collision_groups(InteractionGroups::new(
-                        ROBOT_GROUP,
-                        WORLD_GROUP,
-                        InteractionTestMode::And,
-                    ))
-                    .active_hooks(contact_hooks(config.actuation)),
-                Some(f.body),
-            );
-            feet.push(Foot { collider });
-        }
-        let ground = config
-            .ground
-            .then(|| insert_ground(&mut physics, config.ground_friction));
-        for prop in &config.props {
-            insert_box(&mut physics, prop);
-        }
-        let hands = match &config.links.hands {
-            Some([left, right]) => Some([frame(left)?, frame(right)?]),
-            None => None,
-        };
-        let load = match (&config.load, &hands) {
-            (Some(load), Some(hands)) => {
-                let pose_of = |f: &Frame| to_iso(physics.bodies[f.body].position()) * f.offset;
-                let centre = (pose_of(&hands[0]).translation.vector
-                    + pose_of(&hands[1]).translation.vector)
-                    / 2.0;
-                let pose = Isometry3::from_parts(Translation3::from(centre), base.rotation);
-                Some(insert_load(
-                    &mut physics,
-                    load,
-                    &pose,
-                    [hands[0].body, hands[1].body],
-                ))
-            }
-            _ => None,
-        };
-        // Rapier refreshes mass properties lazily, at the first step; the momentum reaction
-        // of that step needs them now.
-        let PhysicsWorld {
-            bodies, colliders, ..
-        } = &mut physics;
-        for (_, body) in bodies.iter_mut() {
-            body.recompute_mass_properties_from_colliders(colliders);
-        }
-        let n = description.joints.len();
-        let q0 = DVector::from_column_slice(q0);
-        Ok(Self {
-            physics,
-            description,
-            robot,
-            feet,
-            ground,
-            momentum,
-            hands,
-            load,
-            wheel_radius,
-            command: DVector::zeros(n),
-            motor_reference: q0.clone(),
-            prescribed: (q0.clone(), DVector::zeros(n)),
-            carried: None,
-            q0,
-            initial_height,
-            physics_steps: 0,
-            failure: None,
-            config,
-        })
-    }
-
-    /// Builds the world from the URDF file `urdf` with the robot in the posture `posture` of
-    /// the postures file `postures` (read by the kinematics, whose joint order this world
-    /// checks it shares). The base starts at the posture's base pose when it gives one and
-    /// `config.base_pose` is `None`.
-    pub fn from_posture(
-        urdf: &Path,
-        postures: &Path,
-        posture: &str,
-        mut config: SimConfig,
-    ) -> Result<Self, SimError> {
-        let kin = |e: crate::kinematics::KinematicsError| SimError::Posture(e.to_string());
-        let model = Model::from_urdf_file(urdf, BaseKind::Floating).map_err(kin)?;
-        let all = Postures::read(postures).map_err(kin)?;
-        let q0 = all.configuration(&model, posture).map_err(kin)?;
-        if config.base_pose.is_none() && all.has_base(posture) {
-            let p = q0.base_position;
-            let r = q0.base_orientation.quaternion();
-            config.base_pose = Some(BasePose {
-                position: [p.x, p.y, p.z],
-                quaternion: [r.w, r.i, r.j, r.k],
-            });
-        }
-        let world = Self::from_urdf_file(urdf, q0.joints.as_slice(), config)?;
-        if world.joint_names() != model.joint_names() {
-            return Err(SimError::Robot(format!(
-                "the simulator's joint order differs from the kinematics' for {}",
-                urdf.display()
-            )));
-        }
-        Ok(world)
-    }
-
-    /// Names of the actuated joints of the URDF at `path` in the kinematics' coordinate
-    /// order (the order of `q0` for [`World::from_urdf_file`]).
-    pub fn joint_names_of(path: &Path) -> Result<Vec<String>, SimError> {
-        actuated_joint_names(&read_urdf(path)?)
-    }
-
     /// The configuration the world was built with.
     pub fn config(&self) -> &SimConfig {
         &self.config
@@ -565,11 +156,14 @@ impl World {
         Some(to_iso(self.physics.bodies.get(*handle)?.position()) * offset)
     }
 
+    /// World pose of a link frame.
     fn frame_pose(&self, frame: &Frame) -> Isometry3<f64> {
         to_iso(self.physics.bodies[frame.body].position()) * frame.offset
     }
 
-    fn joint_state(&self) -> (DVector<f64>, DVector<f64>) {
+    /// The joint positions and velocities (kinematics order): the prescribed ones in
+    /// kinematic mode, the multibody's otherwise.
+    pub(super) fn joint_state(&self) -> (DVector<f64>, DVector<f64>) {
         if self.config.actuation == Actuation::Kinematic {
             return self.prescribed.clone();
         }
@@ -583,7 +177,7 @@ impl World {
     /// axes), from the multibody's root link and generalized velocity (current after a step,
     /// unlike the rigid body's), the velocity moved from the root's centre of mass to its
     /// origin.
-    fn base_twist(&self) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
+    pub(super) fn base_twist(&self) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
         let root = &self.physics.bodies[self.robot.root];
         let base_pose = to_iso(
             &self
@@ -603,7 +197,7 @@ impl World {
     }
 
     /// The root body's centre of mass in its own frame.
-    fn root_centre_of_mass(&self) -> Vector3<f64> {
+    pub(super) fn root_centre_of_mass(&self) -> Vector3<f64> {
         let local = self.physics.bodies[self.robot.root].local_center_of_mass();
         Vector3::new(local.x as f64, local.y as f64, local.z as f64)
     }
@@ -658,276 +252,6 @@ impl World {
             feet_in_contact,
         }
     }
-
-    /// Sets the joint-velocity command (kinematics order, one entry per actuated joint),
-    /// held until the next call. Entries of frozen joints are ignored. The command is
-    /// realized by the next [`World::step`]s: exactly in kinematic mode (clamped so that no
-    /// joint leaves its range within a control period), through the joint motors otherwise.
-    pub fn send_command(&mut self, qdot: &[f64]) -> Result<(), SimError> {
-        let n = self.description.joints.len();
-        if qdot.len() != n {
-            return Err(SimError::Length {
-                what: "joint velocity command".to_string(),
-                got: qdot.len(),
-                expected: n,
-            });
-        }
-        for (k, (value, joint)) in qdot.iter().zip(&self.description.joints).enumerate() {
-            if !value.is_finite() {
-                return Err(SimError::NonFiniteInput {
-                    what: "joint velocity command".to_string(),
-                    index: k,
-                    joint: joint.name.clone(),
-                    value: *value,
-                });
-            }
-            self.command[k] = if joint.frozen { 0.0 } else { *value };
-        }
-        Ok(())
-    }
-
-    /// Advances one control period (`control_period / physics_step` physics steps) under the
-    /// current command. After every physics step the state is checked; the first failure
-    /// (non-finite state, fall, joint beyond its limit) stops the run and is returned, naming
-    /// the physics step, and every later call returns it again. The world keeps the state
-    /// reached at that step.
-    pub fn step(&mut self) -> Result<(), SimError> {
-        if let Some(failure) = &self.failure {
-            return Err(failure.clone().into());
-        }
-        if self.config.actuation == Actuation::Kinematic {
-            return self.step_prescribed();
-        }
-        let h = self.config.physics_step;
-        let velocities = self.command.clone();
-        for _ in 0..self.config.substeps() {
-            advance_motor_targets(
-                &self.robot,
-                &mut self.physics,
-                &self.description.joints,
-                &mut self.motor_reference,
-                &velocities,
-                h,
-                self.config.motor_gains,
-            );
-            self.physics.step();
-            self.after_physics_step()?;
-        }
-        Ok(())
-    }
-
-    /// One control period in kinematic mode. The joints follow the command exactly,
-    /// `q <- q + h qdot` per physics step with `qdot` limited so that no joint leaves its range
-    /// within the period, as prescribed joints ([`RobotMultibody::set_prescribed_positions`]):
-    /// Rapier simulates the robot as one rigid body of the current shape under gravity and the
-    /// contacts, whose contact points carry the joint motion (`sim::contact_motion`). The
-    /// floating base obeys the momentum balance of the articulated robot: the momentum
-    /// `h_O = [p; L_O]` (angular part about the world origin) changes only by the external
-    /// impulses, read as the change Rapier's rigid step gives the rigid momentum `A_b nu_b`,
-    /// and after every step the base velocity is set so that the robot at its new
-    /// configuration, joints moving at `qdot`, carries it:
-    /// `nu_b = A_b^-1 (h_G - A_j qdot)` with `h_G = [p; L_O - c x p]`
-    /// ([`base_velocity_for_momentum`]). At a change of `qdot` this is the impulse form of
-    /// `M_bb a_b + M_bj qddot_j = 0`; between changes it gives the velocity-product terms of
-    /// the floating-base equations of motion.
-    fn step_prescribed(&mut self) -> Result<(), SimError> {
-        let period = self.config.control_period;
-        let h = self.config.physics_step;
-        let q = self.prescribed.0.clone();
-        let qdot = DVector::from_iterator(
-            q.len(),
-            self.description
-                .joints
-                .iter()
-                .enumerate()
-                .map(|(k, j)| limited_velocity(j, q[k], self.command[k], period)),
-        );
-        let mut carried = match self.carried {
-            Some(carried) => carried,
-            None => {
-                let (pose, v, w) = self.base_twist();
-                let com = self.momentum_matrix(&pose, &q)?;
-                let mut nu = DVector::zeros(6 + q.len());
-                nu.fixed_rows_mut::<3>(0).copy_from(&v);
-                nu.fixed_rows_mut::<3>(3).copy_from(&w);
-                nu.rows_mut(6, q.len()).copy_from(&self.prescribed.1);
-                let centroidal: Vector6<f64> = &self.momentum.a_g * nu;
-                about_origin(&centroidal, &com)
-            }
-        };
-        self.prescribed.1 = qdot;
-        let (pose, _, _) = self.base_twist();
-        let (mut rigid, mut composite) = self.carry_momentum(&pose, &carried)?;
-        for _ in 0..self.config.substeps() {
-            let hooks = ContactMotion {
-                step: h as Real,
-                links: self
-                    .robot
-                    .joint_motion(&self.physics, self.prescribed.1.as_slice()),
-            };
-            self.physics.step_with_events(&hooks, &());
-            // The root's drift correction (`correct_root_drift`), applied below with the
-            // joints' advance in one forward kinematics.
-            let shift = self.robot.root_drift(&self.physics, h);
-            // The external impulses: what Rapier's step did to the rigid momentum (the
-            // robot moved rigidly, so its composite inertia moved with it).
-            let (mut pose, v, w) = self.base_twist();
-            pose.translation.vector += shift;
-            carried += composite.moved_to(&pose).momentum(&v, &w) - rigid;
-            // The joints advance; the base answers.
-            let q = &self.prescribed.0 + &self.prescribed.1 * h;
-            self.robot.set_prescribed_positions_and_shift_root(
-                q.as_slice(),
-                &shift,
-                &mut self.physics,
-            )?;
-            self.prescribed.0 = q;
-            (rigid, composite) = self.carry_momentum(&pose, &carried)?;
-            if let Err(e) = self.after_physics_step() {
-                self.carried = Some(carried);
-                return Err(e);
-            }
-        }
-        self.carried = Some(carried);
-        Ok(())
-    }
-
-    /// Counts a physics step and checks its state: on the first failure the world keeps it
-    /// and returns it.
-    fn after_physics_step(&mut self) -> Result<(), SimError> {
-        self.physics_steps += 1;
-        if self.config.actuation == Actuation::Motors {
-            self.robot
-                .correct_root_drift(&mut self.physics, self.config.physics_step)?;
-        }
-        let root = &self.physics.bodies[self.robot.root];
-        let base = to_iso(root.position());
-        let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
-        let (q, qdot) = self.joint_state();
-        let snapshot = Snapshot {
-            step: self.physics_steps,
-            time: self.time(),
-            base: &base,
-            twist_finite,
-            q: &q,
-            qdot: &qdot,
-        };
-        if let Some(failure) = check(
-            &snapshot,
-            &self.description.joints,
-            self.initial_height,
-            &self.config.fall,
-            self.config.joint_limit_tolerance,
-        ) {
-            self.failure = Some(failure.clone());
-            return Err(failure.into());
-        }
-        Ok(())
-    }
-
-    /// Computes the centroidal momentum matrix of the robot with its base at `pose` and its
-    /// joints at `q` into the momentum model, and returns the centre of mass.
-    fn momentum_matrix(
-        &mut self,
-        pose: &Isometry3<f64>,
-        q: &DVector<f64>,
-    ) -> Result<Vector3<f64>, SimError> {
-        let m = &mut self.momentum;
-        let configuration = crate::kinematics::Configuration {
-            base_position: pose.translation.vector,
-            base_orientation: pose.rotation,
-            joints: q.clone(),
-        };
-        forward_kinematics(&m.model, &mut m.data, &configuration)
-            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
-        centroidal_momentum_matrix(&m.model, &mut m.data, &mut m.a_g);
-        Ok(m.data.com)
-    }
-
-    /// Sets the base velocity so that the robot, base at `pose`, joints at the prescribed
-    /// positions and moving at the prescribed rates, carries the momentum `carried`
-    /// (`[p; L_O]`), and returns the rigid momentum `A_b nu_b` of the new base velocity in the
-    /// same form, and the robot's composite rigid body.
-    fn carry_momentum(
-        &mut self,
-        pose: &Isometry3<f64>,
-        carried: &Vector6<f64>,
-    ) -> Result<(Vector6<f64>, Composite), SimError> {
-        let q = self.prescribed.0.clone();
-        let com = self.momentum_matrix(pose, &q)?;
-        let centroidal = about_centre(carried, &com);
-        let Some(base) =
-            base_velocity_for_momentum(&self.momentum.a_g, &centroidal, &self.prescribed.1)
-        else {
-            return Err(SimError::Robot(
-                "the base's composite inertia is singular (massless robot?)".to_string(),
-            ));
-        };
-        let v_origin = Vector3::new(base[0], base[1], base[2]);
-        let w = Vector3::new(base[3], base[4], base[5]);
-        // Rapier's free root joint carries the velocity of the root body's centre of mass.
-        let r = pose.rotation * self.root_centre_of_mass();
-        self.robot
-            .set_root_velocity(&mut self.physics, &(v_origin + w.cross(&r)), &w)?;
-        let rigid: Vector6<f64> = self.momentum.a_g.fixed_columns::<6>(0) * base;
-        // A_b's rotation columns: linear rows M e_a x (c - o), angular rows I_G e_a.
-        let composite = Composite {
-            mass: self.momentum.a_g[(0, 0)],
-            centre: com,
-            inertia: self.momentum.a_g.fixed_view::<3, 3>(3, 3).into_owned(),
-            pose: *pose,
-        };
-        Ok((about_origin(&rigid, &com), composite))
-    }
-}
-
-/// The robot as one rigid body at its current shape: mass, centre of mass, inertia about
-/// it (world axes), and the base pose they belong to.
-#[derive(Debug, Clone, Copy)]
-struct Composite {
-    mass: f64,
-    centre: Vector3<f64>,
-    inertia: Matrix3<f64>,
-    pose: Isometry3<f64>,
-}
-
-impl Composite {
-    /// The same body after a rigid motion that takes the base to `pose`: the centre moves
-    /// with the base, `c' = o' + R' R^T (c - o)`, and the inertia turns, `R' R^T I (R' R^T)^T`.
-    fn moved_to(&self, pose: &Isometry3<f64>) -> Composite {
-        let turn = (pose.rotation * self.pose.rotation.inverse()).to_rotation_matrix();
-        let arm = turn * (self.centre - self.pose.translation.vector);
-        Composite {
-            mass: self.mass,
-            centre: pose.translation.vector + arm,
-            inertia: turn.matrix() * self.inertia * turn.matrix().transpose(),
-            pose: *pose,
-        }
-    }
-
-    /// The momentum `[p; L_O]` (angular part about the world origin) of the body moving
-    /// with the base twist `(v, w)` (`v` the base origin's velocity):
-    /// `p = M (v + w x (c - o))`, `L_O = I w + c x p`.
-    fn momentum(&self, v: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
-        let p = (v + w.cross(&(self.centre - self.pose.translation.vector))) * self.mass;
-        let l = self.inertia * w + self.centre.cross(&p);
-        Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
-    }
-}
-
-/// Centroidal momentum `[p; L_c]` about the centre of mass `c` as `[p; L_O]` about the world
-/// origin: `L_O = L_c + c x p`.
-fn about_origin(h: &Vector6<f64>, c: &Vector3<f64>) -> Vector6<f64> {
-    let p = h.fixed_rows::<3>(0).into_owned();
-    let l = h.fixed_rows::<3>(3) + c.cross(&p);
-    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
-}
-
-/// The inverse of [`about_origin`]: `L_c = L_O - c x p`.
-fn about_centre(h: &Vector6<f64>, c: &Vector3<f64>) -> Vector6<f64> {
-    let p = h.fixed_rows::<3>(0).into_owned();
-    let l = h.fixed_rows::<3>(3) - c.cross(&p);
-    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
 }
 
 #[cfg(test)]
