@@ -140,24 +140,30 @@ fn count(stats: &[&SampleStats], test: impl Fn(&SampleStats) -> bool) -> (usize,
     (stats.iter().filter(|s| test(s)).count(), stats.len())
 }
 
+/// Where the human claims come from.
+const HUMAN_SOURCE: &str = "sec. IV-C (method.md 4.8)";
+/// The SM actions of claims H1 and H4: reaching (Re) and releasing (Rl).
+const FREE: [Action; 2] = [Action::Re, Action::Rl];
+/// The other SM actions, against which H1 and H4 compare them.
+const OTHERS: [Action; 5] = [Action::Pi, Action::Ca, Action::Pl, Action::Fm, Action::Sc];
+
 /// The claims of the human analysis (paper sec. IV-C, method.md section 4.8) on the SM and
 /// C5 statistics. Both analyses must hold every action of their task.
 pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
-    let source = "sec. IV-C (method.md 4.8)";
-    let mut claims = Vec::new();
-    let free = [Action::Re, Action::Rl];
-    let others = [Action::Pi, Action::Ca, Action::Pl, Action::Fm, Action::Sc];
+    vec![h1(sm), h2(sm), h3(sm), h4(sm), h5(c5), h6(c5)]
+}
 
-    // H1: Re and Rl narrow along the vertical and vary most.
+/// H1: Re and Rl narrow along the vertical and vary most.
+fn h1(sm: &Analysis) -> Claim {
     let share = |a| mean_of(&sm.action_stats(a), |s| s.mean[(2, 2)] / s.mean.trace());
     let var = |a| mean_of(&sm.action_stats(a), |s| s.std_vertical);
-    let share_free = free.map(share).into_iter().fold(0.0, f64::max);
-    let share_other = others.map(share).into_iter().fold(f64::INFINITY, f64::min);
-    let var_free = free.map(var).into_iter().fold(f64::INFINITY, f64::min);
-    let var_other = others.map(var).into_iter().fold(0.0, f64::max);
-    claims.push(Claim {
+    let share_free = FREE.map(share).into_iter().fold(0.0, f64::max);
+    let share_other = OTHERS.map(share).into_iter().fold(f64::INFINITY, f64::min);
+    let var_free = FREE.map(var).into_iter().fold(f64::INFINITY, f64::min);
+    let var_other = OTHERS.map(var).into_iter().fold(0.0, f64::max);
+    Claim {
         id: "H1",
-        source,
+        source: HUMAN_SOURCE,
         statement: "SM: the Re and Rl ellipsoids are narrow along the vertical (the arm hangs \
                     along the body) and vary most",
         criterion: "largest vertical share m_zz/tr(M) of Re, Rl below the smallest of the \
@@ -170,26 +176,30 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
         ),
         holds: share_free < share_other && var_free > var_other,
         section: Section::Human,
-    });
+    }
+}
 
-    // H2: Fm and Sc short along the hand axis (forward).
+/// H2: Fm and Sc short along the hand axis (forward).
+fn h2(sm: &Analysis) -> Claim {
     let fine: Vec<&SampleStats> = [Action::Fm, Action::Sc]
         .into_iter()
         .flat_map(|a| sm.action_stats(a))
         .collect();
     let (k, n) = count(&fine, |s| eigen(&s.mean).2[0].abs() > ALIGNED);
-    claims.push(Claim {
+    Claim {
         id: "H2",
-        source,
+        source: HUMAN_SOURCE,
         statement: "SM: during Fm and Sc the velocity ellipsoid shrinks along the hand axis \
                     (forward) and stretches in the plane orthogonal to it",
         criterion: format!("every Fm, Sc sample has its shortest axis along x (|v_x| > {ALIGNED})"),
         measured: format!("{k}/{n} samples"),
         holds: n > 0 && k == n,
         section: Section::Human,
-    });
+    }
+}
 
-    // H3: Ca closest to isotropic.
+/// H3: Ca closest to isotropic.
+fn h3(sm: &Analysis) -> Claim {
     let cond = |a| mean_of(&sm.action_stats(a), |s| s.cond_mean);
     let ca = cond(Action::Ca);
     let other_min = Action::ALL
@@ -197,17 +207,19 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
         .filter(|&a| a != Action::Ca)
         .map(cond)
         .fold(f64::INFINITY, f64::min);
-    claims.push(Claim {
+    Claim {
         id: "H3",
-        source,
+        source: HUMAN_SOURCE,
         statement: "SM: the Ca ellipsoid is closer to isotropic",
         criterion: "mean condition number of Ca below every other action's".into(),
         measured: format!("cond {ca:.2} (Ca) vs at least {other_min:.2} (others)"),
         holds: ca < other_min,
         section: Section::Human,
-    });
+    }
+}
 
-    // H4: det and cond nearly constant except during Re and Rl.
+/// H4: det and cond nearly constant except during Re and Rl.
+fn h4(sm: &Analysis) -> Claim {
     let spread = |a, f: fn(&SampleStats) -> f64| {
         let v: Vec<f64> = sm.action_stats(a).iter().map(|s| f(s).ln()).collect();
         std_of(&v)
@@ -217,19 +229,19 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
     let mut text = Vec::new();
     let mut holds = true;
     for (name, f) in [("det", det as fn(&SampleStats) -> f64), ("cond", cnd)] {
-        let lo_free = free
+        let lo_free = FREE
             .map(|a| spread(a, f))
             .into_iter()
             .fold(f64::INFINITY, f64::min);
-        let hi_other = others.map(|a| spread(a, f)).into_iter().fold(0.0, f64::max);
+        let hi_other = OTHERS.map(|a| spread(a, f)).into_iter().fold(0.0, f64::max);
         holds &= lo_free > hi_other;
         text.push(format!(
             "sd of ln {name} {lo_free:.3} (Re, Rl, smallest) vs {hi_other:.3} (others, largest)"
         ));
     }
-    claims.push(Claim {
+    Claim {
         id: "H4",
-        source,
+        source: HUMAN_SOURCE,
         statement: "SM: det and cond stay nearly constant except during Re and Rl",
         criterion: "the spread of ln det and of ln cond along Re and Rl exceeds that along \
                     every other action"
@@ -237,22 +249,26 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
         measured: text.join("; "),
         holds,
         section: Section::Human,
-    });
+    }
+}
 
-    // H5: C5 force ellipsoid vertical during Ca.
+/// H5: C5 force ellipsoid vertical during Ca.
+fn h5(c5: &Analysis) -> Claim {
     let ca = c5.action_stats(Action::Ca);
     let (k, n) = count(&ca, |s| eigen(&s.mean).3[2].abs() > ALIGNED);
-    claims.push(Claim {
+    Claim {
         id: "H5",
-        source,
+        source: HUMAN_SOURCE,
         statement: "C5: the dual-arm force ellipsoid's main axis is vertical during Ca",
         criterion: format!("every Ca sample has its main axis along z (|v_z| > {ALIGNED})"),
         measured: format!("{k}/{n} samples"),
         holds: n > 0 && k == n,
         section: Section::Human,
-    });
+    }
+}
 
-    // H6: nearly isotropic at the beginning of Pi and during Pl.
+/// H6: C5 nearly isotropic at the beginning of Pi and during Pl.
+fn h6(c5: &Analysis) -> Claim {
     let pi = c5.action_stats(Action::Pi);
     let pl = c5.action_stats(Action::Pl);
     let start: Vec<&SampleStats> = pi[..pi.len().div_ceil(5)].to_vec();
@@ -264,9 +280,9 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
     };
     let worst = |st: &[&SampleStats]| st.iter().map(|s| cond_of(s)).fold(0.0, f64::max);
     let (w_pi, w_pl) = (worst(&start), worst(&placing));
-    claims.push(Claim {
+    Claim {
         id: "H6",
-        source,
+        source: HUMAN_SOURCE,
         statement: "C5: the force ellipsoid is nearly isotropic at the beginning of Pi and \
                     during Pl",
         criterion: format!(
@@ -277,19 +293,19 @@ pub fn human_claims(sm: &Analysis, c5: &Analysis) -> Vec<Claim> {
         measured: format!("largest cond {w_pi:.2} (start of Pi), {w_pl:.2} (Pl after 40 %)"),
         holds: w_pi < NEARLY_ISOTROPIC && w_pl < NEARLY_ISOTROPIC,
         section: Section::Human,
-    });
-    claims
+    }
 }
 
-/// What the SM claims need of the switching run: its trace (with the joint columns when
-/// `torso_yaw` is given), its switch time and the hand's horizontal direction at the
-/// start and at the end.
+/// What the SM claims need of the switching run: its trace (with the torso joint's
+/// column), its switch time and the forearm's horizontal direction at the start and at
+/// the end.
 pub struct SmRun<'a> {
     /// The trace.
     pub trace: &'a Trace,
     /// The switch time, s.
     pub switch_time: f64,
-    /// The torso yaw column (`q_torso_yaw`).
+    /// The column of the torso joint whose rotation claim S5 measures (`q_NAME`, the joint
+    /// from the robot's description).
     pub torso_column: &'a str,
     /// The yaw (rad, about the vertical, in the base frame) of the forearm (elbow to hand)
     /// at the first and the last row.

@@ -614,6 +614,15 @@ impl RobotDescription {
         }
     }
 
+    /// The arm joints of `side` (`arms.right` or `arms.left`; empty when the file names
+    /// none), in the order the file writes them.
+    pub fn arm(&self, side: Side) -> &[String] {
+        match side {
+            Side::Right => &self.arms.right,
+            Side::Left => &self.arms.left,
+        }
+    }
+
     /// The side of the hand link `link`, if it is one of the robot's hands.
     pub fn side_of(&self, link: &str) -> Option<Side> {
         [Side::Right, Side::Left]

@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use mantra::paper::claims::{self, SmRun};
+use mantra::paper::sm_posture::SmJoints;
+use mantra::scenario::Scenario;
 use mantra::trace::Trace;
 
 fn root() -> PathBuf {
@@ -41,6 +43,23 @@ fn with_column(trace: &Trace, column: &str, f: impl Fn(f64, f64) -> f64) -> Trac
 
 fn claim<'a>(all: &'a [claims::Claim], id: &str) -> &'a claims::Claim {
     all.iter().find(|c| c.id == id).unwrap()
+}
+
+/// Claims S5 and S6 measure Centauro's torso yaw and its forearm from the right elbow to
+/// the right hand: joints and link that `robot.yaml` names, not the paper's code.
+#[test]
+fn the_sm_claims_take_the_torso_and_the_elbow_from_the_robot_description() {
+    let s = Scenario::load(&root().join("scenarios/sm_prescrewing.yaml")).unwrap();
+    let joints = SmJoints::of(&s).unwrap();
+    assert_eq!(
+        (
+            joints.torso.as_str(),
+            joints.elbow.as_str(),
+            joints.hand.as_str()
+        ),
+        ("torso_yaw", "j_arm2_4", "arm2_8")
+    );
+    assert_eq!(joints.torso_column(), "q_torso_yaw");
 }
 
 #[test]
