@@ -11,6 +11,7 @@ mod run;
 pub mod slurm;
 mod start_posture;
 pub mod sweep;
+mod tally;
 
 pub use control_loop::{ControlLoop, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};

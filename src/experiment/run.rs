@@ -9,6 +9,7 @@ use super::control_loop::{ControlLoop, RunFailure};
 use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
 use super::robot::description_of;
+use super::tally::RunTally;
 use crate::control::HierarchyKind;
 use crate::control::LIMIT_MARGIN;
 use crate::io::write_atomic;
@@ -20,8 +21,6 @@ use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
 use crate::trace::table::{StepRecord, Trace};
-use crate::trace::top_level::TopLevelAccumulator;
-use crate::trace::{RaisedDamping, SlowedReference, WheelHeading, YieldedManipulability};
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -227,10 +226,12 @@ impl Prepared {
 
 /// Runs a scenario and writes its outputs into `options.out`: `scenario.yaml` (resolved),
 /// `model.yaml` (learned model, when learned), `profile.csv` (desired profile),
-/// `trace.csv`, `summary.json`. A failure inside the control loop (fall, NaN, joint
-/// limit) ends the run early: what was simulated is written, marked `failed` with the
-/// error and the control step, and returned as a report. Errors before the loop are
-/// returned as errors. The outputs of an earlier run in `options.out` are removed first.
+/// `trace.csv`, `postures.csv`, `summary.json`. A failure inside the control loop (fall,
+/// NaN, joint limit) ends the run early: what was simulated is written, marked `failed`
+/// with the error and the control step, and returned as a report. Errors before the loop
+/// are returned as errors. The outputs of an earlier run in `options.out` are removed
+/// first. The observers of `options` see every step; they finish after the outputs are
+/// written, and the first observer's error is then the run's result.
 pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
     let out = &options.out;
     super::outputs::clear_stale_outputs(out)?;
@@ -240,137 +241,31 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         .clone()
         .unwrap_or_else(|| out.parent().unwrap_or(Path::new(".")).join(".cache"));
     let mut prepared = prepare(s, &cache_dir, options.joints)?;
-    let desired = &prepared.desired;
-    if let Some(text) = &desired.model_yaml {
-        write(&out.join("model.yaml"), text.as_bytes())?;
-    }
-    let profile_csv = desired.profile.to_csv()?;
-    write(&out.join("profile.csv"), profile_csv.as_bytes())?;
-    let cached_model = desired.cached;
-
-    let mut trace = Trace::standard(&prepared.control.extra_columns()).map_err(|source| {
-        ExperimentError::Trace {
-            path: out.join("trace.csv"),
-            source,
-        }
-    })?;
-    let steps = prepared.steps as u64;
-    let bar = if options.progress {
-        ProgressBar::new(steps)
-    } else {
-        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
+    write_desired(out, &prepared.desired)?;
+    let trace_error = |file: &str| {
+        let path = out.join(file);
+        move |source| ExperimentError::Trace { path, source }
     };
-    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps ({eta})") {
-        bar.set_style(style);
-    }
-    bar.set_message(s.name.clone());
-
-    // The postures of the snapshots: the first step, the switch and the last step traced.
-    let switch_step = (s.hierarchy() == HierarchyKind::Switching).then(|| {
-        (s.control.switch_time / prepared.period - 1e-9)
-            .ceil()
-            .max(0.0) as usize
-    });
-    let kept = crate::scene::snapshot_steps(prepared.steps, switch_step);
-    let mut postures: Vec<Posture> = Vec::with_capacity(kept.len());
-    let mut last = Posture {
-        t: 0.0,
-        configuration: prepared.world.read_state().configuration(),
-    };
-    let mut observers = options.observers.make();
-    let observer_error = |o: &dyn RunObserver, source| ExperimentError::Observer {
-        path: out.join(o.output()),
-        source,
-    };
-    let start = RunStart {
-        scenario: s,
-        out,
-        model: prepared.control.robot().model(),
-        first: prepared.control.robot().evaluation(),
-        profile: &prepared.desired.profile,
-    };
-    for o in &mut observers {
-        o.start(&start).map_err(|e| observer_error(o.as_ref(), e))?;
-    }
-    let mut observer_errors: Vec<Option<ObserverError>> = observers.iter().map(|_| None).collect();
-
+    let mut trace =
+        Trace::standard(&prepared.control.extra_columns()).map_err(trace_error("trace.csv"))?;
+    let bar = progress_bar(s, prepared.steps as u64, options.progress);
+    let mut postures = PostureSampler::new(s, &prepared);
+    let mut observers = Watching::start(s, out, &prepared, &options.observers)?;
+    let mut tally = RunTally::new();
     let started = Instant::now();
-    let mut k = 0;
-    let mut top_level = TopLevelAccumulator::default();
-    let mut raised: Option<RaisedDamping> = None;
-    let mut slowed: Option<SlowedReference> = None;
-    let mut yielded: Option<YieldedManipulability> = None;
-    let mut heading = WheelHeading {
-        max_turn: 0.0,
-        unheld_steps: 0,
-    };
     let simulated = prepared.simulate_steps(|state, step| {
-        let record = &step.record;
-        trace.push_step(record)?;
-        top_level.push(step.command.top_residual, step.command.top_residual_alone);
-        let weight = step.command.raised_damping;
-        if weight > 0.0 {
-            let r = raised.get_or_insert(RaisedDamping {
-                steps: 0,
-                full_steps: 0,
-                first_t: record.t,
-            });
-            r.steps += 1;
-            r.full_steps += usize::from(weight >= 1.0);
-        }
-        let scale = step.command.manipulability_scale;
-        if scale < 1.0 {
-            let y = yielded.get_or_insert(YieldedManipulability {
-                steps: 0,
-                left_out: 0,
-                first_t: record.t,
-            });
-            y.steps += 1;
-            y.left_out += usize::from(scale == 0.0);
-        }
-        heading.max_turn = heading.max_turn.max(step.wheel_turn);
-        heading.unheld_steps += usize::from(step.command.heading_rate_left > 1e-9);
-        if step.reference_rate < 1.0 {
-            let s = slowed.get_or_insert(SlowedReference {
-                steps: 0,
-                min_rate: 1.0,
-                first_t: record.t,
-                final_lag: 0.0,
-            });
-            s.steps += 1;
-            s.min_rate = s.min_rate.min(step.reference_rate);
-        }
-        if let Some(s) = slowed.as_mut() {
-            s.final_lag = record.t - step.reference_time;
-        }
-        last.t = record.t;
-        last.configuration.base_position = state.base_pose.translation.vector;
-        last.configuration.base_orientation = state.base_pose.rotation;
-        last.configuration.joints.copy_from(&state.q);
-        if kept[..kept.len() - 1].contains(&k) && postures.last().is_none_or(|p| p.t < record.t) {
-            postures.push(last.clone());
-        }
-        for (o, error) in observers.iter_mut().zip(&mut observer_errors) {
-            if error.is_none() {
-                *error = o.observe(state, step).err();
-            }
-        }
-        k += 1;
+        trace.push_step(&step.record)?;
+        tally.push(step);
+        postures.push(state, step.record.t);
+        observers.observe(state, step);
         bar.inc(1);
         Ok(())
     });
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    if k > 0 && postures.last().is_none_or(|p| p.t < last.t) {
-        postures.push(last);
-    }
     let joint_names = prepared.control.robot().model().joint_names();
-    let postures_csv = crate::scene::postures_csv(&joint_names, &postures).map_err(|source| {
-        ExperimentError::Trace {
-            path: out.join(crate::scene::POSTURES_FILE),
-            source,
-        }
-    })?;
+    let postures_csv = crate::scene::postures_csv(&joint_names, &postures.finish())
+        .map_err(trace_error(crate::scene::POSTURES_FILE))?;
     write(
         &out.join(crate::scene::POSTURES_FILE),
         postures_csv.as_bytes(),
@@ -381,46 +276,164 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     } else {
         simulated.last_traced
     };
-
     write(&out.join("trace.csv"), trace.to_csv_string().as_bytes())?;
-    let summary = Summary::from_trace(
-        RunInfo {
-            scenario: s.name.clone(),
-            task: s.task.as_str().to_string(),
-            hierarchy: s.hierarchy().as_str().to_string(),
-            switch_time: s.control.switch_time,
-        },
-        &trace,
-        wall,
-        simulated_time,
-        simulated.failure,
-    )
-    .map_err(|source| ExperimentError::Trace {
-        path: out.join("summary.json"),
-        source,
-    })?
-    .with_time_split(simulated.physics_time)
-    .with_top_level(top_level.finish())
-    .with_raised_damping(raised)
-    .with_slowed_reference(slowed)
-    .with_yielded_manipulability(yielded)
-    .with_wheel_heading(Some(heading))
-    .with_start_changes(prepared.start_changes.clone());
+    let info = RunInfo {
+        scenario: s.name.clone(),
+        task: s.task.as_str().to_string(),
+        hierarchy: s.hierarchy().as_str().to_string(),
+        switch_time: s.control.switch_time,
+    };
+    let summary = Summary::from_trace(info, &trace, wall, simulated_time, simulated.failure)
+        .map_err(trace_error("summary.json"))?
+        .with_time_split(simulated.physics_time);
+    let summary = tally
+        .into_summary(summary)
+        .with_start_changes(prepared.start_changes.clone());
     write(&out.join("summary.json"), summary.to_json().as_bytes())?;
-    // The observers finish after the run's own outputs are written: a failed observer
-    // loses none of them.
-    for (o, error) in observers.iter_mut().zip(observer_errors) {
-        let finished = match error {
-            Some(e) => Err(e),
-            None => o.finish(),
-        };
-        finished.map_err(|e| observer_error(o.as_ref(), e))?;
-    }
+    observers.finish()?;
     Ok(RunReport {
         summary,
         trace,
-        cached_model,
+        cached_model: prepared.desired.cached,
     })
+}
+
+/// Writes the learned model (when the run learned one) and the desired profile.
+fn write_desired(out: &Path, desired: &DesiredProfile) -> Result<(), ExperimentError> {
+    if let Some(text) = &desired.model_yaml {
+        write(&out.join("model.yaml"), text.as_bytes())?;
+    }
+    let profile_csv = desired.profile.to_csv()?;
+    write(&out.join("profile.csv"), profile_csv.as_bytes())
+}
+
+/// The run's progress bar over `steps` control steps (hidden unless `shown`).
+fn progress_bar(s: &Scenario, steps: u64, shown: bool) -> ProgressBar {
+    let bar = if shown {
+        ProgressBar::new(steps)
+    } else {
+        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
+    };
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps ({eta})") {
+        bar.set_style(style);
+    }
+    bar.set_message(s.name.clone());
+    bar
+}
+
+/// The postures `postures.csv` keeps: the first step, the switch (the first step with
+/// `t >= switch_time`, for a switching hierarchy) and the last step traced
+/// ([`crate::scene::snapshot_steps`]).
+struct PostureSampler {
+    kept: [usize; 3],
+    postures: Vec<Posture>,
+    last: Posture,
+    steps: usize,
+}
+
+impl PostureSampler {
+    fn new(s: &Scenario, prepared: &Prepared) -> PostureSampler {
+        let switch_step = (s.hierarchy() == HierarchyKind::Switching).then(|| {
+            (s.control.switch_time / prepared.period - 1e-9)
+                .ceil()
+                .max(0.0) as usize
+        });
+        let kept = crate::scene::snapshot_steps(prepared.steps, switch_step);
+        PostureSampler {
+            postures: Vec::with_capacity(kept.len()),
+            kept,
+            last: Posture {
+                t: 0.0,
+                configuration: prepared.world.read_state().configuration(),
+            },
+            steps: 0,
+        }
+    }
+
+    /// The state of the next control step, at `t`.
+    fn push(&mut self, state: &RobotState, t: f64) {
+        let last = &mut self.last;
+        last.t = t;
+        last.configuration.base_position = state.base_pose.translation.vector;
+        last.configuration.base_orientation = state.base_pose.rotation;
+        last.configuration.joints.copy_from(&state.q);
+        let keep = self.kept[..self.kept.len() - 1].contains(&self.steps);
+        if keep && self.postures.last().is_none_or(|p| p.t < t) {
+            self.postures.push(last.clone());
+        }
+        self.steps += 1;
+    }
+
+    /// The kept postures, the last traced one included.
+    fn finish(mut self) -> Vec<Posture> {
+        if self.steps > 0 && self.postures.last().is_none_or(|p| p.t < self.last.t) {
+            self.postures.push(self.last);
+        }
+        self.postures
+    }
+}
+
+/// An observer's error, naming the file it writes in the run folder `out`.
+fn observer_error(out: &Path, o: &dyn RunObserver, source: ObserverError) -> ExperimentError {
+    ExperimentError::Observer {
+        path: out.join(o.output()),
+        source,
+    }
+}
+
+/// A run's observers while it runs, each with the error that stopped it.
+struct Watching<'a> {
+    out: &'a Path,
+    observers: Vec<(Box<dyn RunObserver>, Option<ObserverError>)>,
+}
+
+impl<'a> Watching<'a> {
+    /// Makes the run's observers and starts them; the first error stops the run.
+    fn start(
+        s: &Scenario,
+        out: &'a Path,
+        prepared: &Prepared,
+        observers: &Observers,
+    ) -> Result<Watching<'a>, ExperimentError> {
+        let start = RunStart {
+            scenario: s,
+            out,
+            model: prepared.control.robot().model(),
+            first: prepared.control.robot().evaluation(),
+            profile: &prepared.desired.profile,
+        };
+        let mut watching = Watching {
+            out,
+            observers: Vec::new(),
+        };
+        for mut o in observers.make() {
+            o.start(&start)
+                .map_err(|e| observer_error(out, o.as_ref(), e))?;
+            watching.observers.push((o, None));
+        }
+        Ok(watching)
+    }
+
+    /// Shows every observer still without an error the step.
+    fn observe(&mut self, state: &RobotState, step: &ControlStep<'_>) {
+        for (o, error) in &mut self.observers {
+            if error.is_none() {
+                *error = o.observe(state, step).err();
+            }
+        }
+    }
+
+    /// Finishes every observer without an error; the first error, in order.
+    fn finish(self) -> Result<(), ExperimentError> {
+        for (mut o, error) in self.observers {
+            let finished = match error {
+                Some(e) => Err(e),
+                None => o.finish(),
+            };
+            finished.map_err(|e| observer_error(self.out, o.as_ref(), e))?;
+        }
+        Ok(())
+    }
 }
 
 /// The states a run visits and its control loop, to replay control steps on them
