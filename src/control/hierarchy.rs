@@ -1,12 +1,10 @@
 //! The hierarchies of the secondary tasks and the switch between them (paper eqs. 11-12).
 
-use std::cell::Cell;
-
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::grasp::TaskBox;
+use super::levels::{BoxRows, Levels, Lowest};
 use super::limits::{Saturation, VelocityBounds};
-use super::literal::literal_composition;
 use super::manipulability_yield::{ManipulabilityYield, YIELD_FRACTIONS, YieldSettings};
 use super::oscillation::{OscillationGuard, OscillationSettings};
 use super::rtp::RecursiveTaskPriority;
@@ -134,8 +132,8 @@ pub struct Controller {
     /// Scales the manipulability task down where, as the lowest level, it would raise an
     /// upper level's residual.
     yielding: ManipulabilityYield,
-    boxed: Task,
-    active: Vec<(usize, f64)>,
+    /// The position task with the box coordinates the command holds at their bounds.
+    box_rows: BoxRows,
     /// Raises the manipulability task's damping while the command oscillates.
     guard: OscillationGuard,
     /// The time of the last command, for the guard's release.
@@ -166,10 +164,6 @@ impl DampingThresholds {
         }
     }
 }
-
-/// A box coordinate counts as outside its bounds when it overshoots by more than this
-/// (m/s or rad/s).
-const BOX_TOLERANCE: f64 = 1e-12;
 
 /// One control step's result.
 #[derive(Debug, Clone, PartialEq)]
@@ -227,8 +221,7 @@ impl Controller {
             alone: (RecursiveTaskPriority::new(), Saturation::default()),
             upper: Saturation::default(),
             yielding: ManipulabilityYield::new(YieldSettings::default()),
-            boxed: Task::new(DMatrix::zeros(0, 0), DVector::zeros(0)),
-            active: Vec::new(),
+            box_rows: BoxRows::new(),
             guard: OscillationGuard::new(OscillationSettings::default()),
             last_time: None,
             command: Command {
@@ -293,109 +286,23 @@ impl Controller {
         let priority = self.hierarchy.priority(t);
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
-        let time = t;
-        let t = self.thresholds;
-        let manipulability_threshold = self.guard.threshold(t.manipulability);
+        let th = self.thresholds;
+        let manipulability_threshold = self.guard.threshold(th.manipulability);
         let (first_threshold, second_threshold) = match priority {
-            Priority::Manipulability => (manipulability_threshold, t.position),
-            Priority::Position => (t.position, manipulability_threshold),
+            Priority::Manipulability => (manipulability_threshold, th.position),
+            Priority::Position => (th.position, manipulability_threshold),
         };
-        let levels = [t.balance, first_threshold, second_threshold];
-        let composition = self.composition;
-        let recursive = &mut self.recursive;
-        let empty = Task::new(DMatrix::zeros(0, dim), DVector::zeros(0));
-        // The lowest level's desired velocity is scaled by `scale` (the yield); with
-        // `upper_only` the lowest level is left out (an empty task in its place).
-        let scale = Cell::new(1.0);
-        let mut solve_levels = |position: &Task,
-                                upper_only: bool,
-                                held: &[bool],
-                                nu_held: &DVector<f64>,
-                                nu: &mut DVector<f64>| {
-            let (first, second) = match priority {
-                Priority::Manipulability => (manipulability, position),
-                Priority::Position => (position, manipulability),
-            };
-            let scaled;
-            let second = if upper_only {
-                &empty
-            } else if scale.get() < 1.0 {
-                scaled = Task::new(second.jacobian.clone(), &second.velocity * scale.get());
-                &scaled
-            } else {
-                second
-            };
-            match composition {
-                Composition::Recursive => {
-                    nu.copy_from(recursive.solve(
-                        &[balance, first, second],
-                        held,
-                        nu_held,
-                        &levels,
-                    ));
-                }
-                Composition::Literal => {
-                    let p0 = DMatrix::from_diagonal(&DVector::from_iterator(
-                        dim,
-                        held.iter().map(|&h| if h { 0.0 } else { 1.0 }),
-                    ));
-                    let shift = |task: &Task| {
-                        Task::new(
-                            task.jacobian.clone(),
-                            &task.velocity - &task.jacobian * nu_held,
-                        )
-                    };
-                    let (b, f, s) = (shift(balance), shift(first), shift(second));
-                    nu.copy_from(&(literal_composition(&b, &f, &s, &p0, levels) + nu_held));
-                }
-            }
+        let levels = Levels {
+            priority,
+            balance,
+            position,
+            manipulability,
+            task_box,
+            thresholds: [th.balance, first_threshold, second_threshold],
+            composition: self.composition,
+            empty: Task::new(DMatrix::zeros(0, dim), DVector::zeros(0)),
         };
-        let boxed = &mut self.boxed;
-        let active = &mut self.active;
-        // The box is at the position task's level, which the upper levels include whenever
-        // the yield solves them alone (position first).
-        let mut solve_boxed =
-            |upper_only: bool, held: &[bool], nu_held: &DVector<f64>, nu: &mut DVector<f64>| {
-                solve_levels(position, upper_only, held, nu_held, nu);
-                let Some(task_box) = task_box else {
-                    return;
-                };
-                active.clear();
-                let rows = position.velocity.len();
-                while active.len() < task_box.lower.len() {
-                    let v = &task_box.jacobian * &*nu;
-                    let worst = (0..v.len())
-                        .filter(|i| !active.iter().any(|(a, _)| a == i))
-                        .filter_map(|i| {
-                            let (lo, hi) = (task_box.lower[i], task_box.upper[i]);
-                            let excess = (v[i] - hi).max(lo - v[i]);
-                            (excess > BOX_TOLERANCE).then(|| (i, excess, v[i].clamp(lo, hi)))
-                        })
-                        .max_by(|a, b| a.1.total_cmp(&b.1));
-                    let Some((i, _, bound)) = worst else {
-                        break;
-                    };
-                    active.push((i, bound));
-                    boxed.reset(rows + active.len(), dim);
-                    boxed
-                        .jacobian
-                        .rows_mut(0, rows)
-                        .copy_from(&position.jacobian);
-                    boxed
-                        .velocity
-                        .rows_mut(0, rows)
-                        .copy_from(&position.velocity);
-                    for (r, &(i, bound)) in active.iter().enumerate() {
-                        boxed
-                            .jacobian
-                            .row_mut(rows + r)
-                            .copy_from(&task_box.jacobian.row(i));
-                        boxed.velocity[rows + r] = bound;
-                    }
-                    solve_levels(boxed, upper_only, held, nu_held, nu);
-                }
-            };
-        let dt = self.last_time.map_or(0.0, |last| time - last);
+        let dt = self.last_time.map_or(0.0, |last| t - last);
         let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
         let yields = self.yielding.settings().enabled && priority == Priority::Position;
         let ceiling = if yields {
@@ -403,49 +310,99 @@ impl Controller {
         } else {
             1.0
         };
-        scale.set(ceiling);
+        let lowest = Lowest {
+            scale: ceiling,
+            left_out: false,
+        };
+        let (recursive, rows) = (&mut self.recursive, &mut self.box_rows);
         self.saturation
             .solve(dim, offset, bounds, |held, nu_held, nu| {
-                solve_boxed(false, held, nu_held, nu)
+                levels.solve_boxed(recursive, rows, lowest, held, nu_held, nu)
             });
-        // The yield (method.md 6.17): where the saturation held joints and the command
-        // leaves the balance or the hand task further from its target than the levels
-        // above alone do, the manipulability task's demand is scaled down.
-        let mut upper_only = false;
-        if yields && self.saturation.held().len() > held_from_start {
-            self.upper.solve(dim, offset, bounds, |held, nu_held, nu| {
-                solve_boxed(true, held, nu_held, nu)
-            });
-            let tolerance = self.yielding.settings().tolerance;
-            let alone = self.upper.velocity();
-            let (balance_alone, position_alone) = (
-                residual_norm(balance, alone),
-                residual_norm(position, alone),
-            );
-            let keeps_upper = |nu: &DVector<f64>| {
-                residual_norm(balance, nu) <= balance_alone + tolerance
-                    && residual_norm(position, nu) <= position_alone + tolerance
+        let lowest = if yields && self.saturation.held().len() > held_from_start {
+            self.yield_lowest(&levels, bounds, ceiling)
+        } else {
+            lowest
+        };
+        self.yielding.set(if yields { lowest.scale } else { 1.0 });
+        self.finish_command(&levels, bounds, lowest.left_out, dt, t);
+        &self.command
+    }
+
+    /// The yield (method.md 6.17), once the saturation held joints beyond those held from
+    /// the start: where the command leaves the balance or the hand task further from its
+    /// target than the levels above alone do (solved into `upper`), the lowest level's
+    /// demand is scaled down from `ceiling` by [`YIELD_FRACTIONS`] until it does not, and
+    /// left out if none will do. Returns what the lowest level then asks.
+    fn yield_lowest(
+        &mut self,
+        levels: &Levels<'_>,
+        bounds: &[VelocityBounds],
+        ceiling: f64,
+    ) -> Lowest {
+        let dim = levels.balance.jacobian.ncols();
+        let offset = dim - bounds.len();
+        let (recursive, rows) = (&mut self.recursive, &mut self.box_rows);
+        let upper_only = Lowest {
+            scale: ceiling,
+            left_out: true,
+        };
+        self.upper.solve(dim, offset, bounds, |held, nu_held, nu| {
+            levels.solve_boxed(recursive, rows, upper_only, held, nu_held, nu)
+        });
+        let tolerance = self.yielding.settings().tolerance;
+        let alone = self.upper.velocity();
+        let (balance, position) = (levels.balance, levels.position);
+        let (balance_alone, position_alone) = (
+            residual_norm(balance, alone),
+            residual_norm(position, alone),
+        );
+        let keeps_upper = |nu: &DVector<f64>| {
+            residual_norm(balance, nu) <= balance_alone + tolerance
+                && residual_norm(position, nu) <= position_alone + tolerance
+        };
+        if keeps_upper(self.saturation.velocity()) {
+            return Lowest {
+                scale: ceiling,
+                left_out: false,
             };
-            if !keeps_upper(self.saturation.velocity()) {
-                upper_only = true;
-                for fraction in YIELD_FRACTIONS {
-                    scale.set(ceiling * fraction);
-                    self.saturation
-                        .solve(dim, offset, bounds, |held, nu_held, nu| {
-                            solve_boxed(false, held, nu_held, nu)
-                        });
-                    if keeps_upper(self.saturation.velocity()) {
-                        upper_only = false;
-                        break;
-                    }
-                }
-                if upper_only {
-                    scale.set(0.0);
-                }
+        }
+        for fraction in YIELD_FRACTIONS {
+            let lowest = Lowest {
+                scale: ceiling * fraction,
+                left_out: false,
+            };
+            self.saturation
+                .solve(dim, offset, bounds, |held, nu_held, nu| {
+                    levels.solve_boxed(recursive, rows, lowest, held, nu_held, nu)
+                });
+            if keeps_upper(self.saturation.velocity()) {
+                return lowest;
             }
         }
-        self.yielding.set(if yields { scale.get() } else { 1.0 });
-        let solution = if upper_only {
+        Lowest {
+            scale: 0.0,
+            left_out: true,
+        }
+    }
+
+    /// The command from the saturation's solution (from `upper` when the lowest level was
+    /// `left_out`), with what the step measured: the guard's weight, the yield's scale, the
+    /// held joints, the top level's residual and, when joints beyond those held from the
+    /// start were held, its residual solved alone.
+    fn finish_command(
+        &mut self,
+        levels: &Levels<'_>,
+        bounds: &[VelocityBounds],
+        left_out: bool,
+        dt: f64,
+        time: f64,
+    ) {
+        let balance = levels.balance;
+        let dim = balance.jacobian.ncols();
+        let offset = dim - bounds.len();
+        let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
+        let solution = if left_out {
             &self.upper
         } else {
             &self.saturation
@@ -459,7 +416,7 @@ impl Controller {
         command.manipulability_scale = self.yielding.scale();
         self.guard.observe(&command.nu.as_slice()[offset..], dt);
         self.last_time = Some(time);
-        command.priority = priority;
+        command.priority = levels.priority;
         command.held.clear();
         command.held.extend_from_slice(solution.held());
         command.top_residual = residual_norm(balance, &command.nu);
@@ -468,15 +425,15 @@ impl Controller {
         // is the one it has alone.
         command.top_residual_alone = if command.held.len() > held_from_start {
             let (solver, saturation) = &mut self.alone;
+            let top = &levels.thresholds[..1];
             saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
-                nu.copy_from(solver.solve(&[balance], held, nu_held, &levels[..1]));
+                nu.copy_from(solver.solve(&[balance], held, nu_held, top));
             });
             residual_norm(balance, saturation.velocity())
         } else {
             command.top_residual
         };
         command.heading_rate_left = 0.0;
-        &self.command
     }
 
     /// The last command ([`Controller::command_in_box`], then

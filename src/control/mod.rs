@@ -10,6 +10,7 @@ mod evaluation;
 mod grasp;
 mod hand_reference;
 mod hierarchy;
+mod levels;
 mod limits;
 mod literal;
 mod manipulability_yield;
