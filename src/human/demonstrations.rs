@@ -331,6 +331,237 @@ fn spd_check(m: &Matrix3<f64>) -> Result<(), String> {
     })
 }
 
+/// The header comments of a demonstration file: the four required keys and the
+/// provenance.
+struct Header {
+    kind: EllipsoidKind,
+    arms: Arms,
+    frame: Frame,
+    task: DemonstratedTask,
+    provenance: Vec<(String, String)>,
+}
+
+impl Header {
+    /// Reads the `# key: value` lines before the first row (blank lines and comments
+    /// without a colon are skipped). A known key with an unknown value is refused at its
+    /// line; then a required key that is absent, in the order kind, arms, frame, task.
+    fn read(text: &str, path: &Path) -> Result<Header, DemonstrationsError> {
+        let mut kind = None;
+        let mut arms = None;
+        let mut frame = None;
+        let mut task = None;
+        let mut provenance = Vec::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line = raw.trim();
+            let Some(comment) = line.strip_prefix('#') else {
+                if line.is_empty() {
+                    continue;
+                }
+                break;
+            };
+            let Some((key, value)) = comment.split_once(':') else {
+                continue;
+            };
+            let (key, value) = (key.trim(), value.trim());
+            let bad = |key: &'static str, expected: String| DemonstrationsError::BadHeader {
+                path: path.to_path_buf(),
+                line: i + 1,
+                key,
+                value: value.to_string(),
+                expected,
+            };
+            match key {
+                "kind" => kind = Some(value.parse::<EllipsoidKind>().map_err(|e| bad("kind", e))?),
+                "arms" => arms = Some(value.parse::<Arms>().map_err(|e| bad("arms", e))?),
+                "frame" => frame = Some(value.parse::<Frame>().map_err(|e| bad("frame", e))?),
+                "task" => {
+                    task = Some(
+                        value
+                            .parse::<DemonstratedTask>()
+                            .map_err(|_| bad("task", "SL | SM | SH | C5 | C10".to_string()))?,
+                    )
+                }
+                _ => provenance.push((key.to_string(), value.to_string())),
+            }
+        }
+        let missing = |key| DemonstrationsError::MissingHeader {
+            path: path.to_path_buf(),
+            key,
+        };
+        Ok(Header {
+            kind: kind.ok_or_else(|| missing("kind"))?,
+            arms: arms.ok_or_else(|| missing("arms"))?,
+            frame: frame.ok_or_else(|| missing("frame"))?,
+            task: task.ok_or_else(|| missing("task"))?,
+            provenance,
+        })
+    }
+}
+
+/// A row the CSV reader rejects, at the line it names (0 when it names none).
+fn csv_error(path: &Path, e: csv::Error) -> DemonstrationsError {
+    DemonstrationsError::Csv {
+        path: path.to_path_buf(),
+        line: e.position().map(|pos| pos.line() as usize).unwrap_or(0),
+        message: e.to_string(),
+    }
+}
+
+/// The position in the header row of every column of [`COLUMNS`], in that order; the first
+/// column absent is refused.
+fn column_positions(
+    reader: &mut csv::Reader<&[u8]>,
+    path: &Path,
+) -> Result<[usize; 9], DemonstrationsError> {
+    let headers = reader.headers().map_err(|e| csv_error(path, e))?;
+    let mut col = [0usize; 9];
+    for (k, name) in COLUMNS.iter().enumerate() {
+        col[k] =
+            headers
+                .iter()
+                .position(|h| h == *name)
+                .ok_or(DemonstrationsError::MissingColumn {
+                    path: path.to_path_buf(),
+                    column: name,
+                })?;
+    }
+    Ok(col)
+}
+
+/// Reads every sample row ([`read_row`]), each checked against the previous row of its
+/// trial ([`check_order`]): the samples and the line of each.
+fn read_samples(
+    reader: &mut csv::Reader<&[u8]>,
+    col: &[usize; 9],
+    task: DemonstratedTask,
+    path: &Path,
+) -> Result<(Vec<Sample>, Vec<usize>), DemonstrationsError> {
+    let mut samples = Vec::new();
+    let mut lines = Vec::new();
+    // Per trial: (last action index in the task, last t).
+    let mut last: std::collections::HashMap<usize, (usize, f64)> = Default::default();
+    for record in reader.records() {
+        let record = record.map_err(|e| csv_error(path, e))?;
+        let line = record
+            .position()
+            .map(|pos| pos.line() as usize)
+            .unwrap_or(0);
+        let (sample, action_index) = read_row(&record, col, task, path, line)?;
+        if let Some(&previous) = last.get(&sample.trial) {
+            check_order(previous, action_index, &sample, task, path, line)?;
+        }
+        last.insert(sample.trial, (action_index, sample.t));
+        samples.push(sample);
+        lines.push(line);
+    }
+    Ok((samples, lines))
+}
+
+/// One sample row, its fields at the positions `col` of [`COLUMNS`]: the sample and the
+/// index of its action in the task. Refused, in this order: a trial that is not a
+/// non-negative integer, an unknown action, an action not in the task, a time that is not
+/// a finite number in [0, 1], a matrix entry that is not a finite number, and an ellipsoid
+/// `[[m_xx, m_xy, m_xz], [m_xy, m_yy, m_yz], [m_xz, m_yz, m_zz]]` that is not symmetric
+/// positive definite.
+fn read_row(
+    record: &csv::StringRecord,
+    col: &[usize; 9],
+    task: DemonstratedTask,
+    path: &Path,
+    line: usize,
+) -> Result<(Sample, usize), DemonstrationsError> {
+    let field = |k: usize| record.get(col[k]).unwrap_or("");
+    let number = |k: usize| -> Result<f64, DemonstrationsError> {
+        let s = field(k);
+        match s.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(DemonstrationsError::NotNumeric {
+                path: path.to_path_buf(),
+                line,
+                column: COLUMNS[k],
+                value: s.to_string(),
+            }),
+        }
+    };
+    let trial = field(0)
+        .parse::<usize>()
+        .map_err(|_| DemonstrationsError::NotNumeric {
+            path: path.to_path_buf(),
+            line,
+            column: "trial",
+            value: field(0).to_string(),
+        })?;
+    let action =
+        field(1)
+            .parse::<Action>()
+            .map_err(|source| DemonstrationsError::UnknownAction {
+                path: path.to_path_buf(),
+                line,
+                source,
+            })?;
+    let action_index = task
+        .action_index(action)
+        .ok_or(DemonstrationsError::ActionNotInTask {
+            path: path.to_path_buf(),
+            line,
+            action,
+            task,
+        })?;
+    let t = number(2)?;
+    if !(0.0..=1.0).contains(&t) {
+        return Err(DemonstrationsError::TimeOutOfRange {
+            path: path.to_path_buf(),
+            line,
+            t,
+        });
+    }
+    let v: Vec<f64> = (3..9).map(number).collect::<Result<_, _>>()?;
+    let m = Matrix3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
+    spd_check(&m).map_err(|detail| DemonstrationsError::NotSpd {
+        path: path.to_path_buf(),
+        line,
+        detail,
+    })?;
+    Ok((
+        Sample {
+            trial,
+            action,
+            t,
+            m,
+        },
+        action_index,
+    ))
+}
+
+/// Refuses a sample that goes back within its trial, after the trial's previous sample
+/// `(action index, t)`: an action earlier in the task's order, or an earlier time.
+fn check_order(
+    (prev_action, prev_t): (usize, f64),
+    action_index: usize,
+    sample: &Sample,
+    task: DemonstratedTask,
+    path: &Path,
+    line: usize,
+) -> Result<(), DemonstrationsError> {
+    let (action, t) = (sample.action, sample.t);
+    let message = if action_index < prev_action {
+        format!(
+            "action {action} after {} breaks the order of task {task}",
+            task.actions()[prev_action]
+        )
+    } else if t < prev_t {
+        format!("t = {t} after t = {prev_t}: time goes backwards")
+    } else {
+        return Ok(());
+    };
+    Err(DemonstrationsError::OutOfOrder {
+        path: path.to_path_buf(),
+        line,
+        trial: sample.trial,
+        message,
+    })
+}
+
 impl Demonstrations {
     /// Demonstrations built in memory, without provenance.
     pub fn new(
@@ -376,175 +607,27 @@ impl Demonstrations {
     }
 
     /// Parses and validates the text of a demonstration file; `path` names it in errors.
+    /// The steps: the header comments, the columns of the header row, the sample rows.
     pub fn parse(text: &str, path: &Path) -> Result<Self, DemonstrationsError> {
-        let p = path.to_path_buf();
-        let mut kind = None;
-        let mut arms = None;
-        let mut frame = None;
-        let mut task = None;
-        let mut provenance = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            let Some(comment) = line.strip_prefix('#') else {
-                if line.is_empty() {
-                    continue;
-                }
-                break;
-            };
-            let Some((key, value)) = comment.split_once(':') else {
-                continue;
-            };
-            let (key, value) = (key.trim(), value.trim());
-            let bad = |key: &'static str, expected: String| DemonstrationsError::BadHeader {
-                path: p.clone(),
-                line: i + 1,
-                key,
-                value: value.to_string(),
-                expected,
-            };
-            match key {
-                "kind" => kind = Some(value.parse::<EllipsoidKind>().map_err(|e| bad("kind", e))?),
-                "arms" => arms = Some(value.parse::<Arms>().map_err(|e| bad("arms", e))?),
-                "frame" => frame = Some(value.parse::<Frame>().map_err(|e| bad("frame", e))?),
-                "task" => {
-                    task = Some(
-                        value
-                            .parse::<DemonstratedTask>()
-                            .map_err(|_| bad("task", "SL | SM | SH | C5 | C10".to_string()))?,
-                    )
-                }
-                _ => provenance.push((key.to_string(), value.to_string())),
-            }
-        }
-        let missing = |key| DemonstrationsError::MissingHeader {
-            path: p.clone(),
-            key,
-        };
-        let kind = kind.ok_or_else(|| missing("kind"))?;
-        let arms = arms.ok_or_else(|| missing("arms"))?;
-        let frame = frame.ok_or_else(|| missing("frame"))?;
-        let task = task.ok_or_else(|| missing("task"))?;
-
+        let header = Header::read(text, path)?;
         let mut reader = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .trim(csv::Trim::All)
             .has_headers(true)
             .from_reader(text.as_bytes());
-        let csv_err = |e: csv::Error| DemonstrationsError::Csv {
-            path: p.clone(),
-            line: e.position().map(|pos| pos.line() as usize).unwrap_or(0),
-            message: e.to_string(),
-        };
-        let headers = reader.headers().map_err(csv_err)?.clone();
-        let mut col = [0usize; 9];
-        for (k, name) in COLUMNS.iter().enumerate() {
-            col[k] = headers.iter().position(|h| h == *name).ok_or(
-                DemonstrationsError::MissingColumn {
-                    path: p.clone(),
-                    column: name,
-                },
-            )?;
-        }
-
-        let mut samples = Vec::new();
-        let mut lines = Vec::new();
-        // Per trial: (last action index in the task, last t).
-        let mut last: std::collections::HashMap<usize, (usize, f64)> = Default::default();
-        for record in reader.records() {
-            let record = record.map_err(csv_err)?;
-            let line = record
-                .position()
-                .map(|pos| pos.line() as usize)
-                .unwrap_or(0);
-            let field = |k: usize| record.get(col[k]).unwrap_or("");
-            let number = |k: usize| -> Result<f64, DemonstrationsError> {
-                let s = field(k);
-                match s.parse::<f64>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(DemonstrationsError::NotNumeric {
-                        path: p.clone(),
-                        line,
-                        column: COLUMNS[k],
-                        value: s.to_string(),
-                    }),
-                }
-            };
-            let trial = field(0)
-                .parse::<usize>()
-                .map_err(|_| DemonstrationsError::NotNumeric {
-                    path: p.clone(),
-                    line,
-                    column: "trial",
-                    value: field(0).to_string(),
-                })?;
-            let action = field(1).parse::<Action>().map_err(|source| {
-                DemonstrationsError::UnknownAction {
-                    path: p.clone(),
-                    line,
-                    source,
-                }
-            })?;
-            let action_index =
-                task.action_index(action)
-                    .ok_or(DemonstrationsError::ActionNotInTask {
-                        path: p.clone(),
-                        line,
-                        action,
-                        task,
-                    })?;
-            let t = number(2)?;
-            if !(0.0..=1.0).contains(&t) {
-                return Err(DemonstrationsError::TimeOutOfRange {
-                    path: p.clone(),
-                    line,
-                    t,
-                });
-            }
-            let v: Vec<f64> = (3..9).map(number).collect::<Result<_, _>>()?;
-            let m = Matrix3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
-            spd_check(&m).map_err(|detail| DemonstrationsError::NotSpd {
-                path: p.clone(),
-                line,
-                detail,
-            })?;
-            if let Some(&(prev_action, prev_t)) = last.get(&trial) {
-                let message = if action_index < prev_action {
-                    Some(format!(
-                        "action {action} after {} breaks the order of task {task}",
-                        task.actions()[prev_action]
-                    ))
-                } else if t < prev_t {
-                    Some(format!("t = {t} after t = {prev_t}: time goes backwards"))
-                } else {
-                    None
-                };
-                if let Some(message) = message {
-                    return Err(DemonstrationsError::OutOfOrder {
-                        path: p.clone(),
-                        line,
-                        trial,
-                        message,
-                    });
-                }
-            }
-            last.insert(trial, (action_index, t));
-            samples.push(Sample {
-                trial,
-                action,
-                t,
-                m,
-            });
-            lines.push(line);
-        }
+        let columns = column_positions(&mut reader, path)?;
+        let (samples, lines) = read_samples(&mut reader, &columns, header.task, path)?;
         if samples.is_empty() {
-            return Err(DemonstrationsError::Empty { path: p });
+            return Err(DemonstrationsError::Empty {
+                path: path.to_path_buf(),
+            });
         }
         Ok(Demonstrations {
-            kind,
-            arms,
-            frame,
-            task,
-            provenance,
+            kind: header.kind,
+            arms: header.arms,
+            frame: header.frame,
+            task: header.task,
+            provenance: header.provenance,
             samples,
             origin: Some(Origin {
                 path: path.to_path_buf(),
