@@ -171,169 +171,265 @@ pub fn read_recording<R: BufRead>(
     let mut reader = Reader::from_reader(source);
     reader.config_mut().trim_text(true);
     let mut buf = Vec::new();
-    let mut labels: Vec<String> = Vec::new();
-    let mut in_segments = false;
-    let mut slots: Option<[usize; 7]> = None;
-    let mut frame: Option<(usize, bool)> = None; // (index, decode it)
-    let mut field: Option<&'static str> = None;
-    let mut orientation: Vec<f64> = Vec::new();
-    let mut position: Vec<f64> = Vec::new();
-    // Values counted in the current frame (every normal frame, decoded or not).
-    let mut counts = [0usize; 2]; // orientation, position
-    let mut last_frame = None;
-    let mut frames = BTreeMap::new();
-    let mut root = false;
-    let mut closed = false;
-    let required: Vec<usize> = match arms {
-        ArmSelection::Right => vec![0, 1, 2, 3],
-        ArmSelection::Left => vec![0, 4, 5, 6],
-        ArmSelection::Both => (0..7).collect(),
-    };
+    let mut state = RecordingReader::new(path, wanted, arms);
     loop {
         let event = reader
             .read_event_into(&mut buf)
             .map_err(|e| MvnxError::Xml {
                 path: path.into(),
-                last_frame,
+                last_frame: state.last_frame,
                 message: e.to_string(),
             })?;
         match event {
-            Event::Start(e) | Event::Empty(e) if e.name().as_ref() == "segment" && in_segments => {
-                labels.push(attr(&e, "label").unwrap_or_default());
+            Event::Start(e) | Event::Empty(e)
+                if e.name().as_ref() == "segment" && state.in_segments =>
+            {
+                state.labels.push(attr(&e, "label").unwrap_or_default());
             }
-            Event::Start(e) => match e.name().as_ref() {
-                "mvnx" => root = true,
-                "segments" => in_segments = true,
-                "frame" => {
-                    let normal = attr(&e, "type").is_none_or(|t| t == "normal");
-                    if normal {
-                        let raw = attr(&e, "index").unwrap_or_default();
-                        let index = raw.parse::<usize>().map_err(|_| MvnxError::BadFrame {
-                            path: path.into(),
-                            frame: last_frame.map_or(0, |f| f + 1),
-                            message: format!("index {raw:?} is not a frame index"),
-                        })?;
-                        frame = Some((index, wanted.contains(&index)));
-                        orientation.clear();
-                        position.clear();
-                        counts = [0, 0];
-                    }
-                }
-                "orientation" => field = Some("orientation"),
-                "position" => field = Some("position"),
-                _ => {}
-            },
-            Event::Text(t) => {
-                if let (Some(name), Some(_)) = (field, frame) {
-                    counts[usize::from(name == "position")] += t.split_ascii_whitespace().count();
-                }
-                if let (Some(name), Some((index, true))) = (field, frame) {
-                    let target = if name == "orientation" {
-                        &mut orientation
-                    } else {
-                        &mut position
-                    };
-                    for tok in t.split_ascii_whitespace() {
-                        target.push(
-                            tok.parse::<f64>()
-                                .ok()
-                                .filter(|v| v.is_finite())
-                                .ok_or_else(|| MvnxError::BadFrame {
-                                    path: path.into(),
-                                    frame: index,
-                                    message: format!("{name}: {tok:?} is not a finite number"),
-                                })?,
-                        );
-                    }
-                }
-            }
-            Event::End(e) => match e.name().as_ref() {
-                "segments" => {
-                    in_segments = false;
-                    let mut s = [0usize; 7];
-                    for (k, name) in SEGMENTS.iter().enumerate() {
-                        match labels.iter().position(|l| l == name) {
-                            Some(i) => s[k] = i,
-                            None if required.contains(&k) => {
-                                return Err(MvnxError::MissingSegment {
-                                    path: path.into(),
-                                    segment: name,
-                                });
-                            }
-                            None => s[k] = usize::MAX,
-                        }
-                    }
-                    slots = Some(s);
-                }
-                "orientation" | "position" => field = None,
-                "frame" => {
-                    if let Some((index, decode)) = frame.take() {
-                        let s = slots.ok_or_else(|| MvnxError::BadFrame {
-                            path: path.into(),
-                            frame: index,
-                            message: "frames before the segment list".into(),
-                        })?;
-                        let n = labels.len();
-                        for (k, (name, per)) in [("orientation", 4), ("position", 3)]
-                            .into_iter()
-                            .enumerate()
-                        {
-                            if counts[k] != per * n {
-                                return Err(MvnxError::BadFrame {
-                                    path: path.into(),
-                                    frame: index,
-                                    message: format!(
-                                        "{name} has {} values, but the {n} segments need {} \
-                                         ({per} per segment): the frame does not match the \
-                                         segment list",
-                                        counts[k],
-                                        per * n
-                                    ),
-                                });
-                            }
-                        }
-                        if decode {
-                            frames.insert(
-                                index,
-                                body_frame(path, index, &s, &required, &orientation, &position)?,
-                            );
-                        }
-                        last_frame = Some(index);
-                    }
-                }
-                "mvnx" => closed = true,
-                _ => {}
-            },
+            Event::Start(e) => state.start(&e)?,
+            Event::Text(t) => state.text(&t)?,
+            Event::End(e) => state.end(e.name().as_ref())?,
             Event::Eof => break,
             _ => {}
         }
         buf.clear();
     }
-    if !root {
-        let reason = if reader.buffer_position() == 0 {
-            "the file is empty".to_string()
-        } else {
-            "no <mvnx> root element (is it XML exported by MVN Analyze?)".to_string()
+    state.finish(reader.buffer_position())
+}
+
+/// Where the reading of an MVNX file is, event by event: the segment list read so far,
+/// the frame being read and the frames decoded.
+struct RecordingReader<'a> {
+    /// The file, for errors.
+    path: &'a Path,
+    /// The frames to decode.
+    wanted: &'a BTreeSet<usize>,
+    /// The indices into [`SEGMENTS`] of the segments the arms need.
+    required: Vec<usize>,
+    /// The labels of the segment list, in file order.
+    labels: Vec<String>,
+    /// Inside `<segments>`.
+    in_segments: bool,
+    /// Position in the segment list of every segment of [`SEGMENTS`] (`usize::MAX`: absent
+    /// and not required), once the list is read.
+    slots: Option<[usize; 7]>,
+    /// The normal frame being read: (index, decode it).
+    frame: Option<(usize, bool)>,
+    /// Inside `<orientation>` or `<position>`.
+    field: Option<&'static str>,
+    /// The orientation values of the frame being decoded.
+    orientation: Vec<f64>,
+    /// The position values of the frame being decoded.
+    position: Vec<f64>,
+    /// Values counted in the current frame (every normal frame, decoded or not):
+    /// orientation, position.
+    counts: [usize; 2],
+    /// The last complete normal frame.
+    last_frame: Option<usize>,
+    /// The decoded frames.
+    frames: BTreeMap<usize, BodyFrame>,
+    /// `<mvnx>` was opened.
+    root: bool,
+    /// `</mvnx>` was read.
+    closed: bool,
+}
+
+impl<'a> RecordingReader<'a> {
+    /// Before the first event; `arms` chooses the segments that must be present: T8 and
+    /// the arms' upper arm, forearm and hand.
+    fn new(path: &'a Path, wanted: &'a BTreeSet<usize>, arms: ArmSelection) -> Self {
+        let required: Vec<usize> = match arms {
+            ArmSelection::Right => vec![0, 1, 2, 3],
+            ArmSelection::Left => vec![0, 4, 5, 6],
+            ArmSelection::Both => (0..7).collect(),
         };
-        return Err(MvnxError::NotMvnx {
-            path: path.into(),
-            reason,
-        });
+        RecordingReader {
+            path,
+            wanted,
+            required,
+            labels: Vec::new(),
+            in_segments: false,
+            slots: None,
+            frame: None,
+            field: None,
+            orientation: Vec::new(),
+            position: Vec::new(),
+            counts: [0, 0],
+            last_frame: None,
+            frames: BTreeMap::new(),
+            root: false,
+            closed: false,
+        }
     }
-    if !closed {
-        return Err(MvnxError::Truncated {
-            path: path.into(),
-            frame: frame.map(|f| f.0),
-            last_frame,
-        });
+
+    /// An opening tag (other than a `<segment>` of the list): a normal frame starts with
+    /// its index, which must be a non-negative integer; other frame types are skipped.
+    fn start(&mut self, e: &quick_xml::events::BytesStart<'_>) -> Result<(), MvnxError> {
+        match e.name().as_ref() {
+            "mvnx" => self.root = true,
+            "segments" => self.in_segments = true,
+            "frame" => {
+                let normal = attr(e, "type").is_none_or(|t| t == "normal");
+                if normal {
+                    let raw = attr(e, "index").unwrap_or_default();
+                    let index = raw.parse::<usize>().map_err(|_| MvnxError::BadFrame {
+                        path: self.path.into(),
+                        frame: self.last_frame.map_or(0, |f| f + 1),
+                        message: format!("index {raw:?} is not a frame index"),
+                    })?;
+                    self.frame = Some((index, self.wanted.contains(&index)));
+                    self.orientation.clear();
+                    self.position.clear();
+                    self.counts = [0, 0];
+                }
+            }
+            "orientation" => self.field = Some("orientation"),
+            "position" => self.field = Some("position"),
+            _ => {}
+        }
+        Ok(())
     }
-    if slots.is_none() {
-        return Err(MvnxError::MissingSegment {
-            path: path.into(),
-            segment: SEGMENTS[0],
-        });
+
+    /// Text inside a field of a normal frame: its values are counted, and kept when the
+    /// frame is decoded, each a finite number.
+    fn text(&mut self, t: &str) -> Result<(), MvnxError> {
+        if let (Some(name), Some(_)) = (self.field, self.frame) {
+            self.counts[usize::from(name == "position")] += t.split_ascii_whitespace().count();
+        }
+        if let (Some(name), Some((index, true))) = (self.field, self.frame) {
+            let target = if name == "orientation" {
+                &mut self.orientation
+            } else {
+                &mut self.position
+            };
+            for tok in t.split_ascii_whitespace() {
+                target.push(
+                    tok.parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| MvnxError::BadFrame {
+                            path: self.path.into(),
+                            frame: index,
+                            message: format!("{name}: {tok:?} is not a finite number"),
+                        })?,
+                );
+            }
+        }
+        Ok(())
     }
-    Ok(Recording { frames, last_frame })
+
+    /// A closing tag: the end of the segment list, of a field, of a frame or of the file.
+    fn end(&mut self, name: &str) -> Result<(), MvnxError> {
+        match name {
+            "segments" => {
+                self.in_segments = false;
+                self.slots = Some(self.segment_slots()?);
+            }
+            "orientation" | "position" => self.field = None,
+            "frame" => self.end_frame()?,
+            "mvnx" => self.closed = true,
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// The position in the segment list of every segment of [`SEGMENTS`]; a required
+    /// segment absent is refused, the others absent get `usize::MAX`.
+    fn segment_slots(&self) -> Result<[usize; 7], MvnxError> {
+        let mut s = [0usize; 7];
+        for (k, name) in SEGMENTS.iter().enumerate() {
+            match self.labels.iter().position(|l| l == name) {
+                Some(i) => s[k] = i,
+                None if self.required.contains(&k) => {
+                    return Err(MvnxError::MissingSegment {
+                        path: self.path.into(),
+                        segment: name,
+                    });
+                }
+                None => s[k] = usize::MAX,
+            }
+        }
+        Ok(s)
+    }
+
+    /// The end of a normal frame: it must come after the segment list and carry 4
+    /// orientation and 3 position values per segment of the list; it is decoded when
+    /// wanted, and becomes the last complete frame.
+    fn end_frame(&mut self) -> Result<(), MvnxError> {
+        let Some((index, decode)) = self.frame.take() else {
+            return Ok(());
+        };
+        let s = self.slots.ok_or_else(|| MvnxError::BadFrame {
+            path: self.path.into(),
+            frame: index,
+            message: "frames before the segment list".into(),
+        })?;
+        let n = self.labels.len();
+        for (k, (name, per)) in [("orientation", 4), ("position", 3)]
+            .into_iter()
+            .enumerate()
+        {
+            if self.counts[k] != per * n {
+                return Err(MvnxError::BadFrame {
+                    path: self.path.into(),
+                    frame: index,
+                    message: format!(
+                        "{name} has {} values, but the {n} segments need {} \
+                         ({per} per segment): the frame does not match the \
+                         segment list",
+                        self.counts[k],
+                        per * n
+                    ),
+                });
+            }
+        }
+        if decode {
+            let body = body_frame(
+                self.path,
+                index,
+                &s,
+                &self.required,
+                &self.orientation,
+                &self.position,
+            )?;
+            self.frames.insert(index, body);
+        }
+        self.last_frame = Some(index);
+        Ok(())
+    }
+
+    /// After the last event (`bytes_read` into the file): the file must have had an
+    /// `<mvnx>` root, closed, and a segment list.
+    fn finish(self, bytes_read: u64) -> Result<Recording, MvnxError> {
+        if !self.root {
+            let reason = if bytes_read == 0 {
+                "the file is empty".to_string()
+            } else {
+                "no <mvnx> root element (is it XML exported by MVN Analyze?)".to_string()
+            };
+            return Err(MvnxError::NotMvnx {
+                path: self.path.into(),
+                reason,
+            });
+        }
+        if !self.closed {
+            return Err(MvnxError::Truncated {
+                path: self.path.into(),
+                frame: self.frame.map(|f| f.0),
+                last_frame: self.last_frame,
+            });
+        }
+        if self.slots.is_none() {
+            return Err(MvnxError::MissingSegment {
+                path: self.path.into(),
+                segment: SEGMENTS[0],
+            });
+        }
+        Ok(Recording {
+            frames: self.frames,
+            last_frame: self.last_frame,
+        })
+    }
 }
 
 fn body_frame(
