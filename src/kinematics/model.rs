@@ -278,144 +278,14 @@ fn finite_pose(
     ))
 }
 
+/// The model of a parsed URDF: its links indexed by name, its joints checked and the tree
+/// they make, its root, then the bodies in depth-first order and their mass properties.
 fn build(robot: urdf_rs::Robot, file: PathBuf, base: BaseKind) -> Result<Model, KinematicsError> {
-    // Links by name.
-    let mut urdf_link: HashMap<&str, usize> = HashMap::new();
-    for (i, link) in robot.links.iter().enumerate() {
-        if urdf_link.insert(link.name.as_str(), i).is_some() {
-            return Err(KinematicsError::DuplicateLink {
-                file,
-                link: link.name.clone(),
-            });
-        }
-    }
-    // Joints: names unique, links defined, one parent per link, supported types.
-    let mut joint_names: HashMap<&str, usize> = HashMap::new();
-    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
-    for (j, joint) in robot.joints.iter().enumerate() {
-        if joint_names.insert(joint.name.as_str(), j).is_some() {
-            return Err(KinematicsError::DuplicateJoint {
-                file,
-                joint: joint.name.clone(),
-            });
-        }
-        let lookup = |name: &str| {
-            urdf_link
-                .get(name)
-                .copied()
-                .ok_or_else(|| KinematicsError::MissingLink {
-                    file: file.clone(),
-                    joint: joint.name.clone(),
-                    link: name.to_string(),
-                })
-        };
-        let parent = lookup(&joint.parent.link)?;
-        let child = lookup(&joint.child.link)?;
-        if let Some(first) = parent_joint[child] {
-            return Err(KinematicsError::TwoParents {
-                file,
-                link: joint.child.link.clone(),
-                first: robot.joints[first].name.clone(),
-                second: joint.name.clone(),
-            });
-        }
-        if parent == child {
-            return Err(KinematicsError::Cycle {
-                file,
-                link: joint.child.link.clone(),
-            });
-        }
-        parent_joint[child] = Some(j);
-        children[parent].push(j);
-        use urdf_rs::JointType as T;
-        match joint.joint_type {
-            T::Revolute | T::Continuous | T::Prismatic | T::Fixed => {}
-            ref other => {
-                return Err(KinematicsError::UnsupportedJoint {
-                    file,
-                    joint: joint.name.clone(),
-                    kind: format!("{other:?}").to_lowercase(),
-                });
-            }
-        }
-    }
-    let roots: Vec<usize> = (0..robot.links.len())
-        .filter(|&l| parent_joint[l].is_none())
-        .collect();
-    match roots.len() {
-        1 => {}
-        0 => {
-            let link = robot
-                .links
-                .first()
-                .map(|l| l.name.clone())
-                .unwrap_or_default();
-            if robot.links.is_empty() {
-                return Err(KinematicsError::UrdfParse {
-                    file,
-                    message: "the robot has no link".to_string(),
-                });
-            }
-            return Err(KinematicsError::Cycle { file, link });
-        }
-        _ => {
-            return Err(KinematicsError::SeveralRoots {
-                file,
-                roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
-            });
-        }
-    }
-    let root = roots[0];
-
-    // Depth-first traversal, children in file order.
-    let mut builder = Builder {
-        robot: &robot,
-        file: &file,
-        children: &children,
-        joints: Vec::new(),
-        links: Vec::new(),
-        visited: vec![false; robot.links.len()],
-    };
-    builder.visit(root, None, 0, Isometry3::identity())?;
-    if let Some(l) = builder.visited.iter().position(|v| !v) {
-        return Err(KinematicsError::Cycle {
-            file,
-            link: robot.links[l].name.clone(),
-        });
-    }
-    let Builder { joints, links, .. } = builder;
-
-    let n_bodies = joints.len() + 1;
-    let mut body_mass = vec![0.0; n_bodies];
-    let mut body_moment = vec![Vector3::zeros(); n_bodies];
-    for link in &links {
-        body_mass[link.body] += link.mass;
-        body_moment[link.body] +=
-            link.mass * (link.offset * nalgebra::Point3::from(link.com)).coords;
-    }
-    // Inertia of every body about its origin (body axes), then shifted to its centre of mass:
-    // I_o = sum_l R_l I_l R_l^T + m_l (|c_l|^2 1 - c_l c_l^T), I_c = I_o - m (|c|^2 1 - c c^T).
-    let point_inertia =
-        |m: f64, c: &Vector3<f64>| m * (Matrix3::identity() * c.norm_squared() - c * c.transpose());
-    let mut body_inertia = vec![Matrix3::zeros(); n_bodies];
-    for link in &links {
-        let r = link.offset.rotation.to_rotation_matrix();
-        let c = (link.offset * nalgebra::Point3::from(link.com)).coords;
-        body_inertia[link.body] += r * link.inertia * r.transpose() + point_inertia(link.mass, &c);
-    }
-    for (b, inertia) in body_inertia.iter_mut().enumerate() {
-        if body_mass[b] > 0.0 {
-            let c = body_moment[b] / body_mass[b];
-            *inertia -= point_inertia(body_mass[b], &c);
-        }
-    }
-    let mut subtree_mass = body_mass.clone();
-    for i in (0..joints.len()).rev() {
-        let parent = joints[i].parent_body;
-        subtree_mass[parent] += subtree_mass[i + 1];
-    }
-    let total_mass = subtree_mass[0];
+    let urdf_link = links_by_name(&robot, &file)?;
+    let tree = Tree::of_joints(&robot, &urdf_link, &file)?;
+    let root = tree.root(&robot, &file)?;
+    let (joints, links) = bodies(&robot, &file, &tree.children, root)?;
+    let masses = BodyMasses::of(&joints, &links);
     let link_index = links
         .iter()
         .enumerate()
@@ -435,12 +305,223 @@ fn build(robot: urdf_rs::Robot, file: PathBuf, base: BaseKind) -> Result<Model, 
         links,
         link_index,
         joint_index,
-        body_mass,
-        body_moment,
-        subtree_mass,
-        body_inertia,
-        total_mass,
+        body_mass: masses.body_mass,
+        body_moment: masses.body_moment,
+        subtree_mass: masses.subtree_mass,
+        body_inertia: masses.body_inertia,
+        total_mass: masses.total_mass,
     })
+}
+
+/// The index of every URDF link by name; a name given twice is refused.
+fn links_by_name<'r>(
+    robot: &'r urdf_rs::Robot,
+    file: &Path,
+) -> Result<HashMap<&'r str, usize>, KinematicsError> {
+    let mut urdf_link: HashMap<&str, usize> = HashMap::new();
+    for (i, link) in robot.links.iter().enumerate() {
+        if urdf_link.insert(link.name.as_str(), i).is_some() {
+            return Err(KinematicsError::DuplicateLink {
+                file: file.to_path_buf(),
+                link: link.name.clone(),
+            });
+        }
+    }
+    Ok(urdf_link)
+}
+
+/// The tree the URDF joints make of the links (indices in the URDF's order).
+struct Tree {
+    /// The joint whose child each link is, `None` for a root.
+    parent_joint: Vec<Option<usize>>,
+    /// The joints whose parent each link is, in file order.
+    children: Vec<Vec<usize>>,
+}
+
+impl Tree {
+    /// The tree of the URDF joints, each checked in file order: its name unique, its links
+    /// defined, its child without another parent and not its own parent, its type
+    /// supported (revolute, continuous, prismatic or fixed).
+    fn of_joints(
+        robot: &urdf_rs::Robot,
+        urdf_link: &HashMap<&str, usize>,
+        file: &Path,
+    ) -> Result<Tree, KinematicsError> {
+        let mut joint_names: HashMap<&str, usize> = HashMap::new();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+        for (j, joint) in robot.joints.iter().enumerate() {
+            if joint_names.insert(joint.name.as_str(), j).is_some() {
+                return Err(KinematicsError::DuplicateJoint {
+                    file: file.to_path_buf(),
+                    joint: joint.name.clone(),
+                });
+            }
+            let lookup = |name: &str| {
+                urdf_link
+                    .get(name)
+                    .copied()
+                    .ok_or_else(|| KinematicsError::MissingLink {
+                        file: file.to_path_buf(),
+                        joint: joint.name.clone(),
+                        link: name.to_string(),
+                    })
+            };
+            let parent = lookup(&joint.parent.link)?;
+            let child = lookup(&joint.child.link)?;
+            if let Some(first) = parent_joint[child] {
+                return Err(KinematicsError::TwoParents {
+                    file: file.to_path_buf(),
+                    link: joint.child.link.clone(),
+                    first: robot.joints[first].name.clone(),
+                    second: joint.name.clone(),
+                });
+            }
+            if parent == child {
+                return Err(KinematicsError::Cycle {
+                    file: file.to_path_buf(),
+                    link: joint.child.link.clone(),
+                });
+            }
+            parent_joint[child] = Some(j);
+            children[parent].push(j);
+            use urdf_rs::JointType as T;
+            match joint.joint_type {
+                T::Revolute | T::Continuous | T::Prismatic | T::Fixed => {}
+                ref other => {
+                    return Err(KinematicsError::UnsupportedJoint {
+                        file: file.to_path_buf(),
+                        joint: joint.name.clone(),
+                        kind: format!("{other:?}").to_lowercase(),
+                    });
+                }
+            }
+        }
+        Ok(Tree {
+            parent_joint,
+            children,
+        })
+    }
+
+    /// The one link without a parent joint. Refused when there is none (the robot has no
+    /// link, or its joints make a cycle) or several (named).
+    fn root(&self, robot: &urdf_rs::Robot, file: &Path) -> Result<usize, KinematicsError> {
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| self.parent_joint[l].is_none())
+            .collect();
+        match roots.len() {
+            1 => Ok(roots[0]),
+            0 => {
+                let link = robot
+                    .links
+                    .first()
+                    .map(|l| l.name.clone())
+                    .unwrap_or_default();
+                if robot.links.is_empty() {
+                    return Err(KinematicsError::UrdfParse {
+                        file: file.to_path_buf(),
+                        message: "the robot has no link".to_string(),
+                    });
+                }
+                Err(KinematicsError::Cycle {
+                    file: file.to_path_buf(),
+                    link,
+                })
+            }
+            _ => Err(KinematicsError::SeveralRoots {
+                file: file.to_path_buf(),
+                roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
+            }),
+        }
+    }
+}
+
+/// The actuated joints and the links, numbered depth first from the root, the children of
+/// a link in file order ([`Builder::visit`]); a link the traversal does not reach (on a
+/// cycle apart from the root's tree) is refused.
+fn bodies(
+    robot: &urdf_rs::Robot,
+    file: &Path,
+    children: &[Vec<usize>],
+    root: usize,
+) -> Result<(Vec<Joint>, Vec<Link>), KinematicsError> {
+    let mut builder = Builder {
+        robot,
+        file,
+        children,
+        joints: Vec::new(),
+        links: Vec::new(),
+        visited: vec![false; robot.links.len()],
+    };
+    builder.visit(root, None, 0, Isometry3::identity())?;
+    if let Some(l) = builder.visited.iter().position(|v| !v) {
+        return Err(KinematicsError::Cycle {
+            file: file.to_path_buf(),
+            link: robot.links[l].name.clone(),
+        });
+    }
+    Ok((builder.joints, builder.links))
+}
+
+/// The mass properties of the bodies (index 0 the root body, `i + 1` the body of joint i).
+struct BodyMasses {
+    /// Mass of every body.
+    body_mass: Vec<f64>,
+    /// Mass-weighted centre of mass of every body, in the body frame (sum of m c).
+    body_moment: Vec<Vector3<f64>>,
+    /// Rotational inertia of every body about its centre of mass, in the body frame.
+    body_inertia: Vec<Matrix3<f64>>,
+    /// Mass of every body together with all its descendants.
+    subtree_mass: Vec<f64>,
+    /// Mass of the robot, the root body's subtree.
+    total_mass: f64,
+}
+
+impl BodyMasses {
+    /// The sums over the links of each body, in link order: mass `m = sum_l m_l`, moment
+    /// `sum_l m_l c_l` (c_l the link's centre of mass in the body frame), inertia about the
+    /// body origin `I_o = sum_l R_l I_l R_l^T + m_l (|c_l|^2 1 - c_l c_l^T)` shifted to the
+    /// centre of mass `c`, `I_c = I_o - m (|c|^2 1 - c c^T)`; then the subtree masses, the
+    /// bodies taken from the last joint back.
+    fn of(joints: &[Joint], links: &[Link]) -> BodyMasses {
+        let n_bodies = joints.len() + 1;
+        let mut body_mass = vec![0.0; n_bodies];
+        let mut body_moment = vec![Vector3::zeros(); n_bodies];
+        for link in links {
+            body_mass[link.body] += link.mass;
+            body_moment[link.body] +=
+                link.mass * (link.offset * nalgebra::Point3::from(link.com)).coords;
+        }
+        let point_inertia = |m: f64, c: &Vector3<f64>| {
+            m * (Matrix3::identity() * c.norm_squared() - c * c.transpose())
+        };
+        let mut body_inertia = vec![Matrix3::zeros(); n_bodies];
+        for link in links {
+            let r = link.offset.rotation.to_rotation_matrix();
+            let c = (link.offset * nalgebra::Point3::from(link.com)).coords;
+            body_inertia[link.body] +=
+                r * link.inertia * r.transpose() + point_inertia(link.mass, &c);
+        }
+        for (b, inertia) in body_inertia.iter_mut().enumerate() {
+            if body_mass[b] > 0.0 {
+                let c = body_moment[b] / body_mass[b];
+                *inertia -= point_inertia(body_mass[b], &c);
+            }
+        }
+        let mut subtree_mass = body_mass.clone();
+        for i in (0..joints.len()).rev() {
+            let parent = joints[i].parent_body;
+            subtree_mass[parent] += subtree_mass[i + 1];
+        }
+        let total_mass = subtree_mass[0];
+        BodyMasses {
+            body_mass,
+            body_moment,
+            body_inertia,
+            subtree_mass,
+            total_mass,
+        }
+    }
 }
 
 struct Builder<'a> {
