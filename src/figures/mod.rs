@@ -4,6 +4,10 @@
 //! by side ([`error_traces`]) and the reach map ([`reach_map`]). The data they draw come
 //! from below (`human::analysis`, `trace`, `scene`); nothing below draws.
 
+use plotters::chart::ChartContext;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::types::RangedCoordf64;
+
 use crate::plot::PlotError;
 
 pub mod error_traces;
@@ -17,6 +21,9 @@ pub use human::AnalysisFigure;
 pub use reach_map::ReachMapFigure;
 pub use snapshot::{Panel, Snapshots, View, ViewFrame};
 pub use transfer::{TransferFigure, switch_time_of};
+
+/// A chart with `f64` coordinates on both axes, as every panel of these figures is.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 impl From<crate::trace::TraceError> for PlotError {
     /// A trace column a figure needs is missing or unreadable.

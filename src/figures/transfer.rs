@@ -10,6 +10,7 @@ use nalgebra::{Matrix2, Matrix3, SymmetricEigen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::Chart;
 use crate::ellipsoid::{PROJECTIONS, projected_ellipse};
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
 use crate::trace::compare::format_significant;
@@ -31,6 +32,9 @@ pub struct TransferFigure<'a> {
     title: String,
     snapshots: Option<super::snapshot::Snapshots>,
 }
+
+/// The desired (`md_*`) and the reproduced (`m_*`) manipulability of one row.
+type EllipsePair = (Matrix3<f64>, Matrix3<f64>);
 
 /// Pixel height of the posture snapshots' row.
 const SNAPSHOT_HEIGHT: u32 = 420;
@@ -86,15 +90,10 @@ impl<'a> TransferFigure<'a> {
         (a - pad, b + pad)
     }
 
+    /// The switch time, if known, as a dashed red line from `y.0` to `y.1`.
     fn draw_switch<DB: DrawingBackend>(
         &self,
-        chart: &mut ChartContext<
-            DB,
-            Cartesian2d<
-                plotters::coord::types::RangedCoordf64,
-                plotters::coord::types::RangedCoordf64,
-            >,
-        >,
+        chart: &mut Chart<DB>,
         y: (f64, f64),
     ) -> Result<(), PlotError> {
         if let Some(ts) = self.switch_time {
@@ -137,101 +136,137 @@ impl Figure for TransferFigure<'_> {
         let (top, bottom) = root.split_vertically(650);
         let ellipse_panels = top.split_evenly((3, 1));
         let line_panels = bottom.split_evenly((2, 1));
-        let (t0, t1) = self.time_range();
-        let matrices: Vec<(Matrix3<f64>, Matrix3<f64>)> = self
-            .rows
-            .iter()
-            .map(|&r| Ok((self.trace.matrix("md", r)?, self.trace.matrix("m", r)?)))
-            .collect::<Result<_, PlotError>>()?;
-        // One scale for every ellipse of the figure: the largest semi-axis fills 45 % of
-        // the spacing between two ellipses.
-        let r_max = matrices
-            .iter()
-            .flat_map(|(a, b)| [a, b])
-            .flat_map(|m| {
-                PROJECTIONS.iter().map(move |&(_, i, j)| {
-                    let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
-                    SymmetricEigen::new(sub).eigenvalues.max().max(0.0).sqrt()
-                })
-            })
-            .fold(0.0, f64::max);
-        let r_max = if r_max > 0.0 { r_max } else { 1.0 };
-        for (panel, &(plane, i, j)) in ellipse_panels.iter().zip(&PROJECTIONS) {
-            let mut chart = ChartBuilder::on(panel)
-                .margin(8)
-                .x_label_area_size(28)
-                .y_label_area_size(60)
-                .build_cartesian_2d(t0..t1, -1.0..1.0)
-                .map_err(PlotError::draw)?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .y_labels(0)
-                .y_desc(plane)
-                .label_style((FONT_FAMILY, 13))
-                .axis_desc_style((FONT_FAMILY, 18))
-                .draw()
-                .map_err(PlotError::draw)?;
-            let (w, h) = chart.plotting_area().dim_in_pixel();
-            let spacing_px = w as f64 / self.rows.len() as f64;
-            let px_per_unit = (0.45 * spacing_px).min(0.45 * h as f64) / r_max;
-            let (sx, sy) = (
-                px_per_unit * (t1 - t0) / w as f64,
-                px_per_unit * 2.0 / h as f64,
-            );
-            for (&row, (md, m)) in self.rows.iter().zip(&matrices) {
-                let tc = self.trace.times()[row];
-                let place = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
-                    pts.into_iter()
-                        .map(|(u, v)| (tc + u * sx, v * sy))
-                        .collect()
-                };
-                chart
-                    .draw_series([Polygon::new(
-                        place(projected_ellipse(md, i, j, 64)),
-                        GREEN.mix(0.35).filled(),
-                    )])
-                    .map_err(PlotError::draw)?;
-                chart
-                    .draw_series([PathElement::new(
-                        place(projected_ellipse(m, i, j, 64)),
-                        BLUE.stroke_width(2),
-                    )])
-                    .map_err(PlotError::draw)?;
-            }
-            self.draw_switch(&mut chart, (-1.0, 1.0))?;
+        let t = self.time_range();
+        let matrices = self.ellipse_matrices()?;
+        let r_max = largest_semi_axis(&matrices);
+        for (panel, &projection) in ellipse_panels.iter().zip(&PROJECTIONS) {
+            self.draw_ellipse_panel(panel, projection, &matrices, r_max, t)?;
         }
         for (panel, (name, label)) in line_panels.iter().zip([
             ("manip_dist", "manipulability distance"),
             ("pos_err", "position error (m)"),
         ]) {
-            let v = self.trace.numbers(name)?;
-            let y_max = v.iter().copied().fold(0.0, f64::max);
-            let y_max = if y_max > 0.0 { 1.05 * y_max } else { 1.0 };
-            let mut chart = ChartBuilder::on(panel)
-                .margin(8)
-                .x_label_area_size(36)
-                .y_label_area_size(60)
-                .build_cartesian_2d(t0..t1, 0.0..y_max)
-                .map_err(PlotError::draw)?;
-            chart
-                .configure_mesh()
-                .x_desc("t (s)")
-                .y_desc(label)
-                .label_style((FONT_FAMILY, 13))
-                .axis_desc_style((FONT_FAMILY, 15))
-                .y_label_formatter(&|y| format_significant(*y))
-                .draw()
-                .map_err(PlotError::draw)?;
-            chart
-                .draw_series(LineSeries::new(
-                    self.trace.times().iter().copied().zip(v.iter().copied()),
-                    BLACK.stroke_width(2),
-                ))
-                .map_err(PlotError::draw)?;
-            self.draw_switch(&mut chart, (0.0, y_max))?;
+            self.draw_line_panel(panel, name, label, t)?;
         }
         Ok(())
+    }
+}
+
+/// The largest semi-axis of the projections of all `matrices` on all planes (1 if none
+/// is positive): one scale for every ellipse of the figure.
+fn largest_semi_axis(matrices: &[EllipsePair]) -> f64 {
+    let r_max = matrices
+        .iter()
+        .flat_map(|(a, b)| [a, b])
+        .flat_map(|m| {
+            PROJECTIONS.iter().map(move |&(_, i, j)| {
+                let sub = Matrix2::new(m[(i, i)], m[(i, j)], m[(j, i)], m[(j, j)]);
+                SymmetricEigen::new(sub).eigenvalues.max().max(0.0).sqrt()
+            })
+        })
+        .fold(0.0, f64::max);
+    if r_max > 0.0 { r_max } else { 1.0 }
+}
+
+impl TransferFigure<'_> {
+    /// The desired and the reproduced manipulability at each row drawn.
+    fn ellipse_matrices(&self) -> Result<Vec<EllipsePair>, PlotError> {
+        self.rows
+            .iter()
+            .map(|&r| Ok((self.trace.matrix("md", r)?, self.trace.matrix("m", r)?)))
+            .collect()
+    }
+
+    /// The panel of the ellipses projected on one plane (`plane`, axes `i` and `j`) over
+    /// the time range `(t0, t1)`: desired filled, reproduced outlined, scaled so that
+    /// `r_max` fills 45 % of the spacing between two ellipses.
+    fn draw_ellipse_panel<DB: DrawingBackend>(
+        &self,
+        panel: &DrawingArea<DB, Shift>,
+        (plane, i, j): (&str, usize, usize),
+        matrices: &[EllipsePair],
+        r_max: f64,
+        (t0, t1): (f64, f64),
+    ) -> Result<(), PlotError> {
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(60)
+            .build_cartesian_2d(t0..t1, -1.0..1.0)
+            .map_err(PlotError::draw)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .y_labels(0)
+            .y_desc(plane)
+            .label_style((FONT_FAMILY, 13))
+            .axis_desc_style((FONT_FAMILY, 18))
+            .draw()
+            .map_err(PlotError::draw)?;
+        let (w, h) = chart.plotting_area().dim_in_pixel();
+        let spacing_px = w as f64 / self.rows.len() as f64;
+        let px_per_unit = (0.45 * spacing_px).min(0.45 * h as f64) / r_max;
+        let (sx, sy) = (
+            px_per_unit * (t1 - t0) / w as f64,
+            px_per_unit * 2.0 / h as f64,
+        );
+        for (&row, (md, m)) in self.rows.iter().zip(matrices) {
+            let tc = self.trace.times()[row];
+            let place = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+                pts.into_iter()
+                    .map(|(u, v)| (tc + u * sx, v * sy))
+                    .collect()
+            };
+            chart
+                .draw_series([Polygon::new(
+                    place(projected_ellipse(md, i, j, 64)),
+                    GREEN.mix(0.35).filled(),
+                )])
+                .map_err(PlotError::draw)?;
+            chart
+                .draw_series([PathElement::new(
+                    place(projected_ellipse(m, i, j, 64)),
+                    BLUE.stroke_width(2),
+                )])
+                .map_err(PlotError::draw)?;
+        }
+        self.draw_switch(&mut chart, (-1.0, 1.0))
+    }
+
+    /// The panel of the trace's column `name` over the time range `(t0, t1)`, its axis
+    /// described by `label`.
+    fn draw_line_panel<DB: DrawingBackend>(
+        &self,
+        panel: &DrawingArea<DB, Shift>,
+        name: &str,
+        label: &str,
+        (t0, t1): (f64, f64),
+    ) -> Result<(), PlotError> {
+        let v = self.trace.numbers(name)?;
+        let y_max = v.iter().copied().fold(0.0, f64::max);
+        let y_max = if y_max > 0.0 { 1.05 * y_max } else { 1.0 };
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(t0..t1, 0.0..y_max)
+            .map_err(PlotError::draw)?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(label)
+            .label_style((FONT_FAMILY, 13))
+            .axis_desc_style((FONT_FAMILY, 15))
+            .y_label_formatter(&|y| format_significant(*y))
+            .draw()
+            .map_err(PlotError::draw)?;
+        chart
+            .draw_series(LineSeries::new(
+                self.trace.times().iter().copied().zip(v.iter().copied()),
+                BLACK.stroke_width(2),
+            ))
+            .map_err(PlotError::draw)?;
+        self.draw_switch(&mut chart, (0.0, y_max))
     }
 }
 
