@@ -139,95 +139,15 @@ impl OpenRecording {
             .save(&partial)
             .map_err(rerun_error)?;
 
-        // The static scene.
-        if s.world.ground {
-            stream
-                .log_static(
-                    "world/ground",
-                    &Boxes3D::from_centers_and_half_sizes(
-                        [[0.0, 0.0, -0.005]],
-                        [[3.0, 3.0, 0.005]],
-                    )
-                    .with_colors([Color::from_unmultiplied_rgba(150, 140, 120, 255)])
-                    .with_fill_mode(FillMode::Solid),
-                )
-                .map_err(rerun_error)?;
-        }
-        for p in &s.world.props {
-            stream
-                .log_static(
-                    format!("world/props/{}", p.name),
-                    &Boxes3D::from_centers_and_half_sizes(
-                        [[
-                            p.position[0] as f32,
-                            p.position[1] as f32,
-                            p.position[2] as f32,
-                        ]],
-                        [[
-                            (p.size[0] / 2.0) as f32,
-                            (p.size[1] / 2.0) as f32,
-                            (p.size[2] / 2.0) as f32,
-                        ]],
-                    )
-                    .with_colors([Color::from_unmultiplied_rgba(170, 120, 70, 255)])
-                    .with_fill_mode(FillMode::Solid),
-                )
-                .map_err(rerun_error)?;
-        }
-        if let Some(l) = &s.world.load {
-            stream
-                .log_static(
-                    "world/load/box",
-                    &Boxes3D::from_half_sizes([[
-                        (l.size[0] / 2.0) as f32,
-                        (l.size[1] / 2.0) as f32,
-                        (l.size[2] / 2.0) as f32,
-                    ]])
-                    .with_colors([Color::from_unmultiplied_rgba(200, 80, 40, 255)])
-                    .with_fill_mode(FillMode::Solid),
-                )
-                .map_err(rerun_error)?;
-        }
-        let mut links: Vec<(crate::kinematics::LinkId, String)> = Vec::new();
-        let mut counts: Vec<usize> = Vec::new();
-        for shape in &shapes.shapes {
-            let k = match links.iter().position(|(id, _)| *id == shape.link) {
-                Some(k) => k,
-                None => {
-                    links.push((shape.link, format!("world/robot/{}", shape.link_name)));
-                    counts.push(0);
-                    links.len() - 1
-                }
-            };
-            let entity = format!("{}/collision_{}", links[k].1, counts[k]);
-            counts[k] += 1;
-            log_shape(&stream, &entity, &shape.origin, &shape.geometry)?;
-        }
+        log_world(&stream, s)?;
+        let links = log_robot_shapes(&stream, &shapes)?;
         stream
             .log_static(
                 "scenario",
                 &TextDocument::from_markdown(format!("```yaml\n{}\n```", s.to_yaml())),
             )
             .map_err(rerun_error)?;
-        for (name, color) in [("reproduced", REPRODUCED), ("desired", DESIRED)] {
-            stream
-                .log_static(
-                    format!("world/ellipsoid/{name}"),
-                    &Ellipsoids3D::update_fields()
-                        .with_colors([Color::from_unmultiplied_rgba(
-                            color[0], color[1], color[2], color[3],
-                        )])
-                        .with_fill_mode(FillMode::Solid),
-                )
-                .map_err(rerun_error)?;
-            stream
-                .log_static(
-                    format!("world/ellipsoid/{name}/axes"),
-                    &Arrows3D::update_fields()
-                        .with_colors([Color::from_rgb(color[0], color[1], color[2])]),
-                )
-                .map_err(rerun_error)?;
-        }
+        log_ellipsoid_styles(&stream)?;
         send_blueprint(&stream)?;
 
         let hands = s
@@ -508,6 +428,104 @@ impl OpenRecording {
             message: format!("cannot rename {} into place: {e}", partial.display()),
         })
     }
+}
+
+/// The static world of scenario `s`: the ground, the props, the load's box.
+fn log_world(stream: &RecordingStream, s: &Scenario) -> Result<(), RecordError> {
+    if s.world.ground {
+        stream
+            .log_static(
+                "world/ground",
+                &Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.005]], [[3.0, 3.0, 0.005]])
+                    .with_colors([Color::from_unmultiplied_rgba(150, 140, 120, 255)])
+                    .with_fill_mode(FillMode::Solid),
+            )
+            .map_err(rerun_error)?;
+    }
+    for p in &s.world.props {
+        stream
+            .log_static(
+                format!("world/props/{}", p.name),
+                &Boxes3D::from_centers_and_half_sizes(
+                    [[
+                        p.position[0] as f32,
+                        p.position[1] as f32,
+                        p.position[2] as f32,
+                    ]],
+                    [[
+                        (p.size[0] / 2.0) as f32,
+                        (p.size[1] / 2.0) as f32,
+                        (p.size[2] / 2.0) as f32,
+                    ]],
+                )
+                .with_colors([Color::from_unmultiplied_rgba(170, 120, 70, 255)])
+                .with_fill_mode(FillMode::Solid),
+            )
+            .map_err(rerun_error)?;
+    }
+    if let Some(l) = &s.world.load {
+        stream
+            .log_static(
+                "world/load/box",
+                &Boxes3D::from_half_sizes([[
+                    (l.size[0] / 2.0) as f32,
+                    (l.size[1] / 2.0) as f32,
+                    (l.size[2] / 2.0) as f32,
+                ]])
+                .with_colors([Color::from_unmultiplied_rgba(200, 80, 40, 255)])
+                .with_fill_mode(FillMode::Solid),
+            )
+            .map_err(rerun_error)?;
+    }
+    Ok(())
+}
+
+/// Every collision shape of the robot, static, under its link's entity
+/// (`world/robot/<link>/collision_<k>`); returns the links with shapes and their entities.
+fn log_robot_shapes(
+    stream: &RecordingStream,
+    shapes: &RobotShapes,
+) -> Result<Vec<(crate::kinematics::LinkId, String)>, RecordError> {
+    let mut links: Vec<(crate::kinematics::LinkId, String)> = Vec::new();
+    let mut counts: Vec<usize> = Vec::new();
+    for shape in &shapes.shapes {
+        let k = match links.iter().position(|(id, _)| *id == shape.link) {
+            Some(k) => k,
+            None => {
+                links.push((shape.link, format!("world/robot/{}", shape.link_name)));
+                counts.push(0);
+                links.len() - 1
+            }
+        };
+        let entity = format!("{}/collision_{}", links[k].1, counts[k]);
+        counts[k] += 1;
+        log_shape(stream, &entity, &shape.origin, &shape.geometry)?;
+    }
+    Ok(links)
+}
+
+/// The colours and fill of the reproduced and desired ellipsoids and of their axes.
+fn log_ellipsoid_styles(stream: &RecordingStream) -> Result<(), RecordError> {
+    for (name, color) in [("reproduced", REPRODUCED), ("desired", DESIRED)] {
+        stream
+            .log_static(
+                format!("world/ellipsoid/{name}"),
+                &Ellipsoids3D::update_fields()
+                    .with_colors([Color::from_unmultiplied_rgba(
+                        color[0], color[1], color[2], color[3],
+                    )])
+                    .with_fill_mode(FillMode::Solid),
+            )
+            .map_err(rerun_error)?;
+        stream
+            .log_static(
+                format!("world/ellipsoid/{name}/axes"),
+                &Arrows3D::update_fields()
+                    .with_colors([Color::from_rgb(color[0], color[1], color[2])]),
+            )
+            .map_err(rerun_error)?;
+    }
+    Ok(())
 }
 
 /// Logs one collision shape, static: its frame in the link and its geometry.

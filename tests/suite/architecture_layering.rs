@@ -1,6 +1,7 @@
 //! The layering of `src/` cannot drift: every `crate::<module>` path in the code of a
 //! module (comments aside) names a module its row of the layers table in docs/method.md
-//! section 10 allows, every module of `src/` has a row, and the table has no cycle.
+//! section 10 allows, every module of `src/` has a row, and the table has no cycle; and no
+//! function of `src/` is longer than a screen (120 lines).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -231,4 +232,120 @@ fn the_check_finds_a_forbidden_import_a_grouped_one_and_a_cycle() {
         cycle(&cyclic),
         Some(vec!["a".into(), "b".into(), "c".into()])
     );
+}
+
+/// The longest a function of `src/` may be, in lines (signature to closing brace).
+const MAX_FUNCTION_LINES: usize = 120;
+
+/// `line` without its string and character literals and its trailing comment.
+fn code_of(line: &str) -> String {
+    let mut out = String::new();
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                while let Some(d) = chars.next() {
+                    match d {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => break,
+                        _ => {}
+                    }
+                }
+                out.push_str("\"\"");
+            }
+            '\'' => {
+                // A character literal ('x', '\n', '{'), or a lifetime ('a).
+                let rest: String = chars.clone().take(3).collect();
+                let literal = rest.starts_with('\\') || rest.chars().nth(1) == Some('\'');
+                if literal {
+                    while let Some(d) = chars.next() {
+                        if d == '\\' {
+                            chars.next();
+                        } else if d == '\'' {
+                            break;
+                        }
+                    }
+                }
+                out.push('\'');
+            }
+            '/' if chars.peek() == Some(&'/') => break,
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The functions of `text` longer than `max` lines: name, first line, length.
+fn long_functions(text: &str, max: usize) -> Vec<(String, usize, usize)> {
+    let lines: Vec<String> = text.lines().map(code_of).collect();
+    let mut found = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let Some(at) = line.find("fn ").filter(|&at| {
+            let before = line[..at].trim();
+            before.is_empty()
+                || before.split_whitespace().all(|w| {
+                    ["pub", "const", "unsafe", "async"].contains(&w) || w.starts_with("pub(")
+                })
+        }) else {
+            continue;
+        };
+        let name: String = line[at + 3..]
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let (mut depth, mut brackets, mut opened) = (0i32, 0i32, false);
+        'lines: for (j, l) in lines.iter().enumerate().skip(i) {
+            for c in l.chars() {
+                match c {
+                    '(' | '[' => brackets += 1,
+                    ')' | ']' => brackets -= 1,
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' => {
+                        depth -= 1;
+                        if opened && depth == 0 {
+                            if j - i + 1 > max {
+                                found.push((name.clone(), i + 1, j - i + 1));
+                            }
+                            break 'lines;
+                        }
+                    }
+                    ';' if !opened && brackets == 0 => break 'lines,
+                    _ => {}
+                }
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn no_function_in_src_is_longer_than_a_screen() {
+    let mut long = Vec::new();
+    for path in rust_files(&root().join("src")) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (name, line, length) in long_functions(&text, MAX_FUNCTION_LINES) {
+            let shown = path.strip_prefix(root()).unwrap().display().to_string();
+            long.push(format!("{shown}:{line} `{name}` has {length} lines"));
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "functions over {MAX_FUNCTION_LINES} lines:\n{}",
+        long.join("\n")
+    );
+}
+
+#[test]
+fn the_length_check_counts_a_body_with_braces_in_strings_and_a_declaration_without_one() {
+    let long = format!(
+        "/// A doc comment with fn inside.\npub(crate) fn long(a: [u8; 2]) -> usize {{\n    let s = \"{{ not a brace\";\n    let c = '{{';\n{}    0\n}}\nfn declared(x: u8);\nfn short() {{}}\n",
+        "    let _ = 1;\n".repeat(10)
+    );
+    assert_eq!(long_functions(&long, 12), vec![("long".to_string(), 2, 15)]);
+    assert_eq!(long_functions(&long, 15), Vec::new());
 }
