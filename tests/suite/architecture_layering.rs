@@ -4,14 +4,11 @@
 //! function of `src/` is longer than a screen (120 lines).
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+
+use super::docs_references::{root, rust_files};
 
 /// A row's allowed imports; `None` for "every module".
 type Allowed = Option<BTreeSet<String>>;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// The layers table: module -> the modules it may import.
 fn layers(method: &str) -> BTreeMap<String, Allowed> {
@@ -81,20 +78,6 @@ fn imports(text: &str) -> Vec<(usize, String)> {
         }
     }
     found
-}
-
-fn rust_files(dir: &Path) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files.extend(rust_files(&path));
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            files.push(path);
-        }
-    }
-    files.sort();
-    files
 }
 
 /// The top-level modules of `src/` (folders and files, the crate roots aside).

@@ -31,7 +31,8 @@ const DECLARATIONS: [&str; 9] = [
     "mod ",
 ];
 
-fn root() -> PathBuf {
+/// The repository's root.
+pub(crate) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
@@ -69,7 +70,8 @@ fn module_files(segments: &[&str]) -> Option<Vec<PathBuf>> {
     base.is_dir().then(|| rust_files(&base))
 }
 
-fn rust_files(dir: &Path) -> Vec<PathBuf> {
+/// The Rust files below `dir`, sorted.
+pub(crate) fn rust_files(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
@@ -79,6 +81,7 @@ fn rust_files(dir: &Path) -> Vec<PathBuf> {
             files.push(path);
         }
     }
+    files.sort();
     files
 }
 
