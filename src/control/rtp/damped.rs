@@ -83,10 +83,12 @@ impl RecursiveTaskPriority {
         }
         self.clustered_level(level, t2, nulls, false)
     }
+
     /// Records whether a level's smallest eigenvalue `mu` is below the damping threshold.
     pub(super) fn remember_damping(&mut self, level: Level, mu: f64, t2: f64) {
         self.memory(level.index, level.rows).damped = mu < t2;
     }
+
     /// [`Self::damped_level`] with one-vector inverse iteration
     /// ([`Self::smallest_eigenpair`]), splitting null directions off one by one.
     pub(super) fn single_direction_level(
@@ -149,6 +151,7 @@ impl RecursiveTaskPriority {
         self.restore_level(m, nf);
         None
     }
+
     /// Keeps `A N` and the residual of an `m`-row level, for [`Self::restore_level`] to
     /// undo a split that fails.
     pub(super) fn save_level(&mut self, m: usize, nf: usize) {
@@ -159,6 +162,7 @@ impl RecursiveTaskPriority {
             .rows_mut(0, m)
             .copy_from(&self.residual.rows(0, m));
     }
+
     /// Restores `A N`, the residual and `G` as [`Self::save_level`] kept them.
     pub(super) fn restore_level(&mut self, m: usize, nf: usize) {
         self.projected_t
@@ -172,6 +176,7 @@ impl RecursiveTaskPriority {
             .view_mut((0, 0), (m, m))
             .gemm_tr(1.0, &pt, &pt, 0.0);
     }
+
     /// [`Self::damped_level`] with block inverse iteration ([`Self::smallest_eigenspace`]),
     /// from the level's cluster at its previous solve (`warm`) or from a fixed start. The
     /// Ritz pairs below the null level are split off at once, each by the Householder
@@ -242,6 +247,7 @@ impl RecursiveTaskPriority {
         self.append_basis(k, nf, split, rank, false);
         Some(k)
     }
+
     /// A damped level with no null direction: certified by a factorization of
     /// `G - sigma I` (`sigma` below the smallest eigenvalue's bound and above the null
     /// level), then `nu += (A N)^T (G + lambda^2 I)^-1 r` and `W = L^-1 (A N)` from
@@ -263,6 +269,7 @@ impl RecursiveTaskPriority {
         self.append_basis(m, nf, 0, rank, factored);
         Some(m)
     }
+
     /// `nu += B^T (B B^T + lambda^2 I)^-1 r` with `B^T` the `k` columns of `projected_t`
     /// from `first` on, its Gram matrix in `gram` and `r` the residual rows from `first`;
     /// `None` (nothing changed) when `B B^T + lambda^2 I` does not factor.
@@ -291,6 +298,7 @@ impl RecursiveTaskPriority {
             .gemv(1.0, &b_t, &self.work.rows(0, k), 1.0);
         Some(())
     }
+
     /// Appends `W^T = B^T L^-T` (`B B^T = L L^T`, `B^T` the `k` columns of `projected_t` from
     /// `first` on, its Gram matrix in `gram`) to the basis at column `rank`; `W` has
     /// orthonormal rows spanning the row space of `B`. `factored`: `factor` holds `L`
@@ -309,17 +317,11 @@ impl RecursiveTaskPriority {
             let factored = cholesky_in_place(&mut self.factor, k);
             debug_assert!(factored, "certified positive definite before");
         }
-        self.lower_solve_rows(k, nf, first);
-        let wt = self.projected_t.view((0, first), (nf, k));
-        self.basis.view_mut((0, rank), (nf, k)).copy_from(&wt);
-        wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (k, nf)));
-    }
-
-    /// `B^T <- B^T L^-T`, i.e. `W = L^-1 B`, in place: `B^T` the `k` columns of
-    /// `projected_t` from `first` on, `L` the lower factor in `factor`.
-    pub(super) fn lower_solve_rows(&mut self, k: usize, nf: usize, first: usize) {
         let ld = self.projected_t.nrows();
         let data = &mut self.projected_t.as_mut_slice()[first * ld..];
         solve_lower_columns(&self.factor, k, data, ld, nf);
+        let wt = self.projected_t.view((0, first), (nf, k));
+        self.basis.view_mut((0, rank), (nf, k)).copy_from(&wt);
+        wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (k, nf)));
     }
 }

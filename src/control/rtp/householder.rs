@@ -31,6 +31,7 @@ impl RecursiveTaskPriority {
             }
         }
     }
+
     /// Replaces the `k x k` Gram matrix `G` in `gram` by the trailing `(k - 1) x (k - 1)`
     /// block of `H G H` (`H = I - beta w w^T`, `w` the first `k` entries of `iterate`,
     /// `beta = 2 / w^T w`), moved to the top left: the Gram matrix of the rows that
@@ -54,6 +55,7 @@ impl RecursiveTaskPriority {
             }
         }
     }
+
     /// Splits the first `count` Ritz vectors (columns of `block`, orthonormal) off the
     /// `m`-row level: for each in turn, the Householder reflection that maps it to the
     /// first remaining row is applied to the rows of `A N`, the residual and `G`

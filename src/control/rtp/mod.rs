@@ -211,6 +211,7 @@ impl RecursiveTaskPriority {
             forced_path: None,
         }
     }
+
     /// Grows every buffer to `dim` coordinates and `rows` task rows (never shrinks).
     fn reserve(&mut self, dim: usize, rows: usize) {
         let grow = |m: &mut DMatrix<f64>, r: usize, c: usize| {
@@ -253,6 +254,7 @@ impl RecursiveTaskPriority {
             self.free.reserve(dim);
         }
     }
+
     /// The memory of level `index`, emptied when the level had another size.
     fn memory(&mut self, index: usize, m: usize) -> &mut LevelMemory {
         while self.levels.len() <= index {

@@ -28,6 +28,7 @@ impl RecursiveTaskPriority {
         }
         null_low > 0.0 && cholesky_in_place(&mut self.factor, m)
     }
+
     /// The smallest eigenvalue `mu` of the Gram matrix `G` (m x m, in `gram`) and the
     /// residual `||G x - mu x||` of its unit eigenvector `x` (left in `iterate`), by inverse
     /// iteration with the factor `G = L L^T` (left in `factor`; `G + null_low I` when `G`
@@ -87,6 +88,7 @@ impl RecursiveTaskPriority {
         }
         None
     }
+
     /// Whether `G - sigma I` (`G` the leading `m x m` block of `gram`) is positive
     /// definite, i.e. every eigenvalue of `G` exceeds `sigma`; uses `shifted`.
     pub(super) fn all_eigenvalues_above(&mut self, m: usize, sigma: f64) -> bool {
@@ -97,6 +99,7 @@ impl RecursiveTaskPriority {
         }
         cholesky_in_place(&mut self.shifted, m)
     }
+
     /// The `b` smallest eigenpairs of `G` (the leading `m x m` block of `gram`) by block
     /// inverse iteration with Rayleigh-Ritz: `Y = G^-1 X` (with the factor of
     /// [`Self::factor_for_inverse_iteration`]), orthonormalized, `H = Y^T G Y = V Theta
@@ -151,6 +154,7 @@ impl RecursiveTaskPriority {
         }
         None
     }
+
     /// `(theta_1, r_1, nulls)` of the Ritz pairs in `ritz` (see
     /// [`Self::smallest_eigenspace`]).
     pub(super) fn ritz_summary(&self, b: usize, null_low: f64) -> (f64, f64, usize) {
@@ -161,6 +165,7 @@ impl RecursiveTaskPriority {
         let (theta, r) = self.ritz[0];
         (theta, r, nulls)
     }
+
     /// One Rayleigh-Ritz step of [`Self::smallest_eigenspace`] on the first `b` columns of
     /// `block`: orthonormalizes them (modified Gram-Schmidt, twice, as the columns of
     /// `G^-1 X` are nearly parallel), rotates them onto the Ritz vectors, ascending, and
@@ -235,6 +240,7 @@ impl RecursiveTaskPriority {
         }
         Some(converged)
     }
+
     /// Copies the first `size` columns of `block` into the cluster of level `index`.
     pub(super) fn keep_cluster(&mut self, index: usize, m: usize, size: usize) {
         self.memory(index, m);

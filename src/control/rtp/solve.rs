@@ -139,15 +139,13 @@ impl RecursiveTaskPriority {
             return false;
         }
         self.memory(index, m).damped = false;
-        self.lower_solve_rows(m, nf, 0);
+        self.append_basis(m, nf, 0, rank, true);
         let z = &mut self.residual.as_mut_slice()[..m];
         super::super::dense::solve_lower_columns(&self.factor, m, z, 1, 1);
         let wt = self.projected_t.view((0, 0), (nf, m));
         self.nu_free
             .rows_mut(0, nf)
             .gemv(1.0, &wt, &self.residual.rows(0, m), 1.0);
-        self.basis.view_mut((0, rank), (nf, m)).copy_from(&wt);
-        wt.transpose_to(&mut self.basis_t.view_mut((rank, 0), (m, nf)));
         true
     }
 
