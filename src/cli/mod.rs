@@ -145,3 +145,12 @@ fn at_least_one(text: &str) -> Result<usize, String> {
         Err(e) => Err(e.to_string()),
     }
 }
+
+/// A flag's value that must be a finite number (clap names the flag in its error).
+fn finite(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(x) => Err(format!("must be a finite number, got {x}")),
+        Err(e) => Err(e.to_string()),
+    }
+}

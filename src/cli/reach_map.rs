@@ -21,7 +21,7 @@ pub struct Args {
     pub starts: usize,
     /// The height of the right shoulder (m), which separates targets above and below it in
     /// the figure.
-    #[arg(long, default_value_t = 1.091)]
+    #[arg(long, default_value_t = 1.091, value_parser = super::finite)]
     pub shoulder_height: f64,
     /// The figure's file, `.svg` or `.png` (default `SWEEP/reach_map.svg`).
     #[arg(short = 'o', long)]

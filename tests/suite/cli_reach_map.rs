@@ -73,4 +73,12 @@ fn reach_map_of_a_folder_that_is_no_sweep_says_so() {
         err.contains("invalid value '0' for '--starts <STARTS>': must be at least 1"),
         "{err}"
     );
+    let (code, _, err) = mantra(&["reach-map", s(dir.path()), "--shoulder-height", "nan"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(
+            "invalid value 'nan' for '--shoulder-height <SHOULDER_HEIGHT>': must be a finite number, got NaN"
+        ),
+        "{err}"
+    );
 }
