@@ -115,7 +115,7 @@ pub fn report(rows: &[AfterSwitchRow]) -> String {
     let f = format_significant;
     let mut out = table(rows);
     let Some(shipped) = rows.iter().find(|r| r.factor == "shipped") else {
-        out.push_str("The sweep has no shipped run (a variant `{}`) to compare with.\n");
+        out.push_str("The sweep has no shipped run (a variant `shipped`) to compare with.\n");
         return out;
     };
     out.push_str(&format!(

@@ -98,6 +98,8 @@ pub struct Page<'a> {
     pub after_switch_rows: &'a [AfterSwitchRow],
     /// Number of runs.
     pub runs: usize,
+    /// Number of human analyses (one per task).
+    pub analyses: usize,
     /// Runs that failed.
     pub failed: &'a [String],
     /// Wall time, s.
@@ -142,8 +144,8 @@ impl Page<'_> {
              verdict (`src/paper/claims.rs`).\n\n",
         );
         o.push_str(&format!(
-            "{} simulation runs and 2 analyses on {} worker thread(s) in {:.1} s.\n\n",
-            self.runs, self.options.jobs, self.wall_time_s
+            "{} simulation runs and {} analyses on {} worker thread(s) in {:.1} s.\n\n",
+            self.runs, self.analyses, self.options.jobs, self.wall_time_s
         ));
         if self.options.time_scale != 1.0 {
             o.push_str(&format!(

@@ -23,8 +23,6 @@ pub struct RunJob {
     pub key: String,
     /// The scenario, scaled.
     pub scenario: Scenario,
-    /// Whether the trace holds the joint columns.
-    pub joints: bool,
 }
 
 /// One unit of work of the pool.
@@ -175,7 +173,8 @@ fn execute(job: &Job, out: &Path, cache: &Path) -> Result<Done, PaperError> {
         Job::Run(r) => {
             let options = RunOptions {
                 out: out.join(&r.key),
-                joints: r.joints,
+                // Claims S5 and S6 read the joints of the SM run's trace.
+                joints: true,
                 progress: false,
                 cache_dir: Some(cache.to_path_buf()),
                 observers: Default::default(),

@@ -170,6 +170,7 @@ pub fn run_paper(options: &PaperOptions) -> Result<PaperReport, PaperError> {
         switch_time_rows: &sweep_rows[SWITCH_TIME_SWEEP],
         after_switch_rows: &sweep_rows[AFTER_SWITCH_SWEEP],
         runs,
+        analyses: results.analyses.len(),
         failed: &results.failed,
         wall_time_s,
     };

@@ -113,11 +113,7 @@ fn add_run(jobs: &mut Vec<Job>, key: String, scenario: Scenario) {
         .iter()
         .any(|j| matches!(j, Job::Run(r) if r.key == key))
     {
-        jobs.push(Job::Run(Box::new(RunJob {
-            key,
-            scenario,
-            joints: true,
-        })));
+        jobs.push(Job::Run(Box::new(RunJob { key, scenario })));
     }
 }
 

@@ -286,14 +286,7 @@ fn frozen_joints(urdf: &urdf_rs::Robot, config: &SimConfig) -> Result<HashSet<St
     let actuated: HashSet<&str> = urdf
         .joints
         .iter()
-        .filter(|j| {
-            matches!(
-                j.joint_type,
-                urdf_rs::JointType::Revolute
-                    | urdf_rs::JointType::Continuous
-                    | urdf_rs::JointType::Prismatic
-            )
-        })
+        .filter(|j| super::description::is_actuated(j))
         .map(|j| j.name.as_str())
         .collect();
     let mut frozen = HashSet::new();

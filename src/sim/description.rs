@@ -290,7 +290,8 @@ pub(crate) fn joint_motion(joint: &urdf_rs::Joint, q: f64) -> Isometry3<f64> {
     }
 }
 
-fn is_actuated(joint: &urdf_rs::Joint) -> bool {
+/// Whether `joint` moves (revolute, continuous or prismatic): one coordinate of the tree.
+pub(super) fn is_actuated(joint: &urdf_rs::Joint) -> bool {
     matches!(
         joint.joint_type,
         urdf_rs::JointType::Revolute
