@@ -9,7 +9,7 @@ use mantra::human::DemonstratedTask;
 use mantra::human::analysis::analyze;
 use mantra::human::demonstrations::Demonstrations;
 use mantra::human::motion::ArmSelection;
-use mantra::human::mvnx::{mvnx_document, read_recording};
+use mantra::human::mvnx::{mvnx_document, read_capture};
 use mantra::human::synthetic::{Participant, demonstrate, trials};
 
 fn analysis(c: &mut Criterion) {
@@ -93,7 +93,7 @@ fn mvnx(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 let file = std::fs::File::open(&path).expect("open");
-                let rec = read_recording(
+                let rec = read_capture(
                     std::io::BufReader::with_capacity(1 << 16, file),
                     &path,
                     &wanted,

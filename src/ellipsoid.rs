@@ -6,7 +6,7 @@
 //! a robot's task uses the actuated columns of some joint groups, a human arm all seven.
 //!
 //! Dual-arm functions take the right arm first, then the left (`J_d = [J_right; J_left]`),
-//! the crate's one convention (method.md section 3.2).
+//! the order of `sides::Sides`, the crate's one convention (method.md section 3.2).
 //!
 //! Numerics: ellipsoids are sums of outer products of Jacobian columns (no cancellation, so a
 //! singular arm gives a finite, positive semi-definite ellipsoid); the force ellipsoid

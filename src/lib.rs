@@ -5,7 +5,7 @@
 //! physics world. The mathematics and the conventions are stated in `docs/method.md` (the
 //! "method.md section N" of the doc comments), with the module that implements each part.
 //!
-//! Modules follow the architecture: [`spd`] (the SPD manifold), [`ellipsoid`]
+//! Modules follow the architecture: [`spd`] (the SPD manifold), [`sides`] (right and left), [`ellipsoid`]
 //! (manipulability ellipsoids of plain Jacobians), [`minimum_jerk`] (the minimum-jerk
 //! profile), [`kinematics`] (the controller's own model), [`robot`] (the robot's
 //! `robot.yaml`: its feet, hands and joint groups), [`sim`] (the Rapier world),
@@ -35,6 +35,7 @@ pub mod record;
 pub mod robot;
 pub mod scenario;
 pub mod scene;
+pub mod sides;
 pub mod sim;
 pub mod spd;
 pub mod trace;

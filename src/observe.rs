@@ -16,7 +16,7 @@ use crate::kinematics::{Data, Model};
 use crate::learning::Profile;
 use crate::scenario::Scenario;
 use crate::sim::RobotState;
-use crate::trace::table::StepRecord;
+use crate::trace::table::TraceRow;
 
 /// What one control step gives: the command, the joint velocities to send (its joint
 /// part), the trace row, and what the step computed on the way (the kinematics at the
@@ -27,7 +27,7 @@ pub struct ControlStep<'a> {
     /// The joint part of `command.nu`, in the kinematics' joint order.
     pub qdot: &'a [f64],
     /// The trace row of the state the step was given.
-    pub record: StepRecord<'a>,
+    pub row: TraceRow<'a>,
     /// The forward kinematics at the state (every link pose).
     pub data: &'a Data,
     /// The evaluation at the state (the hands, feet and centre of mass, their Jacobians,

@@ -190,19 +190,19 @@ fn resimulate(
     prepared.simulate_steps(|state, step| {
         let k = seen;
         seen += 1;
-        let d = step.record.manip_dist;
+        let d = step.row.manip_dist;
         if first_mismatch.is_none() && stored.get(k).is_none_or(|s| s.to_bits() != d.to_bits()) {
-            first_mismatch = Some((k, step.record.t, stored.get(k).copied(), d));
+            first_mismatch = Some((k, step.row.t, stored.get(k).copied(), d));
         }
         if rows.contains(&k) {
             samples.push(Sample {
                 row: k,
                 t: times[k.min(times.len() - 1)],
-                priority: step.record.priority,
-                desired: step.record.md,
+                priority: step.row.priority,
+                desired: step.row.md,
                 run_distance: d,
                 state: state.clone(),
-                hold: hold_of(step.record.priority, step.hand_references),
+                hold: hold_of(step.row.priority, step.hand_references),
             });
         }
         Ok(())

@@ -18,7 +18,7 @@ use crate::robot::{RobotDescription, RobotError};
 use crate::scenario::{GraspMode, Scenario, Target};
 use crate::sim::RobotState;
 use crate::spd;
-use crate::trace::table::StepRecord;
+use crate::trace::table::TraceRow;
 
 /// Trace columns of the load's centre (world, m), present when the world has a load.
 pub const LOAD_COLUMNS: [&str; 3] = ["load_x", "load_y", "load_z"];
@@ -174,7 +174,7 @@ impl ControlLoop {
         let c = &self.controller;
         let command = c.command();
         let (pos_err, com_err, feet_drift) = errors(eval, c.hand_goals(), c.balance());
-        let record = StepRecord {
+        let row = TraceRow {
             t,
             priority: command.priority,
             manip_dist: figures.manipulability_distance,
@@ -189,7 +189,7 @@ impl ControlLoop {
         Ok(ControlStep {
             command,
             qdot: c.joint_velocities(),
-            record,
+            row,
             data: self.robot.data(),
             evaluation: eval,
             hand_references: c.hand_references(),

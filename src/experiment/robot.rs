@@ -13,8 +13,9 @@ use crate::kinematics::{
     self, Configuration, Data, KinematicsError, LinkId, Model, center_of_mass, com_jacobian,
     forward_kinematics, link_pose, point_jacobian,
 };
-use crate::robot::{JointGroup, RobotDescription, Side};
+use crate::robot::{JointGroup, RobotDescription};
 use crate::scenario::{Scenario, TransferTask};
+use crate::sides::Side;
 use crate::sim::RobotState;
 
 /// The kinematic model, its workspace, the links and columns a run uses and the

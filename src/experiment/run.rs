@@ -20,7 +20,7 @@ use crate::scenario::Scenario;
 use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
 use crate::trace::summary::{EarlyStop, RunInfo, Summary};
-use crate::trace::table::{StepRecord, Trace};
+use crate::trace::table::{Trace, TraceRow};
 
 /// How a run is carried out.
 #[derive(Debug, Clone)]
@@ -178,9 +178,9 @@ impl Prepared {
     /// failure ends the loop; it is returned with its step.
     pub fn simulate(
         &mut self,
-        mut observe: impl FnMut(&RobotState, &StepRecord<'_>) -> Result<(), RunFailure>,
+        mut observe: impl FnMut(&RobotState, &TraceRow<'_>) -> Result<(), RunFailure>,
     ) -> Simulated {
-        self.simulate_steps(|state, step| observe(state, &step.record))
+        self.simulate_steps(|state, step| observe(state, &step.row))
     }
 
     /// [`Prepared::simulate`], handing `observe` the whole control step (the trace row,
@@ -254,9 +254,9 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let mut tally = RunTally::new();
     let started = Instant::now();
     let simulated = prepared.simulate_steps(|state, step| {
-        trace.push_step(&step.record)?;
+        trace.push_step(&step.row)?;
         tally.push(step);
-        postures.push(state, step.record.t);
+        postures.push(state, step.row.t);
         observers.observe(state, step);
         bar.inc(1);
         Ok(())

@@ -33,7 +33,7 @@ impl RunTally {
 
     /// Counts one control step.
     pub(super) fn push(&mut self, step: &ControlStep<'_>) {
-        let (command, t) = (step.command, step.record.t);
+        let (command, t) = (step.command, step.row.t);
         self.top_level
             .push(command.top_residual, command.top_residual_alone);
         let weight = command.raised_damping;

@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::plot::{FONT_FAMILY, Figure, PlotError};
-use crate::trace::compare::{RunRecord, TRACE_FILE, format_significant};
+use crate::trace::compare::{LoadedRun, TRACE_FILE, format_significant};
 use crate::trace::{ERROR_COLUMNS, Trace};
 
 /// A colour per series, from plotters' palette.
@@ -17,7 +17,7 @@ pub fn series_color(k: usize) -> RGBColor {
 /// The error traces of several runs: one panel per error column (2 x 2), every run in
 /// each panel, the same time axis in every panel, and a legend naming the runs.
 pub struct ErrorTracesFigure<'a> {
-    runs: Vec<(&'a RunRecord, &'a Trace)>,
+    runs: Vec<(&'a LoadedRun, &'a Trace)>,
     t_range: (f64, f64),
     left_out: Vec<String>,
 }
@@ -25,9 +25,9 @@ pub struct ErrorTracesFigure<'a> {
 impl<'a> ErrorTracesFigure<'a> {
     /// The figure of the runs that have a non-empty trace (see [`Self::left_out`] for the
     /// others); an error naming every run when none has.
-    pub fn new(runs: &'a [RunRecord]) -> Result<ErrorTracesFigure<'a>, PlotError> {
+    pub fn new(runs: &'a [LoadedRun]) -> Result<ErrorTracesFigure<'a>, PlotError> {
         let mut left_out = Vec::new();
-        let runs: Vec<(&RunRecord, &Trace)> = runs
+        let runs: Vec<(&LoadedRun, &Trace)> = runs
             .iter()
             .filter_map(|r| {
                 let path = r.dir.join(TRACE_FILE);

@@ -22,37 +22,10 @@
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
 
 use super::body::Body;
+use crate::sides::Side;
 
 /// Joint angles q1..q7 of one arm (rad).
 pub type ArmJoints = SVector<f64, 7>;
-
-/// Which arm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Side {
-    /// The right arm (shoulder at negative y).
-    Right,
-    /// The left arm (shoulder at positive y).
-    Left,
-}
-
-impl Side {
-    /// +1 for the right arm, -1 for the left: the palm normal is `p = sign * R_hand y`
-    /// (palm towards the body at q = 0) and the shoulder is at `-sign * width / 2` in y.
-    pub fn sign(self) -> f64 {
-        match self {
-            Side::Right => 1.0,
-            Side::Left => -1.0,
-        }
-    }
-
-    /// `"right"` or `"left"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::Right => "right",
-            Side::Left => "left",
-        }
-    }
-}
 
 /// The immutable arm model: side and segment lengths.
 #[derive(Debug, Clone, Copy, PartialEq)]

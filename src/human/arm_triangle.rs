@@ -16,7 +16,8 @@
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
-use super::arm::{ArmJoints, Side};
+use super::arm::ArmJoints;
+use crate::sides::Side;
 
 /// The five arm-triangle parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

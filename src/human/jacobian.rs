@@ -30,8 +30,9 @@ pub fn position_rows(j: &ArmJacobian) -> SMatrix<f64, 3, 7> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::arm::{ArmJoints, ArmModel, Side, forward_kinematics};
+    use super::super::arm::{ArmJoints, ArmModel, forward_kinematics};
     use super::*;
+    use crate::sides::Side;
     use nalgebra::Vector3;
 
     #[test]

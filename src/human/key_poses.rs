@@ -8,9 +8,9 @@ use std::sync::LazyLock;
 use nalgebra::{Rotation3, Unit, Vector3};
 use serde::Deserialize;
 
-use super::arm::Side;
 use super::body::Body;
 use super::task::{Action, DemonstratedTask};
+use crate::sides::{Side, Sides};
 
 /// The asset's path in the repository, for messages.
 pub const ASSET: &str = "src/human/key_poses.yaml";
@@ -50,8 +50,8 @@ pub(super) struct KeyPose {
     pub squat: f64,
     /// Hip position along x (m).
     pub hip_x: f64,
-    /// Right hand, then left hand (its vectors mirrored when built).
-    pub hands: [HandKey; 2],
+    /// The hands (the left hand's vectors mirrored when built).
+    pub hands: Sides<HandKey>,
 }
 
 /// An action: nominal duration (s) and key poses at fractions of it (the pose at
@@ -550,7 +550,7 @@ impl PlanSpec {
                 pitch: t.0,
                 squat: t.1,
                 hip_x: t.2,
-                hands: [side(&k.right), side(&k.left)],
+                hands: Sides::new(side(&k.right), side(&k.left)),
             }
         };
         Plan {
@@ -621,11 +621,11 @@ mod tests {
         assert_eq!(sm.actions[3].keys[1].1.pitch, 3.0);
         // The carrying hands hold the box's sides; the screw point is at the screw height.
         let c5 = poses.plan(DemonstratedTask::C5, &body);
-        match c5.start.hands[0].target {
+        match c5.start.hands.right.target {
             Target::Point(p) => assert_eq!((p.y, p.z), (-0.15, 0.55 + 0.10)),
             t => panic!("{t:?}"),
         }
-        match sm.actions[3].keys[1].1.hands[0].target {
+        match sm.actions[3].keys[1].1.hands.right.target {
             Target::Point(p) => assert_eq!(p.z, 1.15),
             t => panic!("{t:?}"),
         }

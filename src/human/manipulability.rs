@@ -7,13 +7,14 @@
 
 use nalgebra::{Matrix3, Rotation3, SMatrix};
 
-use super::arm::{ArmData, ArmModel, Side, forward_kinematics};
+use super::arm::{ArmData, ArmModel, forward_kinematics};
 use super::arm_triangle::{ArmError, ArmPoints, inverse_kinematics};
 use super::demonstrations::EllipsoidKind;
 use super::jacobian::{hand_jacobian, position_rows};
 use crate::ellipsoid::{
     EllipsoidError, dual_arm_manipulability, force_manipulability, velocity_manipulability,
 };
+use crate::sides::{Side, Sides};
 
 /// An ellipsoid that cannot be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -57,7 +58,7 @@ pub fn arm_position_jacobian(
         hand_rotation: to_frame * points.hand_rotation,
     };
     let q = inverse_kinematics(model.side, &local).map_err(|source| ManipulabilityError::Arm {
-        side: model.side.name(),
+        side: model.side.as_str(),
         source,
     })?;
     let mut data = ArmData::default();
@@ -89,23 +90,23 @@ pub fn single_arm_ellipsoid(
     of_kind(kind, velocity_manipulability(&jp, 0..7))
 }
 
-/// Dual-arm ellipsoid of measured points (right arm, then left) in the (neck) frame: `M_d`
+/// Dual-arm ellipsoid of measured points in the (neck) frame: `M_d`
 /// of two independent arms (`J_d = blkdiag(J_right, J_left)`, paper eq. 9, by
 /// [`dual_arm_manipulability`] over the 14 columns of both arms), or `M_dF = M_d^-1` for
 /// `EllipsoidKind::Force`.
 pub fn dual_arm_ellipsoid(
     kind: EllipsoidKind,
-    models: [&ArmModel; 2],
+    models: Sides<&ArmModel>,
     frame: &Rotation3<f64>,
-    points: [&ArmPoints; 2],
+    points: Sides<&ArmPoints>,
 ) -> Result<Matrix3<f64>, ManipulabilityError> {
     let mut right = SMatrix::<f64, 3, 14>::zeros();
     let mut left = SMatrix::<f64, 3, 14>::zeros();
     right
         .fixed_view_mut::<3, 7>(0, 0)
-        .copy_from(&arm_position_jacobian(models[0], frame, points[0])?);
+        .copy_from(&arm_position_jacobian(models.right, frame, points.right)?);
     left.fixed_view_mut::<3, 7>(0, 7)
-        .copy_from(&arm_position_jacobian(models[1], frame, points[1])?);
+        .copy_from(&arm_position_jacobian(models.left, frame, points.left)?);
     of_kind(kind, dual_arm_manipulability(&right, &left, 0..14))
 }
 
@@ -171,7 +172,13 @@ mod tests {
         let pr = points_of(&mr, &qr, Vector3::new(0.0, -0.22, 1.4));
         let pl = points_of(&ml, &ql, Vector3::new(0.0, 0.22, 1.4));
         let id = Rotation3::identity();
-        let mf = dual_arm_ellipsoid(EllipsoidKind::Force, [&mr, &ml], &id, [&pr, &pl]).unwrap();
+        let mf = dual_arm_ellipsoid(
+            EllipsoidKind::Force,
+            Sides::new(&mr, &ml),
+            &id,
+            Sides::new(&pr, &pl),
+        )
+        .unwrap();
         let vr = single_arm_ellipsoid(EllipsoidKind::Velocity, &mr, &id, &pr).unwrap();
         let vl = single_arm_ellipsoid(EllipsoidKind::Velocity, &ml, &id, &pl).unwrap();
         let md = 0.25 * (vr + vl);

@@ -15,7 +15,7 @@ pub mod synthetic;
 pub mod task;
 pub mod training;
 
-pub use arm::{ArmData, ArmJoints, ArmModel, Side, forward_kinematics};
+pub use arm::{ArmData, ArmJoints, ArmModel, forward_kinematics};
 pub use arm_triangle::{ArmError, ArmPoints, ArmTriangle, inverse_kinematics};
 pub use body::Body;
 pub use demonstrations::{Arms, Demonstrations, DemonstrationsError, EllipsoidKind, Frame, Sample};

@@ -11,7 +11,6 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::{HAND_RATIO, UPPER_ARM_RATIO};
 use super::demonstrations::{Arms, EllipsoidKind, Sample, normalized_times};
@@ -20,6 +19,7 @@ use super::manipulability::{
     ManipulabilityError, dual_arm_ellipsoid, measured_arm, single_arm_ellipsoid,
 };
 use super::task::Action;
+use crate::sides::{Side, Sides};
 
 /// Distance from the wrist to the grasp centre as a fraction of the upper arm: the body
 /// model's `(0.108 / 2) / 0.186` (see [`super::body`]).
@@ -31,10 +31,8 @@ pub struct BodyFrame {
     /// Orientation of the upper trunk (Xsens T8 segment; x forward, y left, z up when
     /// standing).
     pub trunk_rotation: Rotation3<f64>,
-    /// The right arm's joint centres and hand orientation.
-    pub right: ArmPoints,
-    /// The left arm's.
-    pub left: ArmPoints,
+    /// Each arm's joint centres and hand orientation.
+    pub arm_points: Sides<ArmPoints>,
 }
 
 /// Which arm(s) a demonstration uses.
@@ -74,13 +72,14 @@ pub fn frame_ellipsoid(
     frame: &BodyFrame,
 ) -> Result<Matrix3<f64>, ManipulabilityError> {
     let axes = heading_frame(&frame.trunk_rotation);
-    let right = measured_arm(Side::Right, &frame.right, GRASP_RATIO);
-    let left = measured_arm(Side::Left, &frame.left, GRASP_RATIO);
+    let models = Sides::from_fn(|side| measured_arm(side, &frame.arm_points[side], GRASP_RATIO));
+    let single =
+        |side: Side| single_arm_ellipsoid(kind, &models[side], &axes, &frame.arm_points[side]);
     match arms {
-        ArmSelection::Right => single_arm_ellipsoid(kind, &right, &axes, &frame.right),
-        ArmSelection::Left => single_arm_ellipsoid(kind, &left, &axes, &frame.left),
+        ArmSelection::Right => single(Side::Right),
+        ArmSelection::Left => single(Side::Left),
         ArmSelection::Both => {
-            dual_arm_ellipsoid(kind, [&right, &left], &axes, [&frame.right, &frame.left])
+            dual_arm_ellipsoid(kind, models.as_ref(), &axes, frame.arm_points.as_ref())
         }
     }
 }

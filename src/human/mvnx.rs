@@ -19,6 +19,8 @@ use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
 use quick_xml::Reader;
 use quick_xml::events::Event;
 
+use crate::sides::Sides;
+
 use super::arm_triangle::ArmPoints;
 use super::demonstrations::{Demonstrations, EllipsoidKind, Frame};
 use super::labels::Label;
@@ -147,7 +149,7 @@ fn frame_or(frame: Option<usize>, some: &str, none: &str) -> String {
 
 /// The frames of a recording that were asked for, and its last frame index.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Recording {
+pub struct Capture {
     /// Decoded frames, by index.
     pub frames: BTreeMap<usize, BodyFrame>,
     /// Index of the last normal frame.
@@ -162,16 +164,16 @@ fn attr(e: &quick_xml::events::BytesStart<'_>, name: &str) -> Option<String> {
 }
 
 /// Streams an MVNX file and decodes the frames in `wanted` (segments of [`SEGMENTS`]).
-pub fn read_recording<R: BufRead>(
+pub fn read_capture<R: BufRead>(
     source: R,
     path: &Path,
     wanted: &BTreeSet<usize>,
     arms: ArmSelection,
-) -> Result<Recording, MvnxError> {
+) -> Result<Capture, MvnxError> {
     let mut reader = Reader::from_reader(source);
     reader.config_mut().trim_text(true);
     let mut buf = Vec::new();
-    let mut state = RecordingReader::new(path, wanted, arms);
+    let mut state = CaptureReader::new(path, wanted, arms);
     loop {
         let event = reader
             .read_event_into(&mut buf)
@@ -199,7 +201,7 @@ pub fn read_recording<R: BufRead>(
 
 /// Where the reading of an MVNX file is, event by event: the segment list read so far,
 /// the frame being read and the frames decoded.
-struct RecordingReader<'a> {
+struct CaptureReader<'a> {
     /// The file, for errors.
     path: &'a Path,
     /// The frames to decode.
@@ -234,7 +236,7 @@ struct RecordingReader<'a> {
     closed: bool,
 }
 
-impl<'a> RecordingReader<'a> {
+impl<'a> CaptureReader<'a> {
     /// Before the first event; `arms` chooses the segments that must be present: T8 and
     /// the arms' upper arm, forearm and hand.
     fn new(path: &'a Path, wanted: &'a BTreeSet<usize>, arms: ArmSelection) -> Self {
@@ -243,7 +245,7 @@ impl<'a> RecordingReader<'a> {
             ArmSelection::Left => vec![0, 4, 5, 6],
             ArmSelection::Both => (0..7).collect(),
         };
-        RecordingReader {
+        CaptureReader {
             path,
             wanted,
             required,
@@ -400,7 +402,7 @@ impl<'a> RecordingReader<'a> {
 
     /// After the last event (`bytes_read` into the file): the file must have had an
     /// `<mvnx>` root, closed, and a segment list.
-    fn finish(self, bytes_read: u64) -> Result<Recording, MvnxError> {
+    fn finish(self, bytes_read: u64) -> Result<Capture, MvnxError> {
         if !self.root {
             let reason = if bytes_read == 0 {
                 "the file is empty".to_string()
@@ -425,7 +427,7 @@ impl<'a> RecordingReader<'a> {
                 segment: SEGMENTS[0],
             });
         }
-        Ok(Recording {
+        Ok(Capture {
             frames: self.frames,
             last_frame: self.last_frame,
         })
@@ -483,8 +485,7 @@ fn body_frame(
     };
     Ok(BodyFrame {
         trunk_rotation: seg[0].0,
-        right,
-        left,
+        arm_points: Sides::new(right, left),
     })
 }
 
@@ -511,7 +512,7 @@ pub fn demonstrations_from_mvnx(
             path: path.clone(),
             source,
         })?;
-        let rec = read_recording(
+        let rec = read_capture(
             std::io::BufReader::with_capacity(1 << 16, file),
             path,
             &wanted,
@@ -567,7 +568,7 @@ pub fn demonstrations_from_mvnx(
 
 /// An MVNX document of body frames 0, 1, ... at `rate` Hz (segments Pelvis, T8, the
 /// arms; positions and orientations of every frame, the pelvis 0.5 m below the middle of
-/// the shoulders), which [`read_recording`] reads back: recordings for tests and
+/// the shoulders), which [`read_capture`] reads back: recordings for tests and
 /// benchmarks.
 pub fn mvnx_document(frames: impl ExactSizeIterator<Item = BodyFrame>, rate: f64) -> String {
     // The pelvis first, a segment the reader skips.
@@ -588,15 +589,19 @@ pub fn mvnx_document(frames: impl ExactSizeIterator<Item = BodyFrame>, rate: f64
         let poses: [(Rotation3<f64>, Vector3<f64>); 8] = [
             (
                 b.trunk_rotation,
-                (b.right.shoulder + b.left.shoulder) / 2.0 - Vector3::new(0.0, 0.0, 0.5),
+                (b.arm_points.right.shoulder + b.arm_points.left.shoulder) / 2.0
+                    - Vector3::new(0.0, 0.0, 0.5),
             ),
-            (b.trunk_rotation, (b.right.shoulder + b.left.shoulder) / 2.0),
-            (Rotation3::identity(), b.right.shoulder),
-            (Rotation3::identity(), b.right.elbow),
-            (b.right.hand_rotation, b.right.wrist),
-            (Rotation3::identity(), b.left.shoulder),
-            (Rotation3::identity(), b.left.elbow),
-            (b.left.hand_rotation, b.left.wrist),
+            (
+                b.trunk_rotation,
+                (b.arm_points.right.shoulder + b.arm_points.left.shoulder) / 2.0,
+            ),
+            (Rotation3::identity(), b.arm_points.right.shoulder),
+            (Rotation3::identity(), b.arm_points.right.elbow),
+            (b.arm_points.right.hand_rotation, b.arm_points.right.wrist),
+            (Rotation3::identity(), b.arm_points.left.shoulder),
+            (Rotation3::identity(), b.arm_points.left.elbow),
+            (b.arm_points.left.hand_rotation, b.arm_points.left.wrist),
         ];
         out.push_str(&format!(
             "<frame time=\"{}\" index=\"{f}\" type=\"normal\">\n<orientation>",

@@ -31,7 +31,6 @@ use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::arm::Side;
 use super::arm_triangle::ArmPoints;
 use super::body::Body;
 use super::demonstrations::{Arms, Demonstrations, EllipsoidKind, Frame};
@@ -41,6 +40,7 @@ use super::manipulability::ManipulabilityError;
 use super::motion::{ArmSelection, BodyFrame, frame_ellipsoid, needed_frames, trial_samples};
 use super::task::{Action, DemonstratedTask};
 use crate::minimum_jerk::minimum_jerk_phase;
+use crate::sides::{Side, Sides};
 
 /// Frames per second of the synthetic motion (that of a typical Xsens recording).
 pub const FRAME_RATE: f64 = 60.0;
@@ -134,7 +134,7 @@ struct ResolvedKey {
     pitch: f64,
     squat: f64,
     hip_x: f64,
-    hands: [HandState; 2],
+    hands: Sides<HandState>,
 }
 
 /// One synthetic trial: resolved keys and action boundaries (s).
@@ -173,8 +173,8 @@ impl Trial {
         let pitch = key.pitch + 2.0 * spread * normal(rng);
         let squat = (key.squat + 0.01 * normal(rng)).max(0.0);
         let hip_x = key.hip_x;
-        let sides = [(Side::Right, &key.hands[0]), (Side::Left, &key.hands[1])];
-        let hands = sides.map(|(side, hk)| {
+        let hands = Sides::from_fn(|side| {
+            let hk = &key.hands[side];
             let wobble = UnitQuaternion::from_scaled_axis(
                 v(normal(rng), normal(rng), normal(rng)) * 4f64.to_radians(),
             );
@@ -308,8 +308,8 @@ impl Trial {
         let pitch = lerp(a.pitch, b.pitch);
         let squat = lerp(a.squat, b.squat);
         let hip_x = lerp(a.hip_x, b.hip_x);
-        let arm = |i: usize, side: Side| {
-            let (ha, hb) = (&a.hands[i], &b.hands[i]);
+        let arm = |side: Side| {
+            let (ha, hb) = (&a.hands[side], &b.hands[side]);
             let direction = ha.direction.slerp(&hb.direction, s);
             let distance = lerp(ha.distance, hb.distance);
             let swivel = lerp(ha.swivel, hb.swivel).to_radians();
@@ -322,11 +322,9 @@ impl Trial {
                 hand_rotation: orientation.to_rotation_matrix(),
             }
         };
-        let (right, left) = (arm(0, Side::Right), arm(1, Side::Left));
         BodyFrame {
             trunk_rotation: Rotation3::from_axis_angle(&Vector3::y_axis(), pitch.to_radians()),
-            right,
-            left,
+            arm_points: Sides::from_fn(arm),
         }
     }
 

@@ -14,7 +14,7 @@ use crate::experiment::{self, RunOptions, RunReport};
 use crate::human::analysis::{Analysis, analyze};
 use crate::human::synthetic::{Participant, demonstrate};
 use crate::scenario::{Scenario, TransferTask};
-use crate::trace::compare::RunRecord;
+use crate::trace::compare::LoadedRun;
 
 /// One simulation of the paper folder.
 #[derive(Debug, Clone)]
@@ -73,9 +73,9 @@ impl Results {
     }
 
     /// The run `key` as a row of a comparison (its folder under `out`).
-    pub fn record(&self, out: &Path, key: &str) -> RunRecord {
+    pub fn loaded_run(&self, out: &Path, key: &str) -> LoadedRun {
         let r = self.report(key);
-        RunRecord {
+        LoadedRun {
             name: key.rsplit('/').next().unwrap_or(key).to_string(),
             dir: out.join(key),
             summary: r.summary.clone(),

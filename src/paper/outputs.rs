@@ -11,7 +11,7 @@ use super::{Figure6Run, HIERARCHY_RUNS, PaperError, stem, write};
 use crate::experiment::sweep::{RunOutcome, SUMMARY_CSV, SweepSummary};
 use crate::figures::{AnalysisFigure, ErrorTracesFigure, TransferFigure};
 use crate::plot::{PlotError, save_figure};
-use crate::trace::compare::{ComparisonTable, RunRecord};
+use crate::trace::compare::{ComparisonTable, LoadedRun};
 
 /// The error of the figure file at `path`.
 fn figure_error(path: &Path) -> impl Fn(PlotError) -> PaperError + '_ {
@@ -59,7 +59,7 @@ pub fn figure6(
 
 /// The comparison of `records` in `dir`: `comparison.csv`, `comparison.md` and the error
 /// traces `comparison.svg`.
-fn compare(dir: &Path, records: &[RunRecord]) -> Result<ComparisonTable, PaperError> {
+fn compare(dir: &Path, records: &[LoadedRun]) -> Result<ComparisonTable, PaperError> {
     let table = ComparisonTable::new(records);
     write(&dir.join("comparison.csv"), &table.to_csv())?;
     write(&dir.join("comparison.md"), &table.to_markdown())?;
@@ -71,9 +71,9 @@ fn compare(dir: &Path, records: &[RunRecord]) -> Result<ComparisonTable, PaperEr
 
 /// The three hierarchies of [`HIERARCHY_RUNS`] compared under `hierarchies/`.
 pub fn hierarchy_comparison(out: &Path, results: &Results) -> Result<ComparisonTable, PaperError> {
-    let records: Vec<RunRecord> = HIERARCHY_RUNS
+    let records: Vec<LoadedRun> = HIERARCHY_RUNS
         .iter()
-        .map(|f| results.record(out, &run_key(stem(f))))
+        .map(|f| results.loaded_run(out, &run_key(stem(f))))
         .collect();
     compare(&out.join("hierarchies"), &records)
 }
@@ -101,11 +101,11 @@ pub fn sweep_outputs(
         &dir.join(SUMMARY_CSV),
         &SweepSummary::of(&ps.sweep.param_names, &outcomes).to_csv(),
     )?;
-    let records: Vec<RunRecord> = ps
+    let records: Vec<LoadedRun> = ps
         .sweep
         .runs
         .iter()
-        .map(|s| results.record(out, &ps.key(s)))
+        .map(|s| results.loaded_run(out, &ps.key(s)))
         .collect();
     compare(&dir, &records)?;
     ps.sweep

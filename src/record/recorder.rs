@@ -186,7 +186,7 @@ impl OpenRecording {
     /// load, the ellipsoids, the centre of mass, the support polygon, the hand reference,
     /// the trace's errors and a log entry when the priority changes.
     fn observe(&mut self, state: &RobotState, step: &ControlStep<'_>) -> Result<(), RecordError> {
-        let record = &step.record;
+        let row = &step.row;
         let data = step.data;
         let eval = step.evaluation;
         let b = &mut self.buffer;
@@ -210,22 +210,22 @@ impl OpenRecording {
                 )
                 .map_err(rerun_error)?;
         }
-        if self.priority != Some(record.priority) {
+        if self.priority != Some(row.priority) {
             let text = match self.priority {
-                None => format!("priority: {}", record.priority.as_str()),
+                None => format!("priority: {}", row.priority.as_str()),
                 Some(_) => format!(
                     "switch: priority to {} at t = {:.3} s",
-                    record.priority.as_str(),
-                    record.t
+                    row.priority.as_str(),
+                    row.t
                 ),
             };
-            self.stream.set_duration_secs(TIMELINE, record.t);
+            self.stream.set_duration_secs(TIMELINE, row.t);
             self.stream
                 .log("log/priority", &TextLog::new(text))
                 .map_err(rerun_error)?;
-            self.priority = Some(record.priority);
+            self.priority = Some(row.priority);
         }
-        b.times.push(record.t);
+        b.times.push(row.t);
         for (k, (id, _)) in self.links.iter().enumerate() {
             let pose: &Isometry3<f64> = crate::kinematics::link_pose(data, *id);
             b.link_translations[k].push(f3(&pose.translation.vector));
@@ -243,7 +243,7 @@ impl OpenRecording {
             .map(|&h| crate::kinematics::link_pose(data, h).translation.vector)
             .collect();
         let center = scene::ellipsoid_center(&hands);
-        for (slot, m) in b.ellipsoids.iter_mut().zip([&record.m, &record.md]) {
+        for (slot, m) in b.ellipsoids.iter_mut().zip([&row.m, &row.md]) {
             let e = Ellipsoid::of_matrix(m, center, self.scale);
             slot.0.push(f3(&e.center));
             slot.1.push(f3(&e.half_axes));
@@ -264,12 +264,11 @@ impl OpenRecording {
         let reference = step.hand_references.first().map(f3).unwrap_or([0.0; 3]);
         b.reference.push(reference);
         self.path_points.push(reference);
-        for (column, value) in b.scalars.iter_mut().zip([
-            record.manip_dist,
-            record.pos_err,
-            record.com_err,
-            record.feet_drift,
-        ]) {
+        for (column, value) in
+            b.scalars
+                .iter_mut()
+                .zip([row.manip_dist, row.pos_err, row.com_err, row.feet_drift])
+        {
             column.push(value);
         }
         if b.times.len() >= CHUNK_STEPS {

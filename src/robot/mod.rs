@@ -31,6 +31,7 @@ use std::str::FromStr;
 use serde::Deserialize;
 
 use crate::kinematics::{KinematicsError, Model};
+use crate::sides::{Side, Sides};
 
 mod operational;
 
@@ -85,30 +86,6 @@ pub enum RobotError {
     },
 }
 
-/// The hand links by side (`hands:`); a side the robot lacks is absent.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Hands {
-    /// The right hand link.
-    #[serde(default)]
-    pub right: Option<String>,
-    /// The left hand link.
-    #[serde(default)]
-    pub left: Option<String>,
-}
-
-/// The arm joints by side (`arms:`): the joint groups `right_arm` and `left_arm`.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Arms {
-    /// Joints of the right arm.
-    #[serde(default)]
-    pub right: Vec<String>,
-    /// Joints of the left arm.
-    #[serde(default)]
-    pub left: Vec<String>,
-}
-
 /// `robot.yaml` as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -118,9 +95,9 @@ struct DescriptionFile {
     #[serde(default)]
     wheel_radius: Option<f64>,
     #[serde(default)]
-    hands: Hands,
+    hands: Sides<Option<String>>,
     #[serde(default)]
-    arms: Arms,
+    arms: Sides<Vec<String>>,
     #[serde(default)]
     torso: Vec<String>,
     #[serde(default)]
@@ -151,9 +128,9 @@ pub struct RobotDescription {
     /// Radius of the foot balls, m; `None` takes it from the first foot's URDF collision.
     pub wheel_radius: Option<f64>,
     /// The hand links by side.
-    pub hands: Hands,
+    pub hands: Sides<Option<String>>,
     /// The arm joints by side.
-    pub arms: Arms,
+    pub arms: Sides<Vec<String>>,
     /// The torso joints.
     pub torso: Vec<String>,
     /// The leg joints (without the wheels).
@@ -169,25 +146,6 @@ pub struct RobotDescription {
     /// Joint ranges narrower than the URDF's that the controller keeps (joint-name order);
     /// a start posture outside them is moved into them before a run.
     pub operational_ranges: Vec<OperationalRange>,
-}
-
-/// A side of the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// The right side.
-    Right,
-    /// The left side.
-    Left,
-}
-
-impl Side {
-    /// The side's name in files (`right`, `left`).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Side::Right => "right",
-            Side::Left => "left",
-        }
-    }
 }
 
 /// A named joint group: a set of Jacobian columns that a task may use.
@@ -429,7 +387,7 @@ impl RobotDescription {
             .enumerate()
             .map(|(i, f)| (format!("feet[{i}]"), f.as_str()))
             .collect();
-        for side in [Side::Right, Side::Left] {
+        for side in Side::BOTH {
             if let Some(hand) = self.hand(side) {
                 links.push((format!("hands.{}", side.as_str()), hand));
             }
@@ -608,26 +566,18 @@ impl RobotDescription {
 
     /// The hand link of `side`, if the robot has one.
     pub fn hand(&self, side: Side) -> Option<&str> {
-        match side {
-            Side::Right => self.hands.right.as_deref(),
-            Side::Left => self.hands.left.as_deref(),
-        }
+        self.hands[side].as_deref()
     }
 
     /// The arm joints of `side` (`arms.right` or `arms.left`; empty when the file names
     /// none), in the order the file writes them.
     pub fn arm(&self, side: Side) -> &[String] {
-        match side {
-            Side::Right => &self.arms.right,
-            Side::Left => &self.arms.left,
-        }
+        &self.arms[side]
     }
 
     /// The side of the hand link `link`, if it is one of the robot's hands.
     pub fn side_of(&self, link: &str) -> Option<Side> {
-        [Side::Right, Side::Left]
-            .into_iter()
-            .find(|&s| self.hand(s) == Some(link))
+        Side::BOTH.into_iter().find(|&s| self.hand(s) == Some(link))
     }
 
     /// Whether `joint` belongs to `group` (`all` holds every joint).

@@ -15,7 +15,8 @@ use crate::control::{
     Composition, DampingThresholds, HierarchyKind, OscillationSettings, TimeScalingSettings,
     YieldSettings,
 };
-use crate::robot::{RobotDescription, Side};
+use crate::robot::RobotDescription;
+use crate::sides::Side;
 use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
 
 /// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).

@@ -6,7 +6,8 @@ use super::KeyOrigins;
 use super::error::ScenarioError;
 use super::schema::{Desired, GraspMode, Scenario, Target, TransferTask};
 use crate::human::synthetic::{STATURE_RANGE, stature_is_covered};
-use crate::robot::{JointGroup, RobotDescription, Side};
+use crate::robot::{JointGroup, RobotDescription};
+use crate::sides::Side;
 
 /// The largest motor gain a scenario may give (`physics.motor_gains`): the physics engine
 /// computes in single precision, and a gain of 1e300 reaches it as infinity (the run then

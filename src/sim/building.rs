@@ -12,6 +12,7 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 
 use crate::kinematics::{BaseKind, Model, Postures};
+use crate::sides::Sides;
 
 use super::config::{BasePose, SimConfig};
 use super::description::{
@@ -83,10 +84,10 @@ impl World {
             insert_box(&mut physics, prop);
         }
         let hands = match &config.links.hands {
-            Some([left, right]) => Some([
-                body_frame(&description, &robot, left)?,
-                body_frame(&description, &robot, right)?,
-            ]),
+            Some(links) => Some(Sides::new(
+                body_frame(&description, &robot, &links.right)?,
+                body_frame(&description, &robot, &links.left)?,
+            )),
             None => None,
         };
         let load = attach_load(&config, hands.as_ref(), &base, &mut physics);
@@ -180,15 +181,16 @@ fn check_links(urdf: &urdf_rs::Robot, config: &SimConfig) -> Result<(), SimError
             ));
         }
         (Some(hands), load) => {
-            for (i, hand) in hands.iter().enumerate() {
+            for (side, hand) in hands.iter() {
                 if !links.contains(hand.as_str()) {
+                    let key = format!("links.hands.{}", side.as_str());
                     return Err(if load.is_some() {
                         SimError::LoadWithoutHands(format!(
-                            "the URDF has no link `{hand}` (`links.hands[{i}]`)"
+                            "the URDF has no link `{hand}` (`{key}`)"
                         ))
                     } else {
                         SimError::UnknownLink {
-                            key: format!("links.hands[{i}]"),
+                            key,
                             link: hand.clone(),
                         }
                     });
@@ -455,7 +457,7 @@ fn body_frame(
 /// axes along the base's, welded to both ([`insert_load`]).
 fn attach_load(
     config: &SimConfig,
-    hands: Option<&[Frame; 2]>,
+    hands: Option<&Sides<Frame>>,
     base: &Isometry3<f64>,
     physics: &mut PhysicsWorld,
 ) -> Option<RigidBodyHandle> {
@@ -464,13 +466,13 @@ fn attach_load(
     };
     let pose_of = |f: &Frame| to_iso(physics.bodies[f.body].position()) * f.offset;
     let centre =
-        (pose_of(&hands[0]).translation.vector + pose_of(&hands[1]).translation.vector) / 2.0;
+        (pose_of(&hands.right).translation.vector + pose_of(&hands.left).translation.vector) / 2.0;
     let pose = Isometry3::from_parts(Translation3::from(centre), base.rotation);
     Some(insert_load(
         physics,
         load,
         &pose,
-        [hands[0].body, hands[1].body],
+        hands.as_ref().map(|h| h.body),
     ))
 }
 

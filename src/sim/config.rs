@@ -4,7 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SimError;
-use crate::robot::{RobotDescription, Side};
+use crate::robot::RobotDescription;
+use crate::sides::{Side, Sides};
 
 /// How the robot's actuated joints follow the joint-velocity command.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -159,17 +160,15 @@ pub struct RobotLinks {
     pub feet: Vec<String>,
     /// Wheel radius, m; `None` takes it from the wheel link's URDF collision cylinder or sphere.
     pub wheel_radius: Option<f64>,
-    /// The left and the right hand link, in that order (`None` for a robot without two
-    /// hands).
-    pub hands: Option<[String; 2]>,
+    /// The right and the left hand link (`None` for a robot without two hands).
+    pub hands: Option<Sides<String>>,
 }
 
 impl From<&RobotDescription> for RobotLinks {
-    /// The feet, the wheel radius and (when the robot has both) the left and right hands of
-    /// the description.
+    /// The feet, the wheel radius and (when the robot has both) the hands of the description.
     fn from(robot: &RobotDescription) -> RobotLinks {
-        let hands = match (robot.hand(Side::Left), robot.hand(Side::Right)) {
-            (Some(left), Some(right)) => Some([left.to_string(), right.to_string()]),
+        let hands = match (robot.hand(Side::Right), robot.hand(Side::Left)) {
+            (Some(right), Some(left)) => Some(Sides::new(right.to_string(), left.to_string())),
             _ => None,
         };
         RobotLinks {

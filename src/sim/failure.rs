@@ -14,7 +14,7 @@ pub(crate) fn tilt_deg(base: &Isometry3<f64>) -> f64 {
 }
 
 /// Everything the checks look at.
-pub(crate) struct Snapshot<'a> {
+pub(crate) struct CheckedState<'a> {
     /// Physics step index.
     pub step: u64,
     /// Simulated time, s.
@@ -32,13 +32,13 @@ pub(crate) struct Snapshot<'a> {
 /// The first failure found in `snapshot`, checked in the order: non-finite values, fall,
 /// joint limits (frozen joints are not checked: they do not move).
 pub(crate) fn check(
-    snapshot: &Snapshot<'_>,
+    snapshot: &CheckedState<'_>,
     joints: &[ActuatedJoint],
     initial_height: f64,
     limits: &FallLimits,
     tolerance: f64,
 ) -> Option<PhysicsFailure> {
-    let Snapshot {
+    let CheckedState {
         step,
         time,
         base,

@@ -3,6 +3,8 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
+use crate::sides::Sides;
+
 use super::config::{BoxProp, LoadConfig};
 use super::robot::{LOAD_GROUP, ROBOT_GROUP, WORLD_GROUP, to_pose};
 
@@ -70,7 +72,7 @@ pub(crate) fn insert_load(
     physics: &mut PhysicsWorld,
     load: &LoadConfig,
     pose: &Isometry3<f64>,
-    hands: [RigidBodyHandle; 2],
+    hands: Sides<RigidBodyHandle>,
 ) -> RigidBodyHandle {
     let load_pose = to_pose(pose);
     let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(load_pose).can_sleep(false));
@@ -85,7 +87,9 @@ pub(crate) fn insert_load(
             )),
         Some(body),
     );
-    for hand in hands {
+    // Left first: Rapier's solver visits joints in insertion order, and this order is the
+    // one every stored C5 trace was made with.
+    for hand in [hands.left, hands.right] {
         let hand_pose = *physics.bodies[hand].position();
         let joint = FixedJointBuilder::new()
             .local_frame1(hand_pose.inverse() * load_pose)

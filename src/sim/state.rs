@@ -2,6 +2,8 @@
 
 use nalgebra::{DVector, Isometry3, Vector3};
 
+use crate::sides::Sides;
+
 /// The state the simulator reports after a step, in world coordinates (z up) and SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotState {
@@ -17,8 +19,8 @@ pub struct RobotState {
     pub q: DVector<f64>,
     /// Joint velocities in the same order (zero for frozen joints).
     pub qdot: DVector<f64>,
-    /// Poses of the left and the right hand link frames (`None` for a robot without hands).
-    pub hands: Option<[Isometry3<f64>; 2]>,
+    /// Poses of the hand link frames (`None` for a robot without hands).
+    pub hands: Option<Sides<Isometry3<f64>>>,
     /// Pose of the load's centre, axes along its edges (`None` without a load).
     pub load_pose: Option<Isometry3<f64>>,
     /// Contact force of the ground on each foot (config order), world axes, N: the normal

@@ -5,7 +5,7 @@
 use super::actuation::advance_motor_targets;
 use super::config::Actuation;
 use super::error::SimError;
-use super::failure::{Snapshot, check};
+use super::failure::{CheckedState, check};
 use super::robot::to_iso;
 use super::world::World;
 
@@ -79,7 +79,7 @@ impl World {
         let base = to_iso(root.position());
         let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
         let (q, qdot) = self.joint_state();
-        let snapshot = Snapshot {
+        let snapshot = CheckedState {
             step: self.physics_steps,
             time: self.time(),
             base: &base,

@@ -6,6 +6,8 @@
 use nalgebra::{DVector, Isometry3, Vector3, Vector6};
 use rapier3d::prelude::*;
 
+use crate::sides::Sides;
+
 use super::config::{Actuation, SimConfig};
 use super::description::Description;
 use super::error::PhysicsFailure;
@@ -51,7 +53,7 @@ pub struct World {
     /// Kinematic mode: the model that gives the base the reaction of the joint motion.
     pub(super) momentum: MomentumModel,
     /// The left and the right hand frames, if the robot has hands.
-    pub(super) hands: Option<[Frame; 2]>,
+    pub(super) hands: Option<Sides<Frame>>,
     /// The load's body, if there is a load.
     pub(super) load: Option<RigidBodyHandle>,
     /// The radius of the feet's balls, m.
@@ -246,7 +248,7 @@ impl World {
             hands: self
                 .hands
                 .as_ref()
-                .map(|[l, r]| [self.frame_pose(l), self.frame_pose(r)]),
+                .map(|h| h.as_ref().map(|f| self.frame_pose(f))),
             load_pose: self.load.map(|h| to_iso(self.physics.bodies[h].position())),
             foot_forces,
             feet_in_contact,

@@ -14,7 +14,7 @@ pub const SUMMARY_FILE: &str = "summary.json";
 
 /// One run loaded from its directory.
 #[derive(Debug, Clone)]
-pub struct RunRecord {
+pub struct LoadedRun {
     /// Display name: the directory's name.
     pub name: String,
     /// The run directory.
@@ -49,7 +49,7 @@ fn dir_name(dir: &Path) -> String {
 }
 
 /// Loads one run directory (its `summary.json`, and its `trace.csv` when it exists).
-pub fn load_run(dir: &Path) -> Result<RunRecord, CompareError> {
+pub fn load_run(dir: &Path) -> Result<LoadedRun, CompareError> {
     let summary = Summary::read(&dir.join(SUMMARY_FILE))?;
     let trace_path = dir.join(TRACE_FILE);
     let trace = if trace_path.exists() {
@@ -57,7 +57,7 @@ pub fn load_run(dir: &Path) -> Result<RunRecord, CompareError> {
     } else {
         None
     };
-    Ok(RunRecord {
+    Ok(LoadedRun {
         name: dir_name(dir),
         dir: dir.to_path_buf(),
         summary,
@@ -92,7 +92,7 @@ pub fn expand_run_dirs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CompareError> 
 }
 
 /// Loads every run that `paths` name (see [`expand_run_dirs`]).
-pub fn load_runs(paths: &[PathBuf]) -> Result<Vec<RunRecord>, CompareError> {
+pub fn load_runs(paths: &[PathBuf]) -> Result<Vec<LoadedRun>, CompareError> {
     expand_run_dirs(paths)?
         .iter()
         .map(|d| load_run(d))
@@ -115,7 +115,7 @@ impl ComparisonTable {
     /// Builds the table: run, status, hierarchy, switch time, final / mean / max of each
     /// error column, real-time factor, and each run's mean regret against the attainable
     /// optimum when any run has one (`mantra attainable`; empty for the others).
-    pub fn new(runs: &[RunRecord]) -> ComparisonTable {
+    pub fn new(runs: &[LoadedRun]) -> ComparisonTable {
         let regret = runs.iter().any(|r| r.summary.attainable.is_some());
         let mut header: Vec<String> = ["run", "status", "hierarchy", "switch_time"]
             .map(String::from)

@@ -21,6 +21,6 @@ pub use summary::{
 };
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,
-    StepRecord, TIME_COLUMN, Trace,
+    TIME_COLUMN, Trace, TraceRow,
 };
 pub use top_level::{TopLevelAccumulator, TopLevelResidual};

@@ -66,7 +66,7 @@ pub enum Cell {
 /// One control step of a run, in the standard columns plus optional extra numbers (in the
 /// order of the extra column names given to [`Trace::standard`]).
 #[derive(Debug, Clone, Copy)]
-pub struct StepRecord<'a> {
+pub struct TraceRow<'a> {
     /// Time since the start of the run (s).
     pub t: f64,
     /// The secondary task with priority at this step.
@@ -316,7 +316,7 @@ impl Trace {
     }
 
     /// Appends one control step to a trace made by [`Trace::standard`].
-    pub fn push_step(&mut self, step: &StepRecord<'_>) -> Result<(), TraceError> {
+    pub fn push_step(&mut self, step: &TraceRow<'_>) -> Result<(), TraceError> {
         let m = |a: &Matrix3<f64>| {
             [
                 a[(0, 0)],
@@ -487,8 +487,8 @@ impl Trace {
 mod tests {
     use super::*;
 
-    fn step(t: f64, priority: Priority, extra: &[f64]) -> StepRecord<'_> {
-        StepRecord {
+    fn step(t: f64, priority: Priority, extra: &[f64]) -> TraceRow<'_> {
+        TraceRow {
             t,
             priority,
             manip_dist: 1.0 / (1.0 + t),

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use mantra::experiment::sweep::Sweep;
 use mantra::human::Demonstrations;
 use mantra::human::motion::ArmSelection;
-use mantra::human::mvnx::read_recording;
+use mantra::human::mvnx::read_capture;
 use mantra::kinematics::{BaseKind, Model};
 use mantra::scenario::Scenario;
 
@@ -77,7 +77,7 @@ pub fn mvnx(bytes: &[u8]) {
     let wanted: BTreeSet<usize> = (0..=40).collect();
     located(
         &file,
-        read_recording(bytes, &file, &wanted, ArmSelection::Right),
+        read_capture(bytes, &file, &wanted, ArmSelection::Right),
     );
 }
 

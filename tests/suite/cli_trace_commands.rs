@@ -6,7 +6,7 @@ use crate::common;
 use common::mantra;
 use std::path::Path;
 
-use mantra::trace::{Priority, RunInfo, StepRecord, Summary, Trace};
+use mantra::trace::{Priority, RunInfo, Summary, Trace, TraceRow};
 use nalgebra::Matrix3;
 
 /// Writes a run directory whose errors decay at `rate`.
@@ -17,7 +17,7 @@ fn write_run(dir: &Path, hierarchy: &str, rate: f64) {
         let decay = (-rate * t).exp();
         let m = Matrix3::new(0.3, 0.02, 0.0, 0.02, 0.2 + 0.1 * t, 0.01, 0.0, 0.01, 0.1);
         trace
-            .push_step(&StepRecord {
+            .push_step(&TraceRow {
                 t,
                 priority: if t < 1.0 {
                     Priority::Manipulability

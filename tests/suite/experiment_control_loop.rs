@@ -64,7 +64,7 @@ fn replaying_a_recorded_run_gives_the_runs_trace_and_the_old_loops_golden() {
         for (t, state) in &recording.states {
             let step = recording.control.step(*t, state).unwrap();
             assert!(step.qdot.iter().all(|v| v.is_finite()), "{name} at {t}");
-            replayed.push_step(&step.record).unwrap();
+            replayed.push_step(&step.row).unwrap();
         }
         // The benchmark's setup is the run's code path: the same rows, bit for bit.
         assert_eq!(replayed, report.trace, "{name}");
@@ -139,7 +139,7 @@ fn a_step_at_a_singular_posture_stays_finite_and_within_the_joint_bounds() {
     for (t, state) in &cases {
         let t = *t;
         let step = control.step(t, state).unwrap();
-        assert!(step.record.manip_dist.is_finite());
+        assert!(step.row.manip_dist.is_finite());
         assert!(step.command.nu.iter().all(|v| v.is_finite()), "t = {t}");
         for (j, (&v, &(lower, upper, vmax))) in step.qdot.iter().zip(&joints).enumerate() {
             // The bounds of method.md section 6, computed here independently: the speed

@@ -37,11 +37,10 @@ impl RunObserver for Watcher {
     fn observe(&mut self, state: &RobotState, step: &ControlStep<'_>) -> Result<(), ObserverError> {
         let mut seen = self.seen.lock().unwrap();
         if Some(seen.steps.len()) == self.fail_at {
-            return Err(format!("refused the step at t = {:.2} s", step.record.t).into());
+            return Err(format!("refused the step at t = {:.2} s", step.row.t).into());
         }
         let x = state.base_pose.translation.vector.x;
-        seen.steps
-            .push((step.record.t, x, step.evaluation.hands[0].x));
+        seen.steps.push((step.row.t, x, step.evaluation.hands[0].x));
         Ok(())
     }
 

@@ -12,6 +12,7 @@ use mantra::kinematics::{
 };
 use mantra::robot::JointGroup;
 use mantra::scenario::{self, Scenario};
+use mantra::sides::Sides;
 use nalgebra::{Isometry3, Matrix3, Matrix6xX, Vector3};
 
 fn root() -> PathBuf {
@@ -46,8 +47,8 @@ struct Measured {
     base_tilt: f64,
 }
 
-fn relative(hands: &[Isometry3<f64>; 2]) -> Isometry3<f64> {
-    hands[0].inverse() * hands[1]
+fn relative(hands: &Sides<Isometry3<f64>>) -> Isometry3<f64> {
+    hands.left.inverse() * hands.right
 }
 
 fn scenario_value(name: &str) -> (serde_json::Value, PathBuf) {
@@ -144,7 +145,7 @@ fn measure(value: serde_json::Value, path: &Path, cache: &Path) -> Measured {
             .max((base0.rotation.inverse() * state.base_pose.rotation).angle());
         let ellipsoid = force_ellipsoid(&model, &data, &names, &columns);
         let step = prepared.control.step(t, &state).unwrap();
-        let desired = step.record.md;
+        let desired = step.row.md;
         dist_sum += mantra::spd::distance(&ellipsoid, &desired).unwrap();
         m.steps += 1;
         if k == prepared.steps {

@@ -192,7 +192,7 @@ fn the_seeds_themselves_are_accepted() {
     mantra::human::Demonstrations::parse(std::str::from_utf8(&demos).unwrap(), Path::new("d.csv"))
         .unwrap();
     let wanted = (0..=40).collect();
-    let rec = mantra::human::mvnx::read_recording(
+    let rec = mantra::human::mvnx::read_capture(
         small_mvnx(45).as_slice(),
         Path::new("r.mvnx"),
         &wanted,

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use mantra::kinematics::{BaseKind, Configuration, Data, Model, forward_kinematics, link_pose};
 use mantra::robot::RobotDescription;
+use mantra::sides::Sides;
 use mantra::sim::{Actuation, LoadConfig, PhysicsFailure, SimConfig, SimError, World};
 use nalgebra::Vector3;
 
@@ -140,7 +141,8 @@ fn carries_the_load_between_the_hands() {
     let grip = in_hands(&start);
     run(&mut world, 5.0);
     let end = world.read_state();
-    for (a, b) in grip.iter().zip(in_hands(&end)) {
+    let held = in_hands(&end);
+    for (a, b) in [(grip.right, held.right), (grip.left, held.left)] {
         assert!(
             (a - b).norm() < 1e-3,
             "load moved {} m in a hand",
@@ -189,8 +191,8 @@ fn link_poses_agree_with_the_kinematics() {
         assert!(dp < 1e-4 && dr < 1e-4, "{}: {dp} m, {dr} rad", link.name);
     }
     let hands = state.hands.unwrap();
-    assert_eq!(hands[0], world.link_pose("arm1_8").unwrap());
-    assert_eq!(hands[1], world.link_pose("arm2_8").unwrap());
+    assert_eq!(hands.left, world.link_pose("arm1_8").unwrap());
+    assert_eq!(hands.right, world.link_pose("arm2_8").unwrap());
 }
 
 #[test]
@@ -311,10 +313,10 @@ fn bad_props_are_rejected() {
         "a load needs two hands to hold it, but the configuration names no hand links (`links.hands`)"
     );
     let mut missing_hand = load(5.0, [0.3, 0.3, 0.2]);
-    missing_hand.links.hands = Some(["arm1_8".to_string(), "hand_right".to_string()]);
+    missing_hand.links.hands = Some(Sides::new("hand_right".to_string(), "arm1_8".to_string()));
     assert_eq!(
         build_error(missing_hand),
-        "a load needs two hands to hold it, but the URDF has no link `hand_right` (`links.hands[1]`)"
+        "a load needs two hands to hold it, but the URDF has no link `hand_right` (`links.hands.right`)"
     );
     let table = SimConfig {
         props: vec![mantra::sim::BoxProp {
