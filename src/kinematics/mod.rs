@@ -21,6 +21,7 @@ mod data;
 mod error;
 mod forward_kinematics;
 mod jacobian;
+mod joint_motion;
 mod kinematics_derivatives;
 mod manipulability;
 mod model;
@@ -34,6 +35,7 @@ pub use data::Data;
 pub use error::KinematicsError;
 pub use forward_kinematics::{forward_kinematics, link_pose, point_position};
 pub use jacobian::{point_jacobian, world_point_jacobian};
+pub use joint_motion::{BodyMotion, joint_motion};
 pub use kinematics_derivatives::jacobian_derivative;
 pub use manipulability::{
     dual_manipulability_jacobian, force_manipulability_jacobian, manipulability_jacobian,

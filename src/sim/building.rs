@@ -11,18 +11,19 @@ use nalgebra::{DVector, Isometry3, Quaternion, Translation3, UnitQuaternion, Vec
 use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 
-use crate::kinematics::{BaseKind, Model, Postures};
+use crate::kinematics::{BaseKind, Model, Postures, link_pose};
 use crate::sides::Sides;
 
-use super::config::{BasePose, SimConfig};
+use super::config::{Actuation, BasePose, LoadConfig, SimConfig};
 use super::description::{
     Description, actuated_joint_names, mesh_wheel_radius, resolve_mesh_paths,
 };
 use super::error::SimError;
 use super::momentum::MomentumModel;
-use super::props::{insert_box, insert_ground, insert_load};
+use super::props::{insert_box, insert_ground, insert_load, weld_to_bodies};
+use super::rigid_robot::RigidRobot;
 use super::robot::{RobotMultibody, robot_collider, to_iso, to_pose};
-use super::world::{Foot, Frame, World};
+use super::world::{Foot, RobotBody, World};
 
 /// How far a given start pose may put a wheel below the ground, m.
 const GROUND_PENETRATION_TOLERANCE: f64 = 1e-3;
@@ -64,36 +65,43 @@ impl World {
         let wheel_radius = wheel_radius_for(urdf, &config)?;
         let description = describe(urdf, q0, &config)?;
         let base = start_pose(&description, q0, &config, wheel_radius)?;
-        let momentum = MomentumModel::new(urdf, &description)?;
+        let mut momentum = MomentumModel::new(urdf, &description)?;
         let mut physics = physics_world(&config);
-        let robot = RobotMultibody::insert(
+        let q0 = DVector::from_column_slice(q0);
+        let (mut robot, feet) = insert_robot(
             &description,
+            &mut momentum,
             &base,
-            q0,
-            config.actuation,
-            config.motor_gains,
-            config.ground_friction,
+            &q0,
+            &config,
+            wheel_radius,
             &mut physics,
         )?;
-        insert_hulls(&description, &robot, &config, &mut physics)?;
-        let feet = insert_feet(&description, &robot, &config, wheel_radius, &mut physics)?;
         let ground = config
             .ground
             .then(|| insert_ground(&mut physics, config.ground_friction));
         for prop in &config.props {
             insert_box(&mut physics, prop);
         }
-        let hands = match &config.links.hands {
-            Some(links) => Some(Sides::new(
-                body_frame(&description, &robot, &links.right)?,
-                body_frame(&description, &robot, &links.left)?,
-            )),
-            None => None,
+        let hands = config.links.hands.clone();
+        let load = match (&config.load, &hands) {
+            (Some(load), Some(hands)) => Some(attach_load(
+                load,
+                hands,
+                &description,
+                &momentum,
+                &base,
+                &mut robot,
+                &mut physics,
+            )?),
+            _ => None,
         };
-        let load = attach_load(&config, hands.as_ref(), &base, &mut physics);
+        if let RobotBody::Rigid(rigid) = &robot {
+            let inertia = momentum.evaluate(&base, &q0)?;
+            rigid.shape(&mut physics, &momentum.data, &base, &inertia);
+        }
         refresh_mass_properties(&mut physics);
         let n = description.joints.len();
-        let q0 = DVector::from_column_slice(q0);
         Ok(Self {
             physics,
             description,
@@ -383,13 +391,50 @@ fn physics_world(config: &SimConfig) -> PhysicsWorld {
     physics
 }
 
-/// Inserts the description's mesh collisions, convex hulls, on the bodies that carry them.
-fn insert_hulls(
+/// Inserts the robot and its feet (a ball of the wheel radius at every foot link's origin):
+/// in kinematic mode one rigid body carrying every collider (the kinematics evaluated at
+/// `base`, `q0` for the load's placement), in motors mode the multibody with the mesh
+/// hulls on the bodies that carry them.
+fn insert_robot(
     description: &Description,
-    robot: &RobotMultibody,
+    momentum: &mut MomentumModel,
+    base: &Isometry3<f64>,
+    q0: &DVector<f64>,
     config: &SimConfig,
+    wheel_radius: f64,
     physics: &mut PhysicsWorld,
-) -> Result<(), SimError> {
+) -> Result<(RobotBody, Vec<Foot>), SimError> {
+    let ball = |offset: &Isometry3<f64>| {
+        robot_collider(
+            ColliderBuilder::ball(wheel_radius as Real).position(to_pose(offset)),
+            config.ground_friction,
+            config.actuation,
+        )
+    };
+    let mut feet = Vec::with_capacity(config.links.feet.len());
+    if config.actuation == Actuation::Kinematic {
+        momentum.evaluate(base, q0)?;
+        let model = &momentum.model;
+        let mut robot =
+            RigidRobot::insert(description, model, base, config.ground_friction, physics)?;
+        for foot in &config.links.feet {
+            let link = model
+                .link_id(foot)
+                .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+            let collider = ball(&Isometry3::identity()).build();
+            let collider = robot.attach(model, physics, collider, link, Isometry3::identity());
+            feet.push(Foot { collider });
+        }
+        return Ok((RobotBody::Rigid(robot), feet));
+    }
+    let robot = RobotMultibody::insert(
+        description,
+        base,
+        q0.as_slice(),
+        config.motor_gains,
+        config.ground_friction,
+        physics,
+    )?;
     for hull in &description.hulls {
         let body = *robot
             .bodies
@@ -404,32 +449,20 @@ fn insert_hulls(
             Some(body),
         );
     }
-    Ok(())
-}
-
-/// Inserts every foot of the configuration: a ball of the wheel radius at the foot link's
-/// origin, on the body that carries the link.
-fn insert_feet(
-    description: &Description,
-    robot: &RobotMultibody,
-    config: &SimConfig,
-    wheel_radius: f64,
-    physics: &mut PhysicsWorld,
-) -> Result<Vec<Foot>, SimError> {
-    let mut feet = Vec::with_capacity(config.links.feet.len());
     for foot in &config.links.feet {
-        let f = body_frame(description, robot, foot)?;
-        let collider = physics.insert_collider(
-            robot_collider(
-                ColliderBuilder::ball(wheel_radius as Real).position(to_pose(&f.offset)),
-                config.ground_friction,
-                config.actuation,
-            ),
-            Some(f.body),
-        );
+        let f = body_frame(description, &robot, foot)?;
+        let collider = physics.insert_collider(ball(&f.offset), Some(f.body));
         feet.push(Foot { collider });
     }
-    Ok(feet)
+    Ok((RobotBody::Articulated(robot), feet))
+}
+
+/// A link frame on a body of the multibody.
+struct Frame {
+    /// The body carrying the link.
+    body: RigidBodyHandle,
+    /// The link frame's pose in the body's frame.
+    offset: Isometry3<f64>,
 }
 
 /// The frame of `link` (any link of the original URDF) on the body of the inserted robot
@@ -453,27 +486,52 @@ fn body_frame(
     })
 }
 
-/// Inserts the configuration's load, if any, held by the `hands`: centred between them, its
-/// axes along the base's, welded to both ([`insert_load`]).
+/// Inserts the load held by the `hands`: centred between them, its axes along the base's
+/// ([`insert_load`]), welded to both by fixed joints keeping the current relative poses: to
+/// the hand bodies of the multibody, or to the robot's rigid body with frames that follow the
+/// hands.
 fn attach_load(
-    config: &SimConfig,
-    hands: Option<&Sides<Frame>>,
+    load: &LoadConfig,
+    hands: &Sides<String>,
+    description: &Description,
+    momentum: &MomentumModel,
     base: &Isometry3<f64>,
+    robot: &mut RobotBody,
     physics: &mut PhysicsWorld,
-) -> Option<RigidBodyHandle> {
-    let (Some(load), Some(hands)) = (&config.load, hands) else {
-        return None;
+) -> Result<RigidBodyHandle, SimError> {
+    let hand_pose = |robot: &RobotBody, physics: &PhysicsWorld, link: &str| match robot {
+        RobotBody::Articulated(robot) => body_frame(description, robot, link)
+            .map(|f| to_iso(physics.bodies[f.body].position()) * f.offset),
+        RobotBody::Rigid(_) => momentum
+            .model
+            .link_id(link)
+            .map(|id| *link_pose(&momentum.data, id))
+            .map_err(|e| SimError::Robot(format!("momentum model: {e}"))),
     };
-    let pose_of = |f: &Frame| to_iso(physics.bodies[f.body].position()) * f.offset;
-    let centre =
-        (pose_of(&hands.right).translation.vector + pose_of(&hands.left).translation.vector) / 2.0;
+    let centre = (hand_pose(robot, physics, &hands.right)?.translation.vector
+        + hand_pose(robot, physics, &hands.left)?.translation.vector)
+        / 2.0;
     let pose = Isometry3::from_parts(Translation3::from(centre), base.rotation);
-    Some(insert_load(
-        physics,
-        load,
-        &pose,
-        hands.as_ref().map(|h| h.body),
-    ))
+    let body = insert_load(physics, load, &pose);
+    match robot {
+        RobotBody::Articulated(multibody) => {
+            let bodies = Sides::new(
+                body_frame(description, multibody, &hands.right)?.body,
+                body_frame(description, multibody, &hands.left)?.body,
+            );
+            weld_to_bodies(physics, body, bodies);
+        }
+        RobotBody::Rigid(rigid) => {
+            for (_, hand) in hands.iter() {
+                let id = momentum
+                    .model
+                    .link_id(hand)
+                    .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+                rigid.weld(physics, &momentum.data, id, body);
+            }
+        }
+    }
+    Ok(body)
 }
 
 /// Computes every body's mass properties from its colliders. Rapier refreshes them lazily,

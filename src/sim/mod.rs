@@ -24,6 +24,7 @@ pub mod error;
 mod failure;
 mod momentum;
 mod props;
+mod rigid_robot;
 mod robot;
 pub mod state;
 mod step_cost;

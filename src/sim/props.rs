@@ -65,14 +65,12 @@ pub(crate) fn insert_box(physics: &mut PhysicsWorld, prop: &BoxProp) -> RigidBod
     body
 }
 
-/// Inserts the load (a uniform box, unable to sleep) at `pose` and attaches it by fixed
-/// joints to the two hand bodies, each joint keeping the current relative pose
-/// `body^-1 * load`. The load does not collide with the robot, only with the ground and props.
+/// Inserts the load (a uniform box, unable to sleep) at `pose`. The load does not collide
+/// with the robot, only with the ground and props.
 pub(crate) fn insert_load(
     physics: &mut PhysicsWorld,
     load: &LoadConfig,
     pose: &Isometry3<f64>,
-    hands: Sides<RigidBodyHandle>,
 ) -> RigidBodyHandle {
     let load_pose = to_pose(pose);
     let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(load_pose).can_sleep(false));
@@ -87,6 +85,17 @@ pub(crate) fn insert_load(
             )),
         Some(body),
     );
+    body
+}
+
+/// Attaches the load `body` by fixed joints to the two hand bodies, each joint keeping the
+/// current relative pose `hand^-1 * load`.
+pub(crate) fn weld_to_bodies(
+    physics: &mut PhysicsWorld,
+    body: RigidBodyHandle,
+    hands: Sides<RigidBodyHandle>,
+) {
+    let load_pose = *physics.bodies[body].position();
     // Left first: Rapier's solver visits joints in insertion order, and this order is the
     // one every stored C5 trace was made with.
     for hand in [hands.left, hands.right] {
@@ -97,5 +106,4 @@ pub(crate) fn insert_load(
             .contacts_enabled(false);
         physics.insert_impulse_joint(hand, body, joint);
     }
-    body
 }

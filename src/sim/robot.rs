@@ -77,32 +77,6 @@ pub(crate) struct JointSlot {
     pub coordinate: usize,
     /// The Rapier axis.
     pub axis: JointAxis,
-    /// The joint's link in the multibody.
-    pub link_id: usize,
-    /// The joint's frame on its parent as the URDF gives it (kinematic mode rewrites the
-    /// frame of the prescribed joint from it, see [`RobotMultibody::set_prescribed_positions`]).
-    pub frame1: Pose,
-}
-
-/// The velocity a link has from the prescribed joint motion alone (world axes), on top of
-/// the rigid motion of the whole robot (see [`RobotMultibody::joint_motion`]).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct LinkMotion {
-    /// The link's body.
-    pub body: RigidBodyHandle,
-    /// The link origin.
-    pub origin: Vector,
-    /// The link origin's velocity.
-    pub linear: Vector,
-    /// The link's angular velocity.
-    pub angular: Vector,
-}
-
-impl LinkMotion {
-    /// The velocity of the point `p` of the link.
-    pub fn at(&self, p: Vector) -> Vector {
-        self.linear + self.angular.cross(p - self.origin)
-    }
 }
 
 /// Moves the free root of `multibody` by `shift` (world axes) in its coordinates; the
@@ -118,18 +92,15 @@ fn shift_root(multibody: &mut Multibody, shift: &nalgebra::Vector3<f64>) {
     multibody.apply_displacements(&displacement);
 }
 
-/// Makes the unfrozen actuated joints of the loaded `urdf` actuated joints of the multibody:
-/// in kinematic mode locked (prescribed, see [`RobotMultibody::insert`]), in motor mode
-/// with a motor holding `q0` within the joint's effort limit. Returns, per joint of
-/// `urdf.joints`, the kinematics index of the joint (`None` for fixed and frozen joints) and
-/// its frame on the parent.
+/// Makes the unfrozen actuated joints of the loaded `urdf` motor-driven joints of the
+/// multibody, each motor holding `q0` within the joint's effort limit. Returns, per joint of
+/// `urdf.joints`, the kinematics index of the joint (`None` for fixed and frozen joints).
 fn actuate_joints(
     urdf: &mut UrdfRobot,
     description: &Description,
     q0: &[f64],
-    actuation: Actuation,
     gains: MotorGains,
-) -> (Vec<Option<usize>>, Vec<Pose>) {
+) -> Vec<Option<usize>> {
     let index: HashMap<&str, usize> = description
         .joints
         .iter()
@@ -137,7 +108,6 @@ fn actuate_joints(
         .map(|(k, j)| (j.name.as_str(), k))
         .collect();
     let mut kin_index = Vec::with_capacity(urdf.joints.len());
-    let mut frames = Vec::with_capacity(urdf.joints.len());
     for joint in &mut urdf.joints {
         let name = &description.robot.joints[joint.urdf_joint_index].name;
         // Frozen joints are fixed joints of the prepared robot: no coordinate, no motor.
@@ -152,48 +122,29 @@ fn actuate_joints(
                 JointKind::Prismatic => JointAxis::LinX,
             };
             let data = &mut joint.joint;
-            match actuation {
-                Actuation::Kinematic => {
-                    data.locked_axes = JointAxesMask::LOCKED_FIXED_AXES;
-                    data.limit_axes = JointAxesMask::empty();
-                    data.motor_axes = JointAxesMask::empty();
-                }
-                Actuation::Motors => {
-                    data.set_motor(
-                        axis,
-                        q0[k] as Real,
-                        0.0,
-                        gains.stiffness as Real,
-                        gains.damping as Real,
-                    );
-                    data.set_motor_max_force(axis, info.effort as Real);
-                }
-            }
+            data.set_motor(
+                axis,
+                q0[k] as Real,
+                0.0,
+                gains.stiffness as Real,
+                gains.damping as Real,
+            );
+            data.set_motor_max_force(axis, info.effort as Real);
         }
         kin_index.push(k);
-        frames.push(joint.joint.local_frame1);
     }
-    (kin_index, frames)
+    kin_index
 }
 
-/// Per joint in kinematics order its multibody slot, and per multibody link the kinematics
-/// index of the joint that moves it (`RobotMultibody::slots` and `link_joints`).
-type SlotTables = (Vec<Option<JointSlot>>, Vec<Option<usize>>);
-
-/// The multibody slot of every joint in kinematics order (`None` for frozen joints) and,
-/// per multibody link, the kinematics index of the joint that moves it, from the inserted
-/// `joints` with their kinematics indices `kin_index` and parent frames `frames`
-/// ([`actuate_joints`]).
+/// The multibody slot of every joint in kinematics order (`None` for frozen joints), from
+/// the inserted `joints` with their kinematics indices `kin_index` ([`actuate_joints`]).
 fn joint_slots(
     description: &Description,
     joints: &[UrdfJointHandle<Option<MultibodyJointHandle>>],
     kin_index: Vec<Option<usize>>,
-    frames: Vec<Pose>,
-    physics: &PhysicsWorld,
-) -> Result<SlotTables, SimError> {
+) -> Result<Vec<Option<JointSlot>>, SimError> {
     let mut slots = vec![None; description.joints.len()];
-    let mut link_joints = Vec::new();
-    for ((joint, k), frame1) in joints.iter().zip(kin_index).zip(frames) {
+    for (joint, k) in joints.iter().zip(kin_index) {
         let Some(k) = k else { continue };
         let handle = joint.joint.ok_or_else(|| {
             SimError::Robot(format!(
@@ -205,24 +156,13 @@ fn joint_slots(
             JointKind::Revolute => (JointAxis::AngX, 3),
             JointKind::Prismatic => (JointAxis::LinX, 0),
         };
-        let link_id = physics
-            .multibody_joints
-            .get(handle)
-            .map(|(_, link_id)| link_id)
-            .ok_or_else(|| SimError::Robot("a multibody joint is missing".to_string()))?;
-        if link_joints.len() <= link_id {
-            link_joints.resize(link_id + 1, None);
-        }
-        link_joints[link_id] = Some(k);
         slots[k] = Some(JointSlot {
             handle,
             coordinate,
             axis,
-            link_id,
-            frame1,
         });
     }
-    Ok((slots, link_joints))
+    Ok(slots)
 }
 
 /// The inserted robot.
@@ -234,26 +174,16 @@ pub(crate) struct RobotMultibody {
     pub bodies: HashMap<String, RigidBodyHandle>,
     /// Per joint in kinematics order: its multibody slot, `None` for frozen joints.
     pub slots: Vec<Option<JointSlot>>,
-    /// Per multibody link: the kinematics index of the joint that moves it, `None` for the
-    /// root and for links attached by fixed joints.
-    link_joints: Vec<Option<usize>>,
-    /// The actuation mode the multibody was built for.
-    actuation: Actuation,
 }
 
 impl RobotMultibody {
-    /// Inserts the prepared robot with its root at `base`, its joints at `q0` (kinematics
-    /// order), every body unable to sleep, self-contacts disabled. In kinematic mode every
-    /// actuated joint is a *prescribed* joint: a fixed (0-DoF) multibody joint whose frame is
-    /// rewritten from the commanded trajectory ([`Self::set_prescribed_positions`]), so the
-    /// multibody has only the 6 DoF of its free root and Rapier's mass matrix is the robot's
-    /// composite inertia (6 x 6) instead of the full DoF x DoF matrix. In motor mode every
-    /// joint gets a motor holding `q0` within its effort limit.
+    /// Inserts the prepared robot (motors mode) with its root at `base`, its joints at `q0`
+    /// (kinematics order), every body unable to sleep, self-contacts disabled, every joint
+    /// with a motor holding `q0` within its effort limit.
     pub(crate) fn insert(
         description: &Description,
         base: &Isometry3<f64>,
         q0: &[f64],
-        actuation: Actuation,
         gains: MotorGains,
         wheel_friction: f64,
         physics: &mut PhysicsWorld,
@@ -268,7 +198,7 @@ impl RobotMultibody {
             collider_blueprint: robot_collider(
                 ColliderBuilder::default(),
                 wheel_friction,
-                actuation,
+                Actuation::Motors,
             ),
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             squeeze_empty_fixed_links: false,
@@ -276,7 +206,7 @@ impl RobotMultibody {
         };
         let mut urdf =
             UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
-        let (kin_index, frames) = actuate_joints(&mut urdf, description, q0, actuation, gains);
+        let kin_index = actuate_joints(&mut urdf, description, q0, gains);
         let link_names: Vec<String> = urdf
             .links
             .iter()
@@ -295,14 +225,11 @@ impl RobotMultibody {
         let root = *bodies.get(&description.root).ok_or_else(|| {
             SimError::Robot(format!("root link `{}` has no body", description.root))
         })?;
-        let (slots, link_joints) =
-            joint_slots(description, &handles.joints, kin_index, frames, physics)?;
+        let slots = joint_slots(description, &handles.joints, kin_index)?;
         let robot = Self {
             root,
             bodies,
             slots,
-            link_joints,
-            actuation,
         };
         robot.set_configuration(q0, physics)?;
         Ok(robot)
@@ -311,9 +238,6 @@ impl RobotMultibody {
     /// Puts the joints at `q` (kinematics order; frozen entries ignored) and the bodies where
     /// the multibody's forward kinematics places them, the root at its body's pose.
     fn set_configuration(&self, q: &[f64], physics: &mut PhysicsWorld) -> Result<(), SimError> {
-        if self.actuation == Actuation::Kinematic {
-            return self.set_prescribed_positions(q, physics);
-        }
         let Some(first) = self.slots.iter().flatten().next() else {
             return Ok(());
         };
@@ -342,111 +266,6 @@ impl RobotMultibody {
         multibody.forward_kinematics(&physics.bodies, true);
         multibody.update_rigid_bodies(&mut physics.bodies, true);
         Ok(())
-    }
-
-    /// Kinematic mode: puts every prescribed joint at `q` (kinematics order; frozen entries
-    /// ignored) by rewriting its frame on the parent, `F1(q) = F1 R_x(q)` for a revolute joint
-    /// and `F1 T_x(q)` for a prismatic one (Rapier's joint axis is the frame's x axis, so the
-    /// fixed joint then places the child exactly where the free joint at coordinate `q` would),
-    /// and moves the bodies to the new forward kinematics, their world inertias with them.
-    pub(crate) fn set_prescribed_positions(
-        &self,
-        q: &[f64],
-        physics: &mut PhysicsWorld,
-    ) -> Result<(), SimError> {
-        // The first call (at insertion) turns the root into a free joint at its body's pose.
-        self.prescribe(q, None, physics)
-    }
-
-    /// [`Self::set_prescribed_positions`] after moving the root by `shift` (world axes), with
-    /// one forward kinematics for both: the kinematic mode's step applies the correction of
-    /// [`Self::correct_root_drift`] this way.
-    pub(crate) fn set_prescribed_positions_and_shift_root(
-        &self,
-        q: &[f64],
-        shift: &nalgebra::Vector3<f64>,
-        physics: &mut PhysicsWorld,
-    ) -> Result<(), SimError> {
-        self.prescribe(q, Some(shift), physics)
-    }
-
-    /// The prescribed joints at `q`; with `shift`, the root moved by it in its joint
-    /// coordinates, otherwise the root put at its body's pose.
-    fn prescribe(
-        &self,
-        q: &[f64],
-        shift: Option<&nalgebra::Vector3<f64>>,
-        physics: &mut PhysicsWorld,
-    ) -> Result<(), SimError> {
-        let multibody = self.multibody_mut(&mut physics.multibody_joints)?;
-        if let Some(shift) = shift {
-            shift_root(multibody, shift);
-        }
-        for (k, slot) in self.slots.iter().enumerate() {
-            let Some(slot) = slot else { continue };
-            let Some(link) = multibody.link_mut(slot.link_id) else {
-                continue;
-            };
-            let motion = match slot.axis {
-                JointAxis::LinX => Pose::from_translation(Vector::new(q[k] as Real, 0.0, 0.0)),
-                _ => Pose::from_rotation(Rotation::from_rotation_x(q[k] as Real)),
-            };
-            link.joint.data.local_frame1 = slot.frame1 * motion;
-        }
-        // Reading the root's pose from its body (which also re-sets the root's coordinates)
-        // would undo the shift.
-        multibody.forward_kinematics(&physics.bodies, shift.is_none());
-        multibody.update_rigid_bodies(&mut physics.bodies, true);
-        Ok(())
-    }
-
-    /// Kinematic mode: the motion that the prescribed joint rates `qdot` (kinematics order)
-    /// give every link on top of the rigid motion of the whole robot that Rapier simulates,
-    /// by the forward velocity recursion `w_i = w_p + a_i qdot_i`,
-    /// `v_i = v_p + w_p x (o_i - o_p) + a_i qdot_i x (o_i - j_i)` (revolute; `+ a_i qdot_i`
-    /// for a prismatic joint), with `a_i` the joint axis and `j_i` the joint origin in world
-    /// axes, `o_i` the link origin, from zero at the root.
-    pub(crate) fn joint_motion(&self, physics: &PhysicsWorld, qdot: &[f64]) -> Vec<LinkMotion> {
-        let Some(multibody) = self.multibody(physics) else {
-            return Vec::new();
-        };
-        let mut out: Vec<LinkMotion> = Vec::with_capacity(multibody.num_links());
-        for (i, link) in multibody.links().enumerate() {
-            let origin = link.local_to_world().translation;
-            let Some(parent) = link.parent_id().and_then(|p| out.get(p).copied()) else {
-                out.push(LinkMotion {
-                    body: link.rigid_body_handle(),
-                    origin,
-                    linear: Vector::ZERO,
-                    angular: Vector::ZERO,
-                });
-                continue;
-            };
-            let mut linear = parent.linear + parent.angular.cross(origin - parent.origin);
-            let mut angular = parent.angular;
-            if let Some(k) = self.link_joints.get(i).copied().flatten()
-                && let Some(slot) = &self.slots[k]
-                && let Some(parent_link) = link.parent_id().and_then(|p| multibody.link(p))
-            {
-                let frame = parent_link.local_to_world();
-                let axis = frame.rotation * (slot.frame1.rotation * Vector::X);
-                let rate = qdot[k] as Real;
-                if slot.axis == JointAxis::LinX {
-                    linear += axis * rate;
-                } else {
-                    let joint_origin = frame.rotation * slot.frame1.translation + frame.translation;
-                    angular += axis * rate;
-                    linear += (axis * rate).cross(origin - joint_origin);
-                }
-            }
-            out.push(LinkMotion {
-                body: link.rigid_body_handle(),
-                origin,
-                linear,
-                angular,
-            });
-        }
-        out
     }
 
     /// The generalized velocity of the free root: the linear velocity of the root body's
@@ -505,24 +324,6 @@ impl RobotMultibody {
         let rotation = to_iso(root.position()).rotation;
         let r = rotation * nalgebra::Vector3::new(local.x as f64, local.y as f64, local.z as f64);
         -w.cross(&r) * h
-    }
-
-    /// Sets the generalized velocity of the free root: the linear velocity of the root body's
-    /// centre of mass and its angular velocity, world axes.
-    pub(crate) fn set_root_velocity(
-        &self,
-        physics: &mut PhysicsWorld,
-        linear: &nalgebra::Vector3<f64>,
-        angular: &nalgebra::Vector3<f64>,
-    ) -> Result<(), SimError> {
-        let mut v = self
-            .multibody_mut(&mut physics.multibody_joints)?
-            .generalized_velocity_mut();
-        for a in 0..3 {
-            v[a] = linear[a] as Real;
-            v[3 + a] = angular[a] as Real;
-        }
-        Ok(())
     }
 
     /// The multibody, for writing.

@@ -7,7 +7,7 @@ use super::config::Actuation;
 use super::error::SimError;
 use super::failure::{CheckedState, check};
 use super::robot::to_iso;
-use super::world::World;
+use super::world::{RobotBody, World};
 
 impl World {
     /// Sets the joint-velocity command (kinematics order, one entry per actuated joint),
@@ -53,7 +53,7 @@ impl World {
         let velocities = self.command.clone();
         for _ in 0..self.config.substeps() {
             advance_motor_targets(
-                &self.robot,
+                self.robot.multibody()?,
                 &mut self.physics,
                 &self.description.joints,
                 &mut self.motor_reference,
@@ -71,11 +71,10 @@ impl World {
     /// and returns it.
     pub(super) fn after_physics_step(&mut self) -> Result<(), SimError> {
         self.physics_steps += 1;
-        if self.config.actuation == Actuation::Motors {
-            self.robot
-                .correct_root_drift(&mut self.physics, self.config.physics_step)?;
+        if let RobotBody::Articulated(robot) = &self.robot {
+            robot.correct_root_drift(&mut self.physics, self.config.physics_step)?;
         }
-        let root = &self.physics.bodies[self.robot.root];
+        let root = &self.physics.bodies[self.root_body()];
         let base = to_iso(root.position());
         let twist_finite = root.linvel().is_finite() && root.angvel().is_finite();
         let (q, qdot) = self.joint_state();

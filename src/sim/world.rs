@@ -11,7 +11,9 @@ use crate::sides::Sides;
 use super::config::{Actuation, SimConfig};
 use super::description::Description;
 use super::error::PhysicsFailure;
+use super::error::SimError;
 use super::momentum::MomentumModel;
+use super::rigid_robot::RigidRobot;
 use super::robot::{RobotMultibody, to_iso};
 use super::state::RobotState;
 
@@ -22,13 +24,34 @@ pub(super) struct Foot {
     pub(super) collider: ColliderHandle,
 }
 
-/// A link frame attached to a body.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Frame {
-    /// The body carrying the link.
-    pub(super) body: RigidBodyHandle,
-    /// The link frame's pose in the body's frame.
-    pub(super) offset: Isometry3<f64>,
+/// The robot as Rapier holds it.
+pub(super) enum RobotBody {
+    /// Motors mode: one multibody of the robot's links and joints.
+    Articulated(RobotMultibody),
+    /// Kinematic mode: one rigid body of the current shape (`sim::rigid_robot`).
+    Rigid(RigidRobot),
+}
+
+impl RobotBody {
+    /// The robot's multibody (motors mode).
+    pub(super) fn multibody(&self) -> Result<&RobotMultibody, SimError> {
+        match self {
+            RobotBody::Articulated(robot) => Ok(robot),
+            RobotBody::Rigid(_) => Err(SimError::Robot(
+                "the robot is one rigid body in kinematic mode, not a multibody".to_string(),
+            )),
+        }
+    }
+
+    /// The robot's rigid body (kinematic mode).
+    pub(super) fn rigid_robot(&self) -> Result<&RigidRobot, SimError> {
+        match self {
+            RobotBody::Rigid(robot) => Ok(robot),
+            RobotBody::Articulated(_) => Err(SimError::Robot(
+                "the robot is a multibody in motors mode, not one rigid body".to_string(),
+            )),
+        }
+    }
 }
 
 /// The Rapier world holding the robot, the ground, the optional load and the props.
@@ -44,16 +67,16 @@ pub struct World {
     pub(super) physics: PhysicsWorld,
     /// The robot as the simulator uses it.
     pub(super) description: Description,
-    /// The robot's multibody.
-    pub(super) robot: RobotMultibody,
+    /// The robot's bodies.
+    pub(super) robot: RobotBody,
     /// The feet, in the order of `links.feet`.
     pub(super) feet: Vec<Foot>,
     /// The ground's collider, if there is a ground.
     pub(super) ground: Option<ColliderHandle>,
     /// Kinematic mode: the model that gives the base the reaction of the joint motion.
     pub(super) momentum: MomentumModel,
-    /// The left and the right hand frames, if the robot has hands.
-    pub(super) hands: Option<Sides<Frame>>,
+    /// The hand links, if the robot has hands.
+    pub(super) hands: Option<Sides<String>>,
     /// The load's body, if there is a load.
     pub(super) load: Option<RigidBodyHandle>,
     /// The radius of the feet's balls, m.
@@ -139,28 +162,49 @@ impl World {
         self.failure.as_ref()
     }
 
-    /// Number of rigid bodies of the robot multibody (after merging fixed links).
+    /// Number of Rapier rigid bodies of the robot: one in kinematic mode, one per link
+    /// (after merging fixed links) in motors mode.
     pub fn robot_body_count(&self) -> usize {
-        self.robot.bodies.len()
+        match &self.robot {
+            RobotBody::Articulated(robot) => robot.bodies.len(),
+            RobotBody::Rigid(_) => 1,
+        }
     }
 
-    /// Number of degrees of freedom of the robot multibody (6 for the free root plus the
-    /// unfrozen joints).
+    /// Number of degrees of freedom Rapier simulates for the robot: 6 in kinematic mode, the
+    /// free root's 6 plus the unfrozen joints in motors mode.
     pub fn robot_dof_count(&self) -> usize {
-        self.robot.multibody(&self.physics).map_or(6, |m| m.ndofs())
+        match &self.robot {
+            RobotBody::Articulated(robot) => {
+                robot.multibody(&self.physics).map_or(6, |m| m.ndofs())
+            }
+            RobotBody::Rigid(_) => 6,
+        }
     }
 
     /// World pose of the frame of any link of the original URDF (merged links included), or
-    /// `None` for an unknown link.
+    /// `None` for an unknown link: in kinematic mode the kinematics' at the current state.
     pub fn link_pose(&self, link: &str) -> Option<Isometry3<f64>> {
-        let (body, offset) = self.description.link_frames.get(link)?;
-        let handle = self.robot.bodies.get(body)?;
-        Some(to_iso(self.physics.bodies.get(*handle)?.position()) * offset)
+        match &self.robot {
+            RobotBody::Articulated(robot) => {
+                let (body, offset) = self.description.link_frames.get(link)?;
+                let handle = robot.bodies.get(body)?;
+                Some(to_iso(self.physics.bodies.get(*handle)?.position()) * offset)
+            }
+            RobotBody::Rigid(_) => {
+                let m = &self.momentum;
+                let id = m.model.link_id(link).ok()?;
+                Some(*crate::kinematics::link_pose(&m.data, id))
+            }
+        }
     }
 
-    /// World pose of a link frame.
-    fn frame_pose(&self, frame: &Frame) -> Isometry3<f64> {
-        to_iso(self.physics.bodies[frame.body].position()) * frame.offset
+    /// The robot's root body: the base link's.
+    pub(super) fn root_body(&self) -> RigidBodyHandle {
+        match &self.robot {
+            RobotBody::Articulated(robot) => robot.root,
+            RobotBody::Rigid(robot) => robot.body,
+        }
     }
 
     /// The joint positions and velocities (kinematics order): the prescribed ones in
@@ -171,23 +215,24 @@ impl World {
         }
         let mut q = self.q0.clone();
         let mut qdot = DVector::zeros(q.len());
-        self.robot.read_joints(&self.physics, &mut q, &mut qdot);
+        if let RobotBody::Articulated(robot) = &self.robot {
+            robot.read_joints(&self.physics, &mut q, &mut qdot);
+        }
         (q, qdot)
     }
 
     /// The base pose and twist (base link origin's linear velocity, angular velocity, world
-    /// axes), from the multibody's root link and generalized velocity (current after a step,
-    /// unlike the rigid body's), the velocity moved from the root's centre of mass to its
-    /// origin.
+    /// axes): the robot body's in kinematic mode; in motors mode from the multibody's root
+    /// link and generalized velocity (current after a step, unlike the rigid body's), the
+    /// velocity moved from the root's centre of mass to its origin.
     pub(super) fn base_twist(&self) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
-        let root = &self.physics.bodies[self.robot.root];
-        let base_pose = to_iso(
-            &self
-                .robot
-                .root_pose(&self.physics)
-                .unwrap_or(*root.position()),
-        );
-        let (v_com, w) = self.robot.root_velocity(&self.physics).unwrap_or_else(|| {
+        let robot = match &self.robot {
+            RobotBody::Articulated(robot) => robot,
+            RobotBody::Rigid(robot) => return robot.twist(&self.physics),
+        };
+        let root = &self.physics.bodies[robot.root];
+        let base_pose = to_iso(&robot.root_pose(&self.physics).unwrap_or(*root.position()));
+        let (v_com, w) = robot.root_velocity(&self.physics).unwrap_or_else(|| {
             let (v, w) = (root.linvel(), root.angvel());
             (
                 Vector3::new(v.x as f64, v.y as f64, v.z as f64),
@@ -200,7 +245,7 @@ impl World {
 
     /// The root body's centre of mass in its own frame.
     pub(super) fn root_centre_of_mass(&self) -> Vector3<f64> {
-        let local = self.physics.bodies[self.robot.root].local_center_of_mass();
+        let local = self.physics.bodies[self.root_body()].local_center_of_mass();
         Vector3::new(local.x as f64, local.y as f64, local.z as f64)
     }
 
@@ -245,85 +290,15 @@ impl World {
             base_angular_velocity: w,
             q,
             qdot,
-            hands: self
-                .hands
-                .as_ref()
-                .map(|h| h.as_ref().map(|f| self.frame_pose(f))),
+            hands: self.hands.as_ref().and_then(|h| {
+                Some(Sides::new(
+                    self.link_pose(&h.right)?,
+                    self.link_pose(&h.left)?,
+                ))
+            }),
             load_pose: self.load.map(|h| to_iso(self.physics.bodies[h].position())),
             foot_forces,
             feet_in_contact,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use std::path::PathBuf;
-
-    use super::*;
-    use crate::robot::RobotDescription;
-
-    fn centauro(actuation: Actuation) -> World {
-        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/centauro");
-        let urdf = dir.join("centauro.urdf");
-        let config = SimConfig {
-            actuation,
-            ..SimConfig::for_robot(&RobotDescription::beside(&urdf).unwrap())
-        };
-        World::from_posture(&urdf, &dir.join("postures.yaml"), "home", config).unwrap()
-    }
-
-    /// The joint motion that the contact hook applies is the derivative of the link poses:
-    /// every link's origin velocity and angular velocity from `joint_motion` match central
-    /// differences of the poses the prescribed joints give at `q -/+ e qdot`.
-    #[test]
-    fn joint_motion_is_the_derivative_of_the_link_poses() {
-        let mut world = centauro(Actuation::Kinematic);
-        assert_eq!(world.robot_dof_count(), 6);
-        let q = world.prescribed.0.clone();
-        let n = q.len();
-        let frozen = world.frozen_joints();
-        let qdot = DVector::from_fn(n, |k, _| {
-            if frozen[k] {
-                0.0
-            } else {
-                0.3 * ((k as f64) * 1.7).sin() + 0.1
-            }
-        });
-        let motion = world.robot.joint_motion(&world.physics, qdot.as_slice());
-        assert_eq!(motion.len(), world.robot.bodies.len());
-        let e = 1e-3;
-        let poses = |world: &mut World, sign: f64| {
-            let q = &q + &qdot * (sign * e);
-            world
-                .robot
-                .set_prescribed_positions(q.as_slice(), &mut world.physics)
-                .unwrap();
-            motion
-                .iter()
-                .map(|m| to_iso(world.physics.bodies[m.body].position()))
-                .collect::<Vec<_>>()
-        };
-        let (minus, plus) = (poses(&mut world, -1.0), poses(&mut world, 1.0));
-        let mut moving = 0;
-        for ((m, a), b) in motion.iter().zip(&minus).zip(&plus) {
-            let linear = (b.translation.vector - a.translation.vector) / (2.0 * e);
-            let angular = (b.rotation * a.rotation.inverse()).scaled_axis() / (2.0 * e);
-            let v = Vector3::new(m.linear.x as f64, m.linear.y as f64, m.linear.z as f64);
-            let w = Vector3::new(m.angular.x as f64, m.angular.y as f64, m.angular.z as f64);
-            // f32 poses: differences of 2e-3 rad resolve rates to about 1e-4 relative.
-            assert!(
-                (linear - v).norm() < 2e-3 * (1.0 + v.norm()),
-                "{linear} vs {v}"
-            );
-            assert!(
-                (angular - w).norm() < 2e-3 * (1.0 + w.norm()),
-                "{angular} vs {w}"
-            );
-            if w.norm() > 0.1 {
-                moving += 1;
-            }
-        }
-        assert!(moving > 20, "only {moving} links turn");
     }
 }

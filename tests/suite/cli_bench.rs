@@ -15,19 +15,19 @@ fn bench_sim_prints_one_consistent_row_per_actuation_mode() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 3, "{out}");
     assert!(lines[0].starts_with("setting"), "{out}");
-    // 36 bodies (fixed links merged). Motors: 6 + 35 DoF (neck, velodyne, F/T and wheels
-    // frozen); kinematic: the 6 of the free root, the joints being prescribed.
-    for ((line, label), dofs) in lines[1..]
+    // Kinematic: one rigid body of 6 DoF, the joints being prescribed. Motors: 36 bodies
+    // (fixed links merged), 6 + 35 DoF (neck, velodyne, F/T and wheels frozen).
+    for ((line, label), bodies_dofs) in lines[1..]
         .iter()
         .zip(["kinematic (default)", "motors"])
-        .zip([6.0, 41.0])
+        .zip([[1.0, 6.0], [36.0, 41.0]])
     {
         assert!(line.starts_with(label), "{line}");
         let fields: Vec<f64> = line[label.len()..]
             .split_whitespace()
             .map(|f| f.parse().unwrap())
             .collect();
-        assert_eq!(fields[..2], [36.0, dofs], "{line}");
+        assert_eq!(fields[..2], bodies_dofs, "{line}");
         let (step_ms, rtf) = (fields[2], fields[3]);
         assert!(step_ms > 0.0 && rtf > 0.0, "{line}");
         // The real-time factor is the 2 ms physics step over its wall time. Both are printed

@@ -121,13 +121,19 @@ fn assert_conserved(what: &str, actuation: Actuation, r: &Conservation) {
         r.carried.0 > 0.1 && r.carried.1 > 0.1,
         "{what}: the swing must carry momentum"
     );
+    // Kinematic mode's one rigid body keeps both within 3e-5 of what the swing carries
+    // (2026-12-25); the motors' multibody within 0.5 %.
+    let share = match actuation {
+        Actuation::Kinematic => 1e-4,
+        Actuation::Motors => 1e-2,
+    };
     assert!(
-        r.drift.0 < 0.01 * r.carried.0,
+        r.drift.0 < share * r.carried.0,
         "{what} ({actuation:?}): linear momentum {:.3e}",
         r.drift.0
     );
     assert!(
-        r.drift.1 < 0.01 * r.carried.1,
+        r.drift.1 < share * r.carried.1,
         "{what} ({actuation:?}): angular momentum {:.3e}",
         r.drift.1
     );
