@@ -1,5 +1,8 @@
 //! The hierarchies of the secondary tasks and the switch between them (paper eqs. 11-12).
 
+use std::cell::Cell;
+use std::time::Instant;
+
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::grasp::TaskBox;
@@ -139,6 +142,32 @@ pub struct Controller {
     /// The time of the last command, for the guard's release.
     last_time: Option<f64>,
     command: Command,
+    times: SolveTimes,
+}
+
+/// What the commands of a [`Controller`] cost so far: how many it gave, how many
+/// hierarchy solves they took and the wall time of the first solve of each command against
+/// that of the rest. The rest are the re-solves the joints' saturation asks for (a joint
+/// held at its bound, the yield's trials, the top level solved alone) and, with a relative
+/// grasp, those of the common-pose box. Measured with [`std::time::Instant`] only: the
+/// timing changes no number of any command.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolveTimes {
+    /// Commands given ([`Controller::command_in_box`] calls).
+    pub commands: u64,
+    /// Hierarchy solves (at least one per command; the top level solved alone counts one).
+    pub solves: u64,
+    /// Wall time of the first solve of every command, s.
+    pub first_solve_s: f64,
+    /// Wall time of the rest of every command (the re-solves and the command's residuals), s.
+    pub resolve_s: f64,
+}
+
+impl SolveTimes {
+    /// The solves beyond the first of each command.
+    pub fn resolves(&self) -> u64 {
+        self.solves.saturating_sub(self.commands)
+    }
 }
 
 /// The damping threshold of each task's level (method.md section 6.2): its damped inverse
@@ -234,7 +263,13 @@ impl Controller {
                 manipulability_scale: 1.0,
                 heading_rate_left: 0.0,
             },
+            times: SolveTimes::default(),
         }
+    }
+
+    /// What the commands cost so far ([`SolveTimes`]).
+    pub fn solve_times(&self) -> SolveTimes {
+        self.times
     }
 
     /// The controller with the manipulability task's yield settings (default:
@@ -301,7 +336,10 @@ impl Controller {
             thresholds: [th.balance, first_threshold, second_threshold],
             composition: self.composition,
             empty: Task::new(DMatrix::zeros(0, dim), DVector::zeros(0)),
+            solves: Cell::new(0),
+            first_solved: Cell::new(None),
         };
+        let started = Instant::now();
         let dt = self.last_time.map_or(0.0, |last| t - last);
         let held_from_start = bounds.iter().filter(|b| b.lower == b.upper).count();
         let yields = self.yielding.settings().enabled && priority == Priority::Position;
@@ -325,7 +363,14 @@ impl Controller {
             lowest
         };
         self.yielding.set(if yields { lowest.scale } else { 1.0 });
-        self.finish_command(&levels, bounds, lowest.left_out, dt, t);
+        let alone = self.finish_command(&levels, bounds, lowest.left_out, dt, t);
+        let finished = Instant::now();
+        let first = levels.first_solved.get().unwrap_or(finished);
+        let times = &mut self.times;
+        times.commands += 1;
+        times.solves += levels.solves.get() + u64::from(alone);
+        times.first_solve_s += first.saturating_duration_since(started).as_secs_f64();
+        times.resolve_s += finished.saturating_duration_since(first).as_secs_f64();
         &self.command
     }
 
@@ -389,7 +434,8 @@ impl Controller {
     /// The command from the saturation's solution (from `upper` when the lowest level was
     /// `left_out`), with what the step measured: the guard's weight, the yield's scale, the
     /// held joints, the top level's residual and, when joints beyond those held from the
-    /// start were held, its residual solved alone.
+    /// start were held, its residual solved alone. Returns whether the top level was solved
+    /// alone.
     fn finish_command(
         &mut self,
         levels: &Levels<'_>,
@@ -397,7 +443,7 @@ impl Controller {
         left_out: bool,
         dt: f64,
         time: f64,
-    ) {
+    ) -> bool {
         let balance = levels.balance;
         let dim = balance.jacobian.ncols();
         let offset = dim - bounds.len();
@@ -423,7 +469,8 @@ impl Controller {
         // With no joint held beyond those held from the start, the top level was solved
         // once, before the lower levels, which moved only in its null space: its solution
         // is the one it has alone.
-        command.top_residual_alone = if command.held.len() > held_from_start {
+        let alone = command.held.len() > held_from_start;
+        command.top_residual_alone = if alone {
             let (solver, saturation) = &mut self.alone;
             let top = &levels.thresholds[..1];
             saturation.solve(dim, offset, bounds, |held, nu_held, nu| {
@@ -434,6 +481,7 @@ impl Controller {
             command.top_residual
         };
         command.heading_rate_left = 0.0;
+        alone
     }
 
     /// The last command ([`Controller::command_in_box`], then

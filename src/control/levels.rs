@@ -2,6 +2,9 @@
 //! order) solved for one set of held joints, in the chosen composition, with the position
 //! task's box kept by an active set of its coordinates (method.md sections 6.7 and 6.11).
 
+use std::cell::Cell;
+use std::time::Instant;
+
 use nalgebra::{DMatrix, DVector};
 
 use super::grasp::TaskBox;
@@ -61,6 +64,10 @@ pub(super) struct Levels<'a> {
     pub composition: Composition,
     /// A task of no rows, for the lowest level left out.
     pub empty: Task,
+    /// The hierarchy solves of these levels so far (every [`Levels::solve`]).
+    pub solves: Cell<u64>,
+    /// When the first solve ended (timing only: it changes no number of the command).
+    pub first_solved: Cell<Option<Instant>>,
 }
 
 impl Levels<'_> {
@@ -114,6 +121,11 @@ impl Levels<'_> {
                 let nu_literal = literal_composition(&b, &f, &s, &p0, self.thresholds);
                 nu.copy_from(&(nu_literal + nu_held));
             }
+        }
+        let solves = self.solves.get() + 1;
+        self.solves.set(solves);
+        if solves == 1 {
+            self.first_solved.set(Some(Instant::now()));
         }
     }
 

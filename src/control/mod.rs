@@ -31,6 +31,7 @@ pub use grasp::{
 pub use hand_reference::{HandGoal, HandReferences};
 pub use hierarchy::{
     Command, Composition, Controller, DampingThresholds, Hierarchy, HierarchyKind, Priority,
+    SolveTimes,
 };
 pub use limits::{Saturation, VelocityBounds, joint_velocity_bounds, scale_into_bounds};
 pub use literal::literal_composition;

@@ -10,7 +10,7 @@ use super::evaluation::Evaluation;
 use super::hand_reference::{HandGoal, HandReferences};
 use super::{
     BalanceReference, CarriedLoad, Command, Controller, JointMotion, OrientationHold,
-    RelativeGrasp, Task, TaskBox, TimeScaling, TimeScalingSettings, VelocityBounds,
+    RelativeGrasp, SolveTimes, Task, TaskBox, TimeScaling, TimeScalingSettings, VelocityBounds,
     WheelHeadingHold, balance_task, carried_angular_momentum, common_pose_box, error_clamp,
     heading_turn, joint_velocity_bounds, manipulability_task, position_task, relative_pose_task,
 };
@@ -260,6 +260,12 @@ impl TransferController {
     /// The last command ([`TransferController::step`]).
     pub fn command(&self) -> &Command {
         self.controller.last_command()
+    }
+
+    /// What the commands cost so far: commands, hierarchy solves, first solves against
+    /// re-solves ([`Controller::solve_times`]).
+    pub fn solve_times(&self) -> SolveTimes {
+        self.controller.solve_times()
     }
 
     /// The joint part of the last command, in the kinematics' joint order.

@@ -2,10 +2,13 @@
 //! joint velocities sent back and the trace row, with every reference, workspace and buffer
 //! kept from step to step. `mantra run`, the benchmarks and any other caller share it.
 
+use std::time::Instant;
+
 use nalgebra::Vector3;
 
 use super::error::ExperimentError;
 use super::robot::{RobotKinematics, description_of};
+use super::timing::{LoopTimes, lap};
 use crate::control::{
     BalanceReference, BalanceSettings, CarriedLoad, Controller, Evaluation, Grasp, HandGoal,
     Hierarchy, HierarchyKind, JointLimits, LIMIT_MARGIN, TransferController, TransferSettings,
@@ -57,6 +60,7 @@ pub struct ControlLoop {
     with_load: bool,
     joints_in_trace: bool,
     extra: Vec<f64>,
+    times: LoopTimes,
 }
 
 impl ControlLoop {
@@ -108,12 +112,18 @@ impl ControlLoop {
             with_load,
             joints_in_trace,
             extra: Vec::with_capacity(extra),
+            times: LoopTimes::default(),
         })
     }
 
     /// The robot's kinematics (its model; the evaluation of the last step).
     pub fn robot(&self) -> &RobotKinematics {
         &self.robot
+    }
+
+    /// The wall time of the parts of the steps taken so far ([`LoopTimes`]).
+    pub fn times(&self) -> LoopTimes {
+        self.times
     }
 
     /// The transfer controller.
@@ -157,9 +167,14 @@ impl ControlLoop {
     /// [`TransferController::step`] and the trace row (errors against the references,
     /// `d(M, M_hat)`).
     pub fn step(&mut self, t: f64, state: &RobotState) -> Result<ControlStep<'_>, RunFailure> {
+        let mut clock = Instant::now();
+        let times = &mut self.times;
+        times.steps += 1;
         self.robot.evaluate(state)?;
+        times.kinematics_s += lap(&mut clock);
         let eval = self.robot.evaluation();
         let md = self.profile.at(t, self.duration)?;
+        times.desired_s += lap(&mut clock);
         self.extra.clear();
         if self.with_load {
             let pose = state.load_pose.ok_or(RunFailure::MissingLoad)?;
@@ -168,9 +183,11 @@ impl ControlLoop {
         if self.joints_in_trace {
             self.extra.extend(state.q.iter());
         }
+        times.row_s += lap(&mut clock);
         let figures =
             self.controller
                 .step(t, eval, state.q.as_slice(), state.load_pose.as_ref(), &md)?;
+        times.controller_s += lap(&mut clock);
         let c = &self.controller;
         let command = c.command();
         let (pos_err, com_err, feet_drift) = errors(eval, c.hand_goals(), c.balance());
@@ -186,6 +203,7 @@ impl ControlLoop {
             md,
             extra: &self.extra,
         };
+        times.row_s += lap(&mut clock);
         Ok(ControlStep {
             command,
             qdot: c.joint_velocities(),

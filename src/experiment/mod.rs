@@ -12,6 +12,7 @@ pub mod slurm;
 mod start_posture;
 pub mod sweep;
 mod tally;
+mod timing;
 
 pub use control_loop::{ControlLoop, LOAD_COLUMNS, RunFailure};
 pub use desired::{DesiredProfile, desired_profile};
@@ -20,3 +21,4 @@ pub use outputs::{ATTAINABLE_FILE, RUN_OUTPUTS};
 pub use robot::RobotKinematics;
 pub use run::{Prepared, RunOptions, RunReport, Simulated, StateLog, collect_states, prepare, run};
 pub use start_posture::{StartPostureError, into_operational_ranges};
+pub use timing::{LoopTimes, RunTimes};

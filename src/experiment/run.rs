@@ -10,6 +10,7 @@ use super::desired::{DesiredProfile, desired_profile};
 use super::error::ExperimentError;
 use super::robot::description_of;
 use super::tally::RunTally;
+use super::timing::{RunTimes, lap};
 use crate::control::HierarchyKind;
 use crate::control::LIMIT_MARGIN;
 use crate::io::write_atomic;
@@ -48,6 +49,8 @@ pub struct RunReport {
     pub trace: Trace,
     /// Whether the model came from the cache.
     pub cached_model: bool,
+    /// Where the run's wall time went.
+    pub times: RunTimes,
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), ExperimentError> {
@@ -108,6 +111,8 @@ pub struct Prepared {
     /// The joints of the named start posture moved into the robot's operational ranges
     /// (and the leg joints re-solved with them) before the run; empty when none was outside.
     pub start_changes: Vec<JointChange>,
+    /// Wall time spent on the desired profile (learning or reading the model, the GMR), s.
+    pub desired_time: f64,
 }
 
 /// How the control loop of [`Prepared::simulate`] ended.
@@ -149,7 +154,9 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
     // The desired profile, one point per control step.
     let period = s.control.period;
     let steps = (s.control.duration / period).round() as usize;
+    let started = Instant::now();
     let desired = desired_profile(s, steps + 1, cache_dir)?;
+    let desired_time = started.elapsed().as_secs_f64();
 
     let config = sim_config(s, &robot, base);
     let world = World::from_urdf_file(&s.robot.urdf, q0.joints.as_slice(), config)?;
@@ -168,6 +175,7 @@ pub fn prepare(s: &Scenario, cache_dir: &Path, joints: bool) -> Result<Prepared,
         steps,
         period,
         start_changes,
+        desired_time,
     })
 }
 
@@ -233,6 +241,8 @@ impl Prepared {
 /// first. The observers of `options` see every step; they finish after the outputs are
 /// written, and the first observer's error is then the run's result.
 pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentError> {
+    let run_started = Instant::now();
+    let mut clock = run_started;
     let out = &options.out;
     super::outputs::clear_stale_outputs(out)?;
     write(&out.join("scenario.yaml"), s.to_yaml().as_bytes())?;
@@ -240,8 +250,11 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         .cache_dir
         .clone()
         .unwrap_or_else(|| out.parent().unwrap_or(Path::new(".")).join(".cache"));
+    let mut io = lap(&mut clock);
     let mut prepared = prepare(s, &cache_dir, options.joints)?;
+    let setup = lap(&mut clock) - prepared.desired_time;
     write_desired(out, &prepared.desired)?;
+    io += lap(&mut clock);
     let trace_error = |file: &str| {
         let path = out.join(file);
         move |source| ExperimentError::Trace { path, source }
@@ -252,9 +265,12 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     let mut postures = PostureSampler::new(s, &prepared);
     let mut observers = Watching::start(s, out, &prepared, &options.observers)?;
     let mut tally = RunTally::new();
+    let mut pushing = 0.0;
     let started = Instant::now();
     let simulated = prepared.simulate_steps(|state, step| {
+        let pushed = Instant::now();
         trace.push_step(&step.row)?;
+        pushing += pushed.elapsed().as_secs_f64();
         tally.push(step);
         postures.push(state, step.row.t);
         observers.observe(state, step);
@@ -263,6 +279,45 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
     });
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
+    clock = Instant::now();
+    let summary = write_outputs(s, out, &prepared, &trace, postures, wall, &simulated)?;
+    let summary = tally
+        .into_summary(summary)
+        .with_start_changes(prepared.start_changes.clone());
+    write(&out.join("summary.json"), summary.to_json().as_bytes())?;
+    observers.finish()?;
+    io += lap(&mut clock);
+    let control = &prepared.control;
+    let mut times = RunTimes::from_loop(control.times(), control.controller().solve_times());
+    times.desired_s += prepared.desired_time;
+    times.trace_s += pushing;
+    times.setup_s = setup;
+    times.physics_s = simulated.physics_time;
+    times.io_s = io;
+    times.wall_s = run_started.elapsed().as_secs_f64();
+    Ok(RunReport {
+        summary,
+        trace,
+        cached_model: prepared.desired.cached,
+        times,
+    })
+}
+
+/// Writes the postures and the trace of a finished loop and returns the summary computed
+/// from the trace (with the physics' share of the loop's `wall` time).
+fn write_outputs(
+    s: &Scenario,
+    out: &Path,
+    prepared: &Prepared,
+    trace: &Trace,
+    postures: PostureSampler,
+    wall: f64,
+    simulated: &Simulated,
+) -> Result<Summary, ExperimentError> {
+    let trace_error = |file: &str| {
+        let path = out.join(file);
+        move |source| ExperimentError::Trace { path, source }
+    };
     let joint_names = prepared.control.robot().model().joint_names();
     let postures_csv = crate::scene::postures_csv(&joint_names, &postures.finish())
         .map_err(trace_error(crate::scene::POSTURES_FILE))?;
@@ -283,19 +338,12 @@ pub fn run(s: &Scenario, options: &RunOptions) -> Result<RunReport, ExperimentEr
         hierarchy: s.hierarchy().as_str().to_string(),
         switch_time: s.control.switch_time,
     };
-    let summary = Summary::from_trace(info, &trace, wall, simulated_time, simulated.failure)
-        .map_err(trace_error("summary.json"))?
-        .with_time_split(simulated.physics_time);
-    let summary = tally
-        .into_summary(summary)
-        .with_start_changes(prepared.start_changes.clone());
-    write(&out.join("summary.json"), summary.to_json().as_bytes())?;
-    observers.finish()?;
-    Ok(RunReport {
-        summary,
-        trace,
-        cached_model: prepared.desired.cached,
-    })
+    let failure = simulated.failure.clone();
+    Ok(
+        Summary::from_trace(info, trace, wall, simulated_time, failure)
+            .map_err(trace_error("summary.json"))?
+            .with_time_split(simulated.physics_time),
+    )
 }
 
 /// Writes the learned model (when the run learned one) and the desired profile.

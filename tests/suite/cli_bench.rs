@@ -43,7 +43,7 @@ fn bench_rejects_unknown_targets_and_bad_counts() {
     for (args, want) in [
         (
             &["gpu"][..],
-            "WHAT: unknown benchmark `gpu` (available: sim)",
+            "WHAT: unknown benchmark `gpu` (available: sim, run)",
         ),
         (&["sim", "--repeat", "0"][..], "--repeat must be at least 1"),
         (

@@ -20,6 +20,7 @@ mod entry_points;
 mod architecture_layering;
 mod cli_attainable;
 mod cli_bench;
+mod cli_bench_run;
 mod cli_inspect;
 mod cli_learn;
 mod cli_paper;
