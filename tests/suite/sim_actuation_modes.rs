@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use mantra::experiment::RunReport;
+use mantra::scenario::PhysicsConfig;
 use serde_json::json;
 
 use crate::common;
@@ -301,19 +302,21 @@ fn convergence(
 ///
 /// The judgement, at every row: distance of the means <= bound + 3 se, against the 0.5 ms
 /// ensemble: 1 mm for the hand error, feet drift, CoM error and base position, 2 % for
-/// manip_dist. The default step's ensemble must itself be rounding-insensitive in hand, feet,
+/// manip_dist; C5 must pass at the default too. 5 and 10 ms are printed: 5 ms passes this
+/// judgement but misses the slip that 0.5-2 ms show for a one-step command jump
+/// (`experiment_time_scaling.rs`, method.md 8.2), so the default stays 2 ms. The default step's ensemble must itself be rounding-insensitive in hand, feet,
 /// CoM and base (spread below a tenth of the bound), so that for them the judgement is the
 /// bound itself. The figures of every step are printed for the table of docs/measurements.md.
 #[test]
 #[ignore = "study"]
 fn the_default_physics_step_is_converged() {
     let path = scenarios().join("sm_prescrewing.yaml");
-    let ensembles: Vec<Ensemble> = [0.0005, 0.001, 0.002, 0.005]
+    let ensembles: Vec<Ensemble> = [0.0005, 0.001, 0.002, 0.005, 0.01]
         .into_iter()
         .map(|h| Ensemble::run(&path, h))
         .collect();
     let (finest, fine, default) = (&ensembles[0], &ensembles[1], &ensembles[2]);
-    assert_eq!(default.step, 0.002);
+    assert_eq!(default.step, PhysicsConfig::default().step);
     let scalar =
         |c: &'static str| move |r: &RunReport, k: usize| vec![r.trace.numbers(c).unwrap()[k]];
     let base = |r: &RunReport, k: usize| {
@@ -366,7 +369,45 @@ fn the_default_physics_step_is_converged() {
         }
         eprintln!("{line}");
     }
+    failures.extend(c5_converges_at_the_default_step());
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// C5 (fixed grasp) at the default step against 0.5 ms, single runs (its members
+/// agree to 0.002 mm, so one run per step judges it): hand, feet, CoM and base within 1 mm,
+/// manip_dist within 2 %. Returns the quantities out of bound.
+fn c5_converges_at_the_default_step() -> Vec<String> {
+    let path = scenarios().join("c5_carrying.yaml");
+    let step = PhysicsConfig::default().step;
+    let (fine, default) = (
+        run(&path, &[("physics.step", json!(0.0005))]).0,
+        run(&path, &[("physics.step", json!(step))]).0,
+    );
+    let mut failures = Vec::new();
+    for (column, bound, relative) in [
+        ("pos_err", 1e-3, false),
+        ("feet_drift", 1e-3, false),
+        ("com_err", 1e-3, false),
+        ("base_x", 1e-3, false),
+        ("base_y", 1e-3, false),
+        ("base_z", 1e-3, false),
+        ("manip_dist", 0.02, true),
+    ] {
+        let (a, b) = (
+            fine.trace.numbers(column).unwrap(),
+            default.trace.numbers(column).unwrap(),
+        );
+        let worst = a
+            .iter()
+            .zip(b.iter())
+            .map(|(x, y)| (x - y).abs() / if relative { x.abs() } else { 1.0 })
+            .fold(0.0, f64::max);
+        eprintln!("C5 at {} ms, {column}: {worst:.2e} from 0.5 ms", step * 1e3);
+        if worst > bound {
+            failures.push(format!("C5 {column}: {worst} (bound {bound})"));
+        }
+    }
+    failures
 }
 
 /// Six right-hand targets (two to the side, one far forward, one low, one high, one to the
