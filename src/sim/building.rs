@@ -414,14 +414,12 @@ fn insert_robot(
     let mut feet = Vec::with_capacity(config.links.feet.len());
     if config.actuation == Actuation::Kinematic {
         momentum.evaluate(base, q0)?;
-        let model = &momentum.model;
         let mut robot =
-            RigidRobot::insert(description, model, base, config.ground_friction, physics)?;
+            RigidRobot::insert(description, momentum, base, config.ground_friction, physics)?;
         for foot in &config.links.feet {
-            let link = model
-                .link_id(foot)
-                .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
+            let link = momentum.link(foot)?;
             let collider = ball(&Isometry3::identity()).build();
+            let model = &momentum.model;
             let collider = robot.attach(model, physics, collider, link, Isometry3::identity());
             feet.push(Foot { collider });
         }
@@ -502,11 +500,7 @@ fn attach_load(
     let hand_pose = |robot: &RobotBody, physics: &PhysicsWorld, link: &str| match robot {
         RobotBody::Articulated(robot) => body_frame(description, robot, link)
             .map(|f| to_iso(physics.bodies[f.body].position()) * f.offset),
-        RobotBody::Rigid(_) => momentum
-            .model
-            .link_id(link)
-            .map(|id| *link_pose(&momentum.data, id))
-            .map_err(|e| SimError::Robot(format!("momentum model: {e}"))),
+        RobotBody::Rigid(_) => momentum.link(link).map(|id| *link_pose(&momentum.data, id)),
     };
     let centre = (hand_pose(robot, physics, &hands.right)?.translation.vector
         + hand_pose(robot, physics, &hands.left)?.translation.vector)
@@ -523,11 +517,7 @@ fn attach_load(
         }
         RobotBody::Rigid(rigid) => {
             for (_, hand) in hands.iter() {
-                let id = momentum
-                    .model
-                    .link_id(hand)
-                    .map_err(|e| SimError::Robot(format!("momentum model: {e}")))?;
-                rigid.weld(physics, &momentum.data, id, body);
+                rigid.weld(physics, &momentum.data, momentum.link(hand)?, body);
             }
         }
     }

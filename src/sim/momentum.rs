@@ -11,8 +11,8 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 
 use crate::kinematics::{
-    BaseKind, BodyMotion, Data, Model, base_velocity_for_momentum, centroidal_momentum_matrix,
-    forward_kinematics, joint_motion,
+    BaseKind, BodyMotion, Data, LinkId, Model, base_velocity_for_momentum,
+    centroidal_momentum_matrix, forward_kinematics, joint_motion,
 };
 
 use super::actuation::limited_velocity;
@@ -61,6 +61,13 @@ impl MomentumModel {
             a_g,
             joint_motion: Vec::new(),
         })
+    }
+
+    /// The kinematics' link named `name`.
+    pub(super) fn link(&self, name: &str) -> Result<LinkId, SimError> {
+        self.model
+            .link_id(name)
+            .map_err(|e| SimError::Robot(format!("momentum model: {e}")))
     }
 
     /// Evaluates the robot with its base at `pose` and its joints at `q`: forward

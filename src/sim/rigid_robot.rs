@@ -16,6 +16,7 @@ use crate::kinematics::{Data, LinkId, Model, link_pose};
 use super::config::Actuation;
 use super::description::Description;
 use super::error::SimError;
+use super::momentum::MomentumModel;
 use super::robot::{robot_collider, to_iso, to_pose};
 
 /// A robot collider: where it sits on its link, and which body of the kinematics moves it.
@@ -28,7 +29,7 @@ struct Part {
 
 /// A weld of the load to a hand: the fixed joint and the load's pose in the hand's frame.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Weld {
+struct Weld {
     joint: ImpulseJointHandle,
     hand: LinkId,
     grip: Isometry3<f64>,
@@ -55,20 +56,13 @@ pub(crate) struct CompositeInertia {
     pub inertia: Matrix3<f64>,
 }
 
-/// The kinematics' link named `name`.
-fn link_of(model: &Model, name: &str) -> Result<LinkId, SimError> {
-    model
-        .link_id(name)
-        .map_err(|e| SimError::Robot(format!("momentum model: {e}")))
-}
-
 impl RigidRobot {
     /// Inserts the body at `base` and the colliders of `description` on it (the URDF
     /// collision shapes by rapier3d-urdf, the mesh hulls), each tagged with its kinematics
     /// body for the contact hook (`user_data = body + 1`; 0 is no robot collider).
     pub(crate) fn insert(
         description: &Description,
-        model: &Model,
+        momentum: &MomentumModel,
         base: &Isometry3<f64>,
         wheel_friction: f64,
         physics: &mut PhysicsWorld,
@@ -97,10 +91,10 @@ impl RigidRobot {
         let urdf = UrdfRobot::from_robot(&description.robot, options, std::path::Path::new("."));
         for link in urdf.links {
             let name = &description.robot.links[link.urdf_link_index].name;
-            let id = link_of(model, name)?;
+            let id = momentum.link(name)?;
             for c in link.colliders {
                 let offset = to_iso(c.collider.position());
-                robot.attach(model, physics, c.collider, id, offset);
+                robot.attach(&momentum.model, physics, c.collider, id, offset);
             }
         }
         for hull in &description.hulls {
@@ -110,8 +104,14 @@ impl RigidRobot {
                 Actuation::Kinematic,
             )
             .build();
-            let id = link_of(model, &hull.body)?;
-            robot.attach(model, physics, collider, id, Isometry3::identity());
+            let id = momentum.link(&hull.body)?;
+            robot.attach(
+                &momentum.model,
+                physics,
+                collider,
+                id,
+                Isometry3::identity(),
+            );
         }
         Ok(robot)
     }
@@ -183,11 +183,14 @@ impl RigidRobot {
         let centre = r.inverse() * (composite.centre - base.translation.vector);
         let inertia = r.matrix().transpose() * composite.inertia * r.matrix();
         let f = |x: f64| x as Real;
-        let columns: Vec<Real> = inertia.iter().map(|&x| f(x)).collect();
+        let mut columns: [Real; 9] = [0.0; 9];
+        for (c, x) in columns.iter_mut().zip(inertia.iter()) {
+            *c = f(*x);
+        }
         let principal = MassProperties::with_inertia_matrix(
             Vector::new(f(centre.x), f(centre.y), f(centre.z)),
             f(composite.mass),
-            Matrix::from_cols_slice(&columns),
+            Matrix::from_cols_array(&columns),
         );
         let PhysicsWorld {
             bodies, colliders, ..
@@ -195,6 +198,13 @@ impl RigidRobot {
         let body = &mut bodies[self.body];
         body.set_additional_mass_properties(principal, false);
         body.recompute_mass_properties_from_colliders(colliders);
+    }
+
+    /// The body's centre of mass from its origin (the base origin), world axes.
+    fn centre_arm(body: &RigidBody) -> Vector3<f64> {
+        let local = body.local_center_of_mass();
+        to_iso(body.position()).rotation
+            * Vector3::new(local.x as f64, local.y as f64, local.z as f64)
     }
 
     /// Sets the body's twist: `v_origin` the base origin's velocity and `w` the angular
@@ -207,10 +217,7 @@ impl RigidRobot {
         w: &Vector3<f64>,
     ) {
         let body = &mut physics.bodies[self.body];
-        let pose = to_iso(body.position());
-        let local = body.local_center_of_mass();
-        let arm = pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
-        let v = v_origin + w.cross(&arm);
+        let v = v_origin + w.cross(&Self::centre_arm(body));
         let f = |x: f64| x as Real;
         body.set_linvel(Vector::new(f(v.x), f(v.y), f(v.z)), false);
         body.set_angvel(Vector::new(f(w.x), f(w.y), f(w.z)), false);
@@ -222,9 +229,7 @@ impl RigidRobot {
         physics: &PhysicsWorld,
     ) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
         let body = &physics.bodies[self.body];
-        let pose = to_iso(body.position());
-        let local = body.local_center_of_mass();
-        let arm = pose.rotation * Vector3::new(local.x as f64, local.y as f64, local.z as f64);
+        let (pose, arm) = (to_iso(body.position()), Self::centre_arm(body));
         let (v, w) = (body.linvel(), body.angvel());
         let v = Vector3::new(v.x as f64, v.y as f64, v.z as f64);
         let w = Vector3::new(w.x as f64, w.y as f64, w.z as f64);
