@@ -27,6 +27,16 @@ where
     pub covariance: DMatrix<f64>,
 }
 
+/// One component's part of a GMR estimate at the current point (Mandel coordinates).
+struct ComponentEstimate {
+    /// Its tangent estimate `u_k`.
+    u: DVector<f64>,
+    /// Its transported cross-covariance `Sigma'_k,Mt`.
+    cross: DVector<f64>,
+    /// The transport `T` from its mean to the current point.
+    transport: DMatrix<f64>,
+}
+
 /// A GMR query engine over a learned [`Gmm`]. It carries the previous output as the start
 /// of the next query (method.md section 5); [`Gmr::reset`] forgets it.
 pub struct Gmr<'a, D: DimSub<U1>>
@@ -125,10 +135,10 @@ where
         let mut step = 0;
         let covariance = loop {
             let here = SpdPoint::new(&x).map_err(context)?;
-            let (u, covariance) = self.tangent_estimate(&here, &h, t).map_err(context)?;
             if step == GMR_ITERATIONS {
-                break covariance;
+                break self.conditional_covariance(&here, &h, t).map_err(context)?;
             }
+            let u = self.tangent_estimate(&here, &h, t).map_err(context)?;
             let u_m: OMatrix<f64, D, D> = unmandel(&u).map_err(context)?;
             x = here.exp(&u_m).map_err(context)?;
             step += 1;
@@ -141,32 +151,72 @@ where
         })
     }
 
-    /// `u = sum_k h_k u_k` at `here` and the conditional covariance there.
+    /// Component `k`'s tangent estimate at `here`, `u_k = Log_x(mu_M,k) + Sigma'_k,Mt /
+    /// Sigma'_k,tt (t - mu_t,k)`, and its transported cross-covariance `Sigma'_k,Mt = T
+    /// Sigma_k,Mt` (`T` the transport from `mu_M,k` to `here`), with `T` itself.
+    fn component_estimate(
+        &self,
+        k: usize,
+        here: &SpdPoint<D>,
+        t: f64,
+    ) -> Result<ComponentEstimate, spd::SpdError> {
+        let (c, point) = (&self.gmm.components[k], &self.points[k]);
+        let m = self.gmm.tangent_dim() - 1;
+        let tm = transport_map_from(point, here.point())?;
+        let s_mt = &tm * c.covariance.view((1, 0), (m, 1));
+        let mut uk = mandel(&here.log(point.point())?)?;
+        uk += &s_mt * ((t - c.mean_t) / c.covariance[(0, 0)]);
+        Ok(ComponentEstimate {
+            u: uk,
+            cross: s_mt.column(0).into_owned(),
+            transport: tm,
+        })
+    }
+
+    /// `u = sum_k h_k u_k` at `here` (the fixed-point update of [`Self::regress`]).
     fn tangent_estimate(
         &self,
         here: &SpdPoint<D>,
         h: &[f64],
         t: f64,
-    ) -> Result<(DVector<f64>, DMatrix<f64>), spd::SpdError> {
+    ) -> Result<DVector<f64>, spd::SpdError> {
+        let mut u = DVector::zeros(self.gmm.tangent_dim() - 1);
+        for (k, &hk) in h.iter().enumerate() {
+            if hk != 0.0 {
+                u += self.component_estimate(k, here, t)?.u * hk;
+            }
+        }
+        Ok(u)
+    }
+
+    /// The conditional covariance at `here`: `sum_k h_k (Sigma'_MM - Sigma'_Mt Sigma'_tM /
+    /// Sigma'_tt + u_k u_k^T) - u u^T` with `Sigma'_MM = T Sigma_MM T^T`, symmetrized.
+    fn conditional_covariance(
+        &self,
+        here: &SpdPoint<D>,
+        h: &[f64],
+        t: f64,
+    ) -> Result<DMatrix<f64>, spd::SpdError> {
         let m = self.gmm.tangent_dim() - 1;
         let mut u = DVector::zeros(m);
         let mut second = DMatrix::zeros(m, m);
-        for ((c, point), &hk) in self.gmm.components.iter().zip(&self.points).zip(h) {
+        for (k, &hk) in h.iter().enumerate() {
             if hk == 0.0 {
                 continue;
             }
-            // Sigma' = blockdiag(1, T) Sigma blockdiag(1, T)^T.
-            let tm = transport_map_from(point, here.point())?;
-            let s_tt = c.covariance[(0, 0)];
-            let s_mt = &tm * c.covariance.view((1, 0), (m, 1));
+            let ComponentEstimate {
+                u: uk,
+                cross: s_mt,
+                transport: tm,
+            } = self.component_estimate(k, here, t)?;
+            let c = &self.gmm.components[k];
             let s_mm = &tm * c.covariance.view((1, 1), (m, m)) * tm.transpose();
-            let mut uk = mandel(&here.log(point.point())?)?;
-            uk += &s_mt * ((t - c.mean_t) / s_tt);
             u += &uk * hk;
-            let conditional = s_mm - &s_mt * s_mt.transpose() / s_tt + &uk * uk.transpose();
+            let conditional =
+                s_mm - &s_mt * s_mt.transpose() / c.covariance[(0, 0)] + &uk * uk.transpose();
             second += conditional * hk;
         }
         let covariance = second - &u * u.transpose();
-        Ok((u, (&covariance + covariance.transpose()) * 0.5))
+        Ok((&covariance + covariance.transpose()) * 0.5)
     }
 }
