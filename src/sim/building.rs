@@ -96,7 +96,7 @@ impl World {
             )?),
             _ => None,
         };
-        if let RobotBody::Rigid(rigid) = &robot {
+        if let RobotBody::Rigid(rigid) = &mut robot {
             let inertia = momentum.evaluate(&base, &q0)?;
             rigid.shape(&mut physics, &momentum.data, &base, &inertia);
         }

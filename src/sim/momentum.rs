@@ -177,7 +177,7 @@ impl World {
     ) -> Result<(Vector6<f64>, Composite), SimError> {
         let q = self.prescribed.0.clone();
         let inertia = self.momentum.evaluate(pose, &q)?;
-        let robot = self.robot.rigid_robot()?;
+        let robot = self.robot.rigid_robot_mut()?;
         robot.shape(&mut self.physics, &self.momentum.data, pose, &inertia);
         let com = inertia.centre;
         let centroidal = about_centre(carried, &com);

@@ -42,6 +42,9 @@ pub(crate) struct RigidRobot {
     pub body: RigidBodyHandle,
     parts: Vec<Part>,
     welds: Vec<Weld>,
+    /// The centre of mass in the body's frame given by the last [`RigidRobot::shape`], as
+    /// Rapier stores it; Rapier's own sum over the colliders takes it at the next step.
+    centre: Vector3<f64>,
 }
 
 /// The composite rigid body of the robot at its current shape (world axes): mass, centre of
@@ -76,6 +79,7 @@ impl RigidRobot {
             body,
             parts: Vec::new(),
             welds: Vec::new(),
+            centre: Vector3::zeros(),
         };
         let options = UrdfLoaderOptions {
             create_colliders_from_collision_shapes: true,
@@ -158,9 +162,12 @@ impl RigidRobot {
     /// Gives the body the shape of the kinematics' last forward kinematics `data`, its base
     /// at `base`: every collider at `base^-1 T_link offset`, every weld's frame at
     /// `base^-1 T_hand grip`, and the mass properties of `composite` in the body's frame
-    /// (centre `R^T (c - o)`, inertia `R^T I R`), effective at once.
+    /// (centre `R^T (c - o)`, inertia `R^T I R`). Rapier sums the mass properties of a body
+    /// whose colliders moved at the start of its next step (a 3 x 3 eigendecomposition per
+    /// collider, 11 % of a run when done twice), so they are not summed here: until that
+    /// step the body's twist uses the centre kept in `self`.
     pub(crate) fn shape(
-        &self,
+        &mut self,
         physics: &mut PhysicsWorld,
         data: &Data,
         base: &Isometry3<f64>,
@@ -187,24 +194,19 @@ impl RigidRobot {
         for (c, x) in columns.iter_mut().zip(inertia.iter()) {
             *c = f(*x);
         }
+        let local = Vector::new(f(centre.x), f(centre.y), f(centre.z));
         let principal = MassProperties::with_inertia_matrix(
-            Vector::new(f(centre.x), f(centre.y), f(centre.z)),
+            local,
             f(composite.mass),
             Matrix::from_cols_array(&columns),
         );
-        let PhysicsWorld {
-            bodies, colliders, ..
-        } = physics;
-        let body = &mut bodies[self.body];
-        body.set_additional_mass_properties(principal, false);
-        body.recompute_mass_properties_from_colliders(colliders);
+        physics.bodies[self.body].set_additional_mass_properties(principal, false);
+        self.centre = Vector3::new(local.x as f64, local.y as f64, local.z as f64);
     }
 
     /// The body's centre of mass from its origin (the base origin), world axes.
-    fn centre_arm(body: &RigidBody) -> Vector3<f64> {
-        let local = body.local_center_of_mass();
-        to_iso(body.position()).rotation
-            * Vector3::new(local.x as f64, local.y as f64, local.z as f64)
+    fn centre_arm(&self, body: &RigidBody) -> Vector3<f64> {
+        to_iso(body.position()).rotation * self.centre
     }
 
     /// Sets the body's twist: `v_origin` the base origin's velocity and `w` the angular
@@ -217,7 +219,7 @@ impl RigidRobot {
         w: &Vector3<f64>,
     ) {
         let body = &mut physics.bodies[self.body];
-        let v = v_origin + w.cross(&Self::centre_arm(body));
+        let v = v_origin + w.cross(&self.centre_arm(body));
         let f = |x: f64| x as Real;
         body.set_linvel(Vector::new(f(v.x), f(v.y), f(v.z)), false);
         body.set_angvel(Vector::new(f(w.x), f(w.y), f(w.z)), false);
@@ -229,7 +231,7 @@ impl RigidRobot {
         physics: &PhysicsWorld,
     ) -> (Isometry3<f64>, Vector3<f64>, Vector3<f64>) {
         let body = &physics.bodies[self.body];
-        let (pose, arm) = (to_iso(body.position()), Self::centre_arm(body));
+        let (pose, arm) = (to_iso(body.position()), self.centre_arm(body));
         let (v, w) = (body.linvel(), body.angvel());
         let v = Vector3::new(v.x as f64, v.y as f64, v.z as f64);
         let w = Vector3::new(w.x as f64, w.y as f64, w.z as f64);
@@ -263,7 +265,7 @@ mod tests {
         for _ in 0..5 {
             world.step().unwrap();
         }
-        let robot = world.robot.rigid_robot().unwrap();
+        let robot = world.robot.rigid_robot_mut().unwrap();
         let (model, data) = (&world.momentum.model, &world.momentum.data);
         assert!(robot.parts.len() > 30, "{} colliders", robot.parts.len());
         for part in &robot.parts {

@@ -43,8 +43,8 @@ impl RobotBody {
         }
     }
 
-    /// The robot's rigid body (kinematic mode).
-    pub(super) fn rigid_robot(&self) -> Result<&RigidRobot, SimError> {
+    /// The robot's rigid body (kinematic mode), for writing.
+    pub(super) fn rigid_robot_mut(&mut self) -> Result<&mut RigidRobot, SimError> {
         match self {
             RobotBody::Rigid(robot) => Ok(robot),
             RobotBody::Articulated(_) => Err(SimError::Robot(
