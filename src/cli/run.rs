@@ -64,6 +64,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             share(control)
         );
     }
+    if let Some(gap) = &s.joint_gap {
+        println!(
+            "  joints between multibodies: gap max {:.3} mm, mean {:.3} mm",
+            gap.max_m * 1e3,
+            gap.mean_m * 1e3
+        );
+    }
     if !s.start_posture_changes.is_empty() {
         let moved: Vec<String> = s
             .start_posture_changes

@@ -20,7 +20,7 @@ use crate::robot::RobotDescription;
 use crate::scenario::Scenario;
 use crate::scene::Posture;
 use crate::sim::{BasePose, RobotState, SimConfig, World};
-use crate::trace::summary::{EarlyStop, RunInfo, Summary};
+use crate::trace::summary::{EarlyStop, JointGap, RunInfo, Summary};
 use crate::trace::table::{Trace, TraceRow};
 
 /// How a run is carried out.
@@ -71,6 +71,7 @@ fn sim_config(s: &Scenario, robot: &RobotDescription, base: Option<BasePose>) ->
         physics_step: s.physics.step,
         control_period: s.control.period,
         actuation: s.physics.actuation,
+        multibody_split: s.physics.multibody_split,
         load: s.world.load.clone(),
         props: s.world.props.clone(),
         ..SimConfig::for_robot(robot)
@@ -342,8 +343,16 @@ fn write_outputs(
     Ok(
         Summary::from_trace(info, trace, wall, simulated_time, failure)
             .map_err(trace_error("summary.json"))?
-            .with_time_split(simulated.physics_time),
+            .with_time_split(simulated.physics_time)
+            .with_joint_gap(joint_gap(&prepared.world)),
     )
+}
+
+/// The gap of the joints between the robot's multibodies over the run so far (`None` for a
+/// robot of one multibody or one rigid body).
+fn joint_gap(world: &World) -> Option<JointGap> {
+    let (max_m, mean_m) = world.joint_gap_stats()?;
+    Some(JointGap { max_m, mean_m })
 }
 
 /// Writes the learned model (when the run learned one) and the desired profile.

@@ -17,7 +17,7 @@ use crate::control::{
 };
 use crate::robot::RobotDescription;
 use crate::sides::Side;
-use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains};
+use crate::sim::{Actuation, BoxProp, LoadConfig, MotorGains, MultibodySplit};
 
 /// The default of `control.max_steps`: 100 000 control steps (1000 s at 100 Hz).
 pub const MAX_CONTROL_STEPS: u64 = 100_000;
@@ -521,6 +521,8 @@ pub struct PhysicsConfig {
     /// Gains of the joint motors in motors mode (the simulator's when absent; ignored in
     /// kinematic mode).
     pub motor_gains: Option<MotorGainsConfig>,
+    /// How motors mode cuts the robot into multibodies (ignored in kinematic mode).
+    pub multibody_split: MultibodySplit,
 }
 
 /// `physics.motor_gains:` the joint motors' gains ([`crate::sim::MotorGains`]).
@@ -562,6 +564,7 @@ impl Default for PhysicsConfig {
             friction_in_bias_pass: None,
             frozen_joints: None,
             motor_gains: None,
+            multibody_split: MultibodySplit::Whole,
         }
     }
 }

@@ -537,6 +537,26 @@ fn motor_gains_default_to_the_simulator_and_to_critical_damping() {
 }
 
 #[test]
+fn the_multibody_split_defaults_to_whole_and_an_unknown_one_is_named() {
+    use crate::sim::MultibodySplit;
+    let f = Fixture::new();
+    let split = |text: &str| {
+        f.load(&format!("{GOOD}{text}"))
+            .unwrap()
+            .physics
+            .multibody_split
+    };
+    assert_eq!(split(""), MultibodySplit::Whole);
+    let legs = "physics:\n  actuation: motors\n  multibody_split: legs\n";
+    assert_eq!(split(legs), MultibodySplit::Legs);
+    let msg = f.error(&format!("{GOOD}physics:\n  multibody_split: arms\n"));
+    let want = format!("{}:12:", f.path().display());
+    assert!(msg.starts_with(&want), "want {want}, got {msg}");
+    assert!(msg.contains("key `physics.multibody_split`:"), "{msg}");
+    assert!(msg.contains("expected `whole` or `legs`"), "{msg}");
+}
+
+#[test]
 fn task_damping_replaces_the_threshold_of_its_task_only() {
     let f = Fixture::new();
     let s = f.load(GOOD).unwrap();

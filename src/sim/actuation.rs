@@ -6,7 +6,7 @@ use rapier3d::prelude::*;
 
 use super::config::MotorGains;
 use super::description::ActuatedJoint;
-use super::robot::RobotMultibody;
+use super::robot::{RobotMultibody, drive};
 
 /// The velocity a kinematic joint can follow for a whole control period `period` without
 /// leaving its range: `clamp(qdot_cmd, (lower - q) / T, (upper - q) / T)` (an already
@@ -39,16 +39,6 @@ pub(crate) fn advance_motor_targets(
         } else {
             0.0
         };
-        if let Some((multibody, link_id)) = physics.multibody_joints.get_mut(slot.handle)
-            && let Some(link) = multibody.link_mut(link_id)
-        {
-            link.joint.data.set_motor(
-                slot.axis,
-                reference[k] as Real,
-                velocity as Real,
-                gains.stiffness as Real,
-                gains.damping as Real,
-            );
-        }
+        drive(physics, slot, reference[k], velocity, gains);
     }
 }

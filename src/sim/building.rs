@@ -22,7 +22,7 @@ use super::error::SimError;
 use super::momentum::MomentumModel;
 use super::props::{insert_box, insert_ground, insert_load, weld_to_bodies};
 use super::rigid_robot::RigidRobot;
-use super::robot::{RobotMultibody, robot_collider, to_iso, to_pose};
+use super::robot::{Insertion, RobotMultibody, robot_collider, to_iso, to_pose};
 use super::world::{Foot, RobotBody, World};
 
 /// How far a given start pose may put a wheel below the ground, m.
@@ -120,6 +120,7 @@ impl World {
             initial_height: base.translation.vector.z,
             physics_steps: 0,
             failure: None,
+            joint_gaps: None,
             config,
         })
     }
@@ -425,14 +426,15 @@ fn insert_robot(
         }
         return Ok((RobotBody::Rigid(robot), feet));
     }
-    let robot = RobotMultibody::insert(
-        description,
+    let at = Insertion {
         base,
-        q0.as_slice(),
-        config.motor_gains,
-        config.ground_friction,
-        physics,
-    )?;
+        q0: q0.as_slice(),
+        gains: config.motor_gains,
+        wheel_friction: config.ground_friction,
+        feet: &config.links.feet,
+        split: config.multibody_split,
+    };
+    let robot = RobotMultibody::insert(description, at, physics)?;
     for hull in &description.hulls {
         let body = *robot
             .bodies

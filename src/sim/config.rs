@@ -38,6 +38,27 @@ impl Actuation {
     }
 }
 
+/// How [`Actuation::Motors`] cuts the robot into Rapier multibodies (a scenario's
+/// `physics.multibody_split`; ignored in kinematic mode, whose robot is one rigid body).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MultibodySplit {
+    /// The whole robot is one multibody of reduced coordinates: every joint is exact (no
+    /// gap between the links), but Rapier's mass matrix update costs links x DoF^2, the most
+    /// of the 0.48 ms of a 2 ms physics step (41 DoF, 2026-12-18).
+    #[default]
+    Whole,
+    /// The trunk (base, torso, arms, head) is one multibody and every leg another one with a
+    /// free root, each leg held to the base at its hip joint by an impulse joint that carries
+    /// the hip's motor (same gains, same effort limit) and limits. The multibodies are
+    /// smaller (21 DoF and 4 x 10, 61 in all, instead of one of 41), so a physics step costs
+    /// a third; but the hips are solved iteratively and open by a small gap between their
+    /// two frames ([`super::World::joint_gap`], 0.05 mm), and the legs' acceleration-based
+    /// motors, scaled by a leg's own inertia instead of the whole robot's, sag more under
+    /// the weight. Not the default: `docs/method.md` 8.2 has the figures.
+    Legs,
+}
+
 /// Gains of the joint motors used by [`Actuation::Motors`] (a scenario's `physics.motor_gains`).
 ///
 /// Rapier's acceleration-based motor model is used: the motor is an implicit (soft-constraint)
@@ -238,6 +259,8 @@ pub struct SimConfig {
     pub actuation: Actuation,
     /// Motor gains for [`Actuation::Motors`].
     pub motor_gains: MotorGains,
+    /// How [`Actuation::Motors`] cuts the robot into multibodies.
+    pub multibody_split: MultibodySplit,
     /// Actuated joints held at their initial value (fixed in the physics, their command
     /// ignored, their read-back velocity zero). The wheel joints are always added. The
     /// default is none; [`SimConfig::for_robot`] takes the description's `frozen_joints`.
@@ -277,6 +300,7 @@ impl Default for SimConfig {
             friction_in_bias_pass: true,
             actuation: Actuation::Kinematic,
             motor_gains: MotorGains::default(),
+            multibody_split: MultibodySplit::Whole,
             frozen_joints: Vec::new(),
             merge_fixed_links: true,
             links: RobotLinks::default(),

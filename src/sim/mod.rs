@@ -6,7 +6,7 @@
 //! and [`World::step`]. Joint vectors follow the kinematics' coordinate order.
 //!
 //! Modules: [`config`] (the plain, serde-readable settings), `description` (the URDF as the
-//! simulator uses it: frozen joints, merged fixed links), `robot` (the multibody), `props`
+//! simulator uses it: frozen joints, merged fixed links), `robot` (the multibodies), `split` (the joints between multibodies), `props`
 //! (ground, boxes, load), `actuation` (kinematic joints or motors), `contact_motion` (the
 //! prescribed joint motion at the contacts, kinematic mode), [`state`] (readout),
 //! `failure` (checks), [`error`], [`world`] (the `World` struct and its readout), `building`
@@ -26,13 +26,15 @@ mod momentum;
 mod props;
 mod rigid_robot;
 mod robot;
+mod split;
 pub mod state;
 mod step_cost;
 mod stepping;
 pub mod world;
 
 pub use config::{
-    Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, RobotLinks, SimConfig,
+    Actuation, BasePose, BoxProp, FallLimits, LoadConfig, MotorGains, MultibodySplit, RobotLinks,
+    SimConfig,
 };
 pub use error::{MeshError, PhysicsFailure, SimError};
 pub use state::RobotState;

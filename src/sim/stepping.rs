@@ -73,6 +73,10 @@ impl World {
         self.physics_steps += 1;
         if let RobotBody::Articulated(robot) = &self.robot {
             robot.correct_root_drift(&mut self.physics, self.config.physics_step)?;
+            if let Some(gap) = robot.joint_gap(&self.physics) {
+                let (max, sum, steps) = self.joint_gaps.unwrap_or((0.0, 0.0, 0));
+                self.joint_gaps = Some((max.max(gap), sum + gap, steps + 1));
+            }
         }
         let root = &self.physics.bodies[self.root_body()];
         let base = to_iso(root.position());

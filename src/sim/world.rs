@@ -98,6 +98,9 @@ pub struct World {
     pub(super) physics_steps: u64,
     /// The failure that stopped the run, if any.
     pub(super) failure: Option<PhysicsFailure>,
+    /// The largest and the sum of [`World::joint_gap`] after every physics step, and the
+    /// number of steps (`None` without cut joints or before the first step).
+    pub(super) joint_gaps: Option<(f64, f64, u64)>,
 }
 
 impl World {
@@ -172,14 +175,31 @@ impl World {
     }
 
     /// Number of degrees of freedom Rapier simulates for the robot: 6 in kinematic mode, the
-    /// free root's 6 plus the unfrozen joints in motors mode.
+    /// free root's 6 plus the unfrozen joints in motors mode, and 6 more for every leg of
+    /// [`super::MultibodySplit::Legs`] (its own free root, held to the base by the hip's
+    /// impulse joint instead of the hip's one DoF).
     pub fn robot_dof_count(&self) -> usize {
         match &self.robot {
-            RobotBody::Articulated(robot) => {
-                robot.multibody(&self.physics).map_or(6, |m| m.ndofs())
-            }
+            RobotBody::Articulated(robot) => robot.dof_count(&self.physics),
             RobotBody::Rigid(_) => 6,
         }
+    }
+
+    /// The largest distance between the two frames of a joint that joins two of the
+    /// robot's multibodies (the hips of [`super::MultibodySplit::Legs`]), m, now: `None`
+    /// when the robot is one multibody or one rigid body, whose joints have no gap.
+    pub fn joint_gap(&self) -> Option<f64> {
+        match &self.robot {
+            RobotBody::Articulated(robot) => robot.joint_gap(&self.physics),
+            RobotBody::Rigid(_) => None,
+        }
+    }
+
+    /// The largest and the mean of [`World::joint_gap`] over the physics steps so far, m
+    /// (`None` as for [`World::joint_gap`], or before the first step).
+    pub fn joint_gap_stats(&self) -> Option<(f64, f64)> {
+        let (max, sum, steps) = self.joint_gaps?;
+        Some((max, sum / steps.max(1) as f64))
     }
 
     /// World pose of the frame of any link of the original URDF (merged links included), or

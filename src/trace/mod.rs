@@ -16,8 +16,8 @@ pub mod top_level;
 
 pub use error::TraceError;
 pub use summary::{
-    AttainableSummary, EarlyStop, ErrorStats, RaisedDamping, RunInfo, RunStatus, SlowedReference,
-    Summary, WheelHeading, YieldedManipulability,
+    AttainableSummary, EarlyStop, ErrorStats, JointGap, RaisedDamping, RunInfo, RunStatus,
+    SlowedReference, Summary, WheelHeading, YieldedManipulability,
 };
 pub use table::{
     Cell, ELLIPSOID_SUFFIXES, ERROR_COLUMNS, PRIORITY_COLUMN, Priority, STANDARD_COLUMNS,

@@ -159,6 +159,17 @@ pub struct YieldedManipulability {
     pub first_t: f64,
 }
 
+/// How far apart the two frames of the joints that join the robot's multibodies came over
+/// a run (motors mode with `physics.multibody_split: legs`, method.md 8.2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointGap {
+    /// The largest distance between a cut joint's two frames after any physics step, m.
+    pub max_m: f64,
+    /// Its mean over the physics steps, m.
+    pub mean_m: f64,
+}
+
 /// How far the wheels turned about the vertical (method.md 6.18).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WheelHeading {
@@ -231,6 +242,10 @@ pub struct Summary {
     /// How far the wheels turned about the vertical, when the run measured it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wheel_heading: Option<WheelHeading>,
+    /// The gap of the joints between the robot's multibodies (absent when the robot is one
+    /// multibody or one rigid body).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_gap: Option<JointGap>,
     /// The joints of the named start posture that the run moved into the robot's
     /// operational ranges, with the leg joints re-solved with them (absent when none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -332,6 +347,7 @@ impl Summary {
             slowed_reference: None,
             yielded_manipulability: None,
             wheel_heading: None,
+            joint_gap: None,
             start_posture_changes: Vec::new(),
             attainable: None,
         })
@@ -361,6 +377,12 @@ impl Summary {
     /// The summary with the wheels' heading record.
     pub fn with_wheel_heading(mut self, heading: Option<WheelHeading>) -> Summary {
         self.wheel_heading = heading;
+        self
+    }
+
+    /// The summary with the gap of the joints between the robot's multibodies.
+    pub fn with_joint_gap(mut self, gap: Option<JointGap>) -> Summary {
+        self.joint_gap = gap;
         self
     }
 

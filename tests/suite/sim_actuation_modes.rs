@@ -13,23 +13,30 @@ use crate::common;
 
 use common::{column_last as last, column_max as max, run_scenario as run, scenarios};
 
-/// Both modes complete; their largest feet drift and CoM error agree within a factor 3 or
-/// within 3 mm, whichever is looser; the hand ends within `pos_tolerance` in both.
-fn modes_agree(file: &str, pos_tolerance: f64) {
+/// Both modes complete (motors mode with the multibody split `split`); their largest feet
+/// drift and CoM error agree within a factor 3 or within 3 mm, whichever is looser; the
+/// hand ends within `pos_tolerance` in both. Returns the motors run.
+fn modes_agree(file: &str, pos_tolerance: f64, split: &str) -> RunReport {
     let path = scenarios().join(file);
     let (kinematic, _k) = run(&path, &[("physics.actuation", json!("kinematic"))]);
-    let (motors, _m) = run(&path, &[("physics.actuation", json!("motors"))]);
+    let (motors, _m) = run(
+        &path,
+        &[
+            ("physics.actuation", json!("motors")),
+            ("physics.multibody_split", json!(split)),
+        ],
+    );
     for column in ["feet_drift", "com_err"] {
         let (a, b) = (max(&kinematic, column), max(&motors, column));
         eprintln!(
-            "{file} max {column}: kinematic {:.2} mm, motors {:.2} mm",
+            "{file} max {column}: kinematic {:.2} mm, motors ({split}) {:.2} mm",
             a * 1e3,
             b * 1e3
         );
         let ratio = a.max(b) / a.min(b).max(1e-12);
         assert!(
             ratio <= 3.0 || (a - b).abs() <= 3e-3,
-            "{file}: max {column} kinematic {a} m, motors {b} m"
+            "{file}: max {column} kinematic {a} m, motors ({split}) {b} m"
         );
     }
     for (mode, r) in [("kinematic", &kinematic), ("motors", &motors)] {
@@ -39,20 +46,77 @@ fn modes_agree(file: &str, pos_tolerance: f64) {
             last(r, "pos_err")
         };
         eprintln!("{file} {mode}: pos_err {:.2} mm", e * 1e3);
-        assert!(e < pos_tolerance, "{file} {mode}: pos_err {e} m");
+        assert!(e < pos_tolerance, "{file} {mode} ({split}): pos_err {e} m");
     }
+    motors
 }
 
 #[test]
 fn sm_kinematic_and_motors_agree() {
     // SM: the right hand reaches its target within 2 cm at the end.
-    modes_agree("sm_prescrewing.yaml", 0.02);
+    let motors = modes_agree("sm_prescrewing.yaml", 0.02, "whole");
+    assert_eq!(motors.summary.joint_gap, None);
 }
 
 #[test]
 fn c5_kinematic_and_motors_agree() {
     // C5: both hands stay within 1 cm of where they gripped the load, all along.
-    modes_agree("c5_carrying.yaml", 0.01);
+    modes_agree("c5_carrying.yaml", 0.01, "whole");
+}
+
+/// SM with the legs as multibodies of their own (`physics.multibody_split: legs`) keeps the
+/// bounds of the whole robot (2026-12-25: feet 1.17 mm, CoM 2.61 mm, hand 3.1 mm, against
+/// 0.46 / 0.47 / 2.0 mm in kinematic mode), the hips' gap below 0.1 mm (0.054 mm).
+#[test]
+fn sm_kinematic_and_split_motors_agree() {
+    let motors = modes_agree("sm_prescrewing.yaml", 0.02, "legs");
+    let gap = motors
+        .summary
+        .joint_gap
+        .expect("the split robot has cut joints");
+    eprintln!(
+        "hip gap: max {:.4} mm, mean {:.4} mm",
+        gap.max_m * 1e3,
+        gap.mean_m * 1e3
+    );
+    assert!(gap.max_m < 1e-4, "hip gap {gap:?}");
+}
+
+/// C5 with the legs split completes with the hips' gap below 0.1 mm, but its CoM error
+/// leaves the bound of [`modes_agree`]: the split legs sag in the first 0.1 s, the load's
+/// and the trunk's weight reaching the legs' motors through the impulse joints (2026-12-25: CoM 3.38 mm at 0.1 s against 0.12 mm in
+/// kinematic mode and 0.40 mm whole; feet 0.98 mm; hands up to 9.6 mm from their grip,
+/// 2.5 mm whole; gap 0.060 mm; method.md 8.2). The bounds here are those figures' with a
+/// margin.
+#[test]
+fn c5_with_split_motors_completes_with_a_larger_com_error() {
+    let (motors, _m) = run(
+        &scenarios().join("c5_carrying.yaml"),
+        &[
+            ("physics.actuation", json!("motors")),
+            ("physics.multibody_split", json!("legs")),
+        ],
+    );
+    let (com, feet, hand) = (
+        max(&motors, "com_err"),
+        max(&motors, "feet_drift"),
+        max(&motors, "pos_err"),
+    );
+    let gap = motors
+        .summary
+        .joint_gap
+        .expect("the split robot has cut joints");
+    eprintln!(
+        "c5 legs: CoM {:.2} mm, feet {:.2} mm, hands {:.2} mm, hip gap {:.4} mm",
+        com * 1e3,
+        feet * 1e3,
+        hand * 1e3,
+        gap.max_m * 1e3
+    );
+    assert!(com < 5e-3, "CoM {com} m");
+    assert!(feet < 2e-3, "feet {feet} m");
+    assert!(hand < 0.012, "hands {hand} m");
+    assert!(gap.max_m < 1e-4, "hip gap {gap:?}");
 }
 
 /// The straight-legged reach in the actuation mode `actuation`: from the posture

@@ -10,17 +10,19 @@ use mantra::kinematics::{
     BaseKind, Data, Model, center_of_mass, centroidal_momentum_matrix, forward_kinematics,
 };
 use mantra::robot::RobotDescription;
-use mantra::sim::{Actuation, RobotState, SimConfig, World};
+use mantra::sim::{Actuation, MultibodySplit, RobotState, SimConfig, World};
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
 fn robot_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/centauro")
 }
 
-/// The robot in `home`, floating: zero gravity, no ground.
-fn floating(actuation: Actuation) -> World {
+/// The robot in `home`, floating: zero gravity, no ground; motors mode cut into
+/// multibodies as `split` says.
+fn floating(actuation: Actuation, split: MultibodySplit) -> World {
     let config = SimConfig {
         actuation,
+        multibody_split: split,
         gravity: [0.0; 3],
         ground: false,
         ..SimConfig::for_robot(
@@ -66,10 +68,11 @@ struct Conservation {
 /// step.
 fn swing(
     actuation: Actuation,
+    split: MultibodySplit,
     seconds: f64,
     command: impl Fn(f64) -> Vec<(&'static str, f64)>,
 ) -> Conservation {
-    let mut world = floating(actuation);
+    let mut world = floating(actuation, split);
     let model =
         Model::from_urdf_file(&robot_dir().join("centauro.urdf"), BaseKind::Floating).unwrap();
     let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
@@ -106,9 +109,11 @@ fn swing(
     out
 }
 
-fn assert_conserved(what: &str, actuation: Actuation, r: &Conservation) {
+/// Asserts that the swing carried momentum and that the robot's momentum stayed within
+/// `share` of what it carried, the CoM within 1 mm.
+fn assert_conserved(what: &str, share: f64, r: &Conservation) {
     eprintln!(
-        "{what} ({actuation:?}): |p| max {:.2e} of {:.3} kg m/s carried, |k_G| max {:.2e} of {:.3} kg m^2/s, \
+        "{what}: |p| max {:.2e} of {:.3} kg m/s carried, |k_G| max {:.2e} of {:.3} kg m^2/s, \
          CoM moved {:.3} mm, base yaw {:.4} rad",
         r.drift.0,
         r.carried.0,
@@ -121,28 +126,37 @@ fn assert_conserved(what: &str, actuation: Actuation, r: &Conservation) {
         r.carried.0 > 0.1 && r.carried.1 > 0.1,
         "{what}: the swing must carry momentum"
     );
-    // Kinematic mode's one rigid body keeps both within 3e-5 of what the swing carries
-    // (2026-12-25); the motors' multibody within 0.5 %.
-    let share = match actuation {
-        Actuation::Kinematic => 1e-4,
-        Actuation::Motors => 1e-2,
-    };
     assert!(
         r.drift.0 < share * r.carried.0,
-        "{what} ({actuation:?}): linear momentum {:.3e}",
+        "{what}: linear momentum {:.3e}",
         r.drift.0
     );
     assert!(
         r.drift.1 < share * r.carried.1,
-        "{what} ({actuation:?}): angular momentum {:.3e}",
+        "{what}: angular momentum {:.3e}",
         r.drift.1
     );
     assert!(
         r.com_motion < 1e-3,
-        "{what} ({actuation:?}): CoM moved {:.3e} m",
+        "{what}: CoM moved {:.3e} m",
         r.com_motion
     );
 }
+
+/// The share of the carried momentum kinematic mode's one rigid body keeps the robot's
+/// within (3e-5 measured, 2026-12-25).
+const KINEMATIC: f64 = 1e-4;
+
+/// The same for the motors' one multibody (0.5 % measured).
+const MOTORS: f64 = 1e-2;
+
+/// The same for the robot cut at the hips (`MultibodySplit::Legs`): 0.9-4.5 % measured
+/// (2026-12-25), while the CoM stays within 0.04 mm as with the whole robot. The physics
+/// conserves momentum; the read-back state does not quite: the kinematics' tree carries
+/// the legs from the base through the hips' read-back rates, while each leg moves with a
+/// free root of its own, held to the base by the impulse joint only up to the solver's
+/// residual.
+const SPLIT: f64 = 0.06;
 
 /// Both arms swung back and forth at the shoulder and the elbow for 1 s, the rates changing
 /// at every control step.
@@ -163,19 +177,71 @@ fn torso_turn(t: f64) -> Vec<(&'static str, f64)> {
 
 #[test]
 fn kinematic_mode_conserves_momentum() {
-    let a = swing(Actuation::Kinematic, 1.0, arm_swing);
-    assert_conserved("arm swing", Actuation::Kinematic, &a);
-    let t = swing(Actuation::Kinematic, 0.6, torso_turn);
-    assert_conserved("torso turn", Actuation::Kinematic, &t);
+    let a = swing(Actuation::Kinematic, MultibodySplit::Whole, 1.0, arm_swing);
+    assert_conserved("arm swing (kinematic)", KINEMATIC, &a);
+    let t = swing(Actuation::Kinematic, MultibodySplit::Whole, 0.6, torso_turn);
+    assert_conserved("torso turn (kinematic)", KINEMATIC, &t);
     // The legs turn against the torso.
     assert!(t.base_yaw < -0.01, "base yaw {}", t.base_yaw);
 }
 
 #[test]
 fn motors_mode_conserves_momentum() {
-    let a = swing(Actuation::Motors, 1.0, arm_swing);
-    assert_conserved("arm swing", Actuation::Motors, &a);
-    let t = swing(Actuation::Motors, 0.6, torso_turn);
-    assert_conserved("torso turn", Actuation::Motors, &t);
+    let a = swing(Actuation::Motors, MultibodySplit::Whole, 1.0, arm_swing);
+    assert_conserved("arm swing (motors)", MOTORS, &a);
+    let t = swing(Actuation::Motors, MultibodySplit::Whole, 0.6, torso_turn);
+    assert_conserved("torso turn (motors)", MOTORS, &t);
     assert!(t.base_yaw < -0.01, "base yaw {}", t.base_yaw);
+}
+
+/// The hip yaws of two legs swung back and forth for 1 s: the joints the split robot
+/// carries by impulse joints.
+fn hip_swing(t: f64) -> Vec<(&'static str, f64)> {
+    let s = (2.0 * std::f64::consts::PI * t).sin();
+    vec![("hip_yaw_1", 0.8 * s), ("hip_yaw_3", -0.8 * s)]
+}
+
+#[test]
+fn the_split_robot_conserves_momentum() {
+    let split = MultibodySplit::Legs;
+    let a = swing(Actuation::Motors, split, 1.0, arm_swing);
+    assert_conserved("arm swing, legs split", SPLIT, &a);
+    let t = swing(Actuation::Motors, split, 0.6, torso_turn);
+    assert_conserved("torso turn, legs split", SPLIT, &t);
+    assert!(t.base_yaw < -0.01, "base yaw {}", t.base_yaw);
+    let h = swing(Actuation::Motors, split, 1.0, hip_swing);
+    assert_conserved("hip swing, legs split", SPLIT, &h);
+}
+
+/// A cut hip's motor realizes a commanded rate as the multibody's motors do (within 5 %),
+/// read back from the poses and velocities of the two multibodies it joins.
+#[test]
+fn the_motor_of_a_cut_hip_realizes_the_commanded_velocity() {
+    let mut world = floating(Actuation::Motors, MultibodySplit::Legs);
+    let names: Vec<String> = world.joint_names().iter().map(|s| s.to_string()).collect();
+    let k = names.iter().position(|n| n == "hip_yaw_2").unwrap();
+    let mut command = vec![0.0; names.len()];
+    command[k] = -0.4;
+    world.send_command(&command).unwrap();
+    let period = world.config().control_period;
+    let steps = |world: &mut World, n: usize| {
+        for _ in 0..n {
+            world.step().unwrap();
+        }
+    };
+    steps(&mut world, (0.3 / period).round() as usize);
+    let before = world.read_state();
+    steps(&mut world, (0.2 / period).round() as usize);
+    let after = world.read_state();
+    let mean = (after.q[k] - before.q[k]) / 0.2;
+    eprintln!(
+        "hip_yaw_2: read-back {:.5} rad/s, mean {mean:.5} rad/s of -0.4",
+        after.qdot[k]
+    );
+    for value in [after.qdot[k], mean] {
+        assert!(
+            (value + 0.4).abs() < 0.02,
+            "hip_yaw_2 at {value} rad/s for -0.4"
+        );
+    }
 }

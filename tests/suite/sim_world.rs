@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use mantra::kinematics::{BaseKind, Configuration, Data, Model, forward_kinematics, link_pose};
 use mantra::robot::RobotDescription;
 use mantra::sides::Sides;
-use mantra::sim::{Actuation, LoadConfig, PhysicsFailure, SimConfig, SimError, World};
+use mantra::sim::{
+    Actuation, LoadConfig, MultibodySplit, PhysicsFailure, SimConfig, SimError, World,
+};
 use nalgebra::Vector3;
 
 fn robot_dir() -> PathBuf {
@@ -42,9 +44,10 @@ fn run(world: &mut World, seconds: f64) {
 
 /// Standing still for 10 s under a zero command: base drift < 5 mm, tilt < 0.5 deg, four
 /// wheels in contact carrying the robot's weight. Then, settled, a commanded joint velocity
-/// is realized: exactly by kinematic joints, within 5 % by the motors.
-fn stand(actuation: Actuation) {
-    let mut world = home(config(actuation)).unwrap();
+/// is realized: exactly by kinematic joints, within 5 % by the motors. Returns the world.
+fn stand(config: SimConfig) -> World {
+    let actuation = config.actuation;
+    let mut world = home(config).unwrap();
     let start = world.read_state();
     run(&mut world, 10.0);
     let end = world.read_state();
@@ -94,16 +97,46 @@ fn stand(actuation: Actuation) {
             );
         }
     }
+    eprintln!(
+        "{actuation:?}: base drift {:.3} mm, tilt {tilt:.4} deg",
+        drift * 1e3
+    );
+    world
 }
 
 #[test]
 fn stands_still_with_kinematic_joints() {
-    stand(Actuation::Kinematic);
+    let world = stand(config(Actuation::Kinematic));
+    assert_eq!(world.robot_dof_count(), 6);
 }
 
 #[test]
 fn stands_still_with_joint_motors() {
-    stand(Actuation::Motors);
+    let world = stand(config(Actuation::Motors));
+    assert_eq!(world.robot_dof_count(), 41);
+    assert_eq!(world.joint_gap_stats(), None);
+}
+
+/// The robot cut at the hips into five multibodies (`MultibodySplit::Legs`) stands within
+/// the whole one's bounds (2026-12-25: base drift 3.1 mm, tilt 0.16 deg; whole 0.55 mm,
+/// 0.022 deg: its legs' motors sag more, method.md 8.2), and the impulse joints at the hips
+/// stay closed within 0.1 mm (0.042 mm).
+#[test]
+fn stands_still_with_the_legs_as_multibodies_of_their_own() {
+    let world = stand(SimConfig {
+        multibody_split: MultibodySplit::Legs,
+        ..config(Actuation::Motors)
+    });
+    // The trunk's 21 (free root, torso, arms) and every leg's 10 (free root, 4 joints).
+    assert_eq!(world.robot_dof_count(), 21 + 4 * 10);
+    let (max, mean) = world.joint_gap_stats().expect("the hips are cut");
+    eprintln!(
+        "hip gap: max {:.4} mm, mean {:.4} mm",
+        max * 1e3,
+        mean * 1e3
+    );
+    assert!(max < 1e-4, "hip gap {max} m");
+    assert!(world.joint_gap().unwrap() <= max);
 }
 
 #[test]

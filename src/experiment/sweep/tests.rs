@@ -330,6 +330,7 @@ fn two_outcomes() -> (Vec<String>, Vec<RunOutcome>) {
         slowed_reference: None,
         yielded_manipulability: None,
         wheel_heading: None,
+        joint_gap: None,
         start_posture_changes: Vec::new(),
         attainable: None,
     };
